@@ -1,0 +1,31 @@
+cmake_minimum_required(VERSION 3.18)
+project(crustmesh_native LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
+find_package(Python 3.10 COMPONENTS Interpreter Development.Module REQUIRED)
+execute_process(
+  COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
+  OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
+find_package(nanobind CONFIG REQUIRED)
+
+# CGAL from the system (Debian/Ubuntu: libcgal-dev). Header-only.
+find_package(CGAL REQUIRED)
+find_package(TBB QUIET)
+
+nanobind_add_module(_native NB_STATIC
+  cpp/module.cpp
+  cpp/delaunay.cpp
+  cpp/crust.cpp)
+target_include_directories(_native PRIVATE cpp)
+target_link_libraries(_native PRIVATE CGAL::CGAL)
+if(TBB_FOUND)
+  target_link_libraries(_native PRIVATE TBB::tbb TBB::tbbmalloc)
+  target_compile_definitions(_native PRIVATE CGAL_LINKED_WITH_TBB CRUSTMESH_WITH_TBB)
+  message(STATUS "crustmesh: TBB found, parallel triangulation enabled")
+else()
+  message(STATUS "crustmesh: TBB not found, sequential triangulation")
+endif()
+target_compile_definitions(_native PRIVATE CGAL_NO_GMP_NO_MPFR_DIAGNOSTIC)
+install(TARGETS _native LIBRARY DESTINATION crustmesh)

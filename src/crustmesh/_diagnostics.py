@@ -1,0 +1,63 @@
+"""The diagnostics record every reconstruction carries."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from typing import Any
+
+
+@dataclass(frozen=True)
+class Diagnostics:
+    """What a reconstruction did and what it produced.
+
+    Counts are plain integers; `timings` maps stage names to seconds (wall clock);
+    `removed` maps a filtering rule to the number of triangles it removed. Fields that do not
+    apply to a method are None.
+    """
+
+    method: str
+    backend: str
+    n_points: int
+    n_duplicates: int = 0
+    n_tetrahedra: int | None = None
+    n_poles: int | None = None
+    n_bad_poles: int | None = None
+    n_crust_triangles: int | None = None
+    n_faces: int | None = None
+    removed: dict[str, int] = field(default_factory=dict)
+    n_holes_filled: int | None = None
+    is_manifold: bool | None = None
+    is_watertight: bool | None = None
+    is_oriented: bool | None = None
+    n_boundary_edges: int | None = None
+    n_boundary_loops: int | None = None
+    n_components: int | None = None
+    euler_characteristic: int | None = None
+    genus: int | None = None
+    n_vertices_unused: int | None = None
+    timings: dict[str, float] = field(default_factory=dict)
+    warnings: tuple[str, ...] = ()
+
+    def as_dict(self) -> dict[str, Any]:
+        """Return the record as a JSON-ready dict."""
+        out = dataclasses.asdict(self)
+        out["warnings"] = list(self.warnings)
+        return out
+
+    def replace(self, **changes: Any) -> Diagnostics:
+        """Return a copy with some fields changed."""
+        return dataclasses.replace(self, **changes)
+
+    def __repr__(self) -> str:
+        rows = []
+        for key, value in self.as_dict().items():
+            if value is None or value == {} or value == []:
+                continue
+            if key == "timings":
+                value = ", ".join(f"{k} {v:.3f} s" for k, v in value.items())
+            elif isinstance(value, dict):
+                value = ", ".join(f"{k} {v}" for k, v in value.items())
+            rows.append((key, value))
+        width = max(len(k) for k, _ in rows)
+        return "\n".join(f"{k.rjust(width)}: {v}" for k, v in rows)

@@ -1,0 +1,72 @@
+"""The `Mesh` result: vertices, faces, per-element data and diagnostics."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ._diagnostics import Diagnostics
+from ._validation import as_faces, as_points
+
+
+@dataclass(eq=False)
+class Mesh:
+    """A triangle mesh whose vertices are (usually) the input samples.
+
+    Parameters
+    ----------
+    vertices : (N, 3) array_like of float
+        Vertex coordinates.
+    faces : (K, 3) array_like of int
+        Triangles as rows of vertex indices, counter-clockwise seen from outside.
+    vertex_data : dict of str to (N, ...) ndarray, optional
+        Per-vertex values, for example ``"pole_vector"`` (N, 3) or ``"polar_radius"`` (N, 2).
+    face_data : dict of str to (K, ...) ndarray, optional
+        Per-face values.
+    diagnostics : Diagnostics, optional
+        What produced the mesh.
+    """
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    vertex_data: dict[str, np.ndarray] = field(default_factory=dict)
+    face_data: dict[str, np.ndarray] = field(default_factory=dict)
+    diagnostics: Diagnostics | None = None
+
+    def __post_init__(self) -> None:
+        self.vertices = as_points(self.vertices, "vertices", min_rows=0)
+        self.faces = as_faces(self.faces, len(self.vertices))
+        for name, values in self.vertex_data.items():
+            if len(values) != len(self.vertices):
+                raise ValueError(
+                    f"vertex_data[{name!r}] must have {len(self.vertices)} rows; got {len(values)}"
+                )
+        for name, values in self.face_data.items():
+            if len(values) != len(self.faces):
+                raise ValueError(
+                    f"face_data[{name!r}] must have {len(self.faces)} rows; got {len(values)}"
+                )
+
+    @classmethod
+    def from_arrays(cls, vertices: ArrayLike, faces: ArrayLike) -> Mesh:
+        """Build a mesh from bare arrays."""
+        return cls(np.asarray(vertices), np.asarray(faces))
+
+    @property
+    def n_vertices(self) -> int:
+        """Number of vertices."""
+        return len(self.vertices)
+
+    @property
+    def n_faces(self) -> int:
+        """Number of faces."""
+        return len(self.faces)
+
+    def __repr__(self) -> str:
+        extra = ""
+        if self.diagnostics is not None:
+            d = self.diagnostics
+            extra = f", method={d.method!r}, watertight={d.is_watertight}"
+        return f"Mesh(n_vertices={self.n_vertices}, n_faces={self.n_faces}{extra})"

@@ -1,0 +1,99 @@
+"""Argument checks shared by the public functions: one place for every message."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+
+def as_points(points: ArrayLike, name: str = "points", min_rows: int = 1) -> np.ndarray:
+    """Return `points` as a C-contiguous float64 array of shape (N, 3), never a view to modify.
+
+    Parameters
+    ----------
+    points : (N, 3) array_like of float
+        Coordinates.
+    name : str
+        Parameter name used in error messages.
+    min_rows : int
+        Smallest accepted N.
+
+    Returns
+    -------
+    (N, 3) ndarray of float64
+
+    Raises
+    ------
+    TypeError
+        If the values are not numbers.
+    ValueError
+        If the shape is wrong or a coordinate is NaN or infinite.
+    """
+    try:
+        arr = np.asarray(points, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise TypeError(f"{name} must be an (N, 3) array of numbers; got {type(points).__name__}") from exc
+    if arr.ndim != 2 or arr.shape[1] != 3 or arr.shape[0] < min_rows:
+        raise ValueError(f"{name} must have shape (N, 3) with N >= {min_rows}; got {arr.shape}")
+    finite = np.isfinite(arr).all(axis=1)
+    if not finite.all():
+        row = int(np.flatnonzero(~finite)[0])
+        raise ValueError(
+            f"{name} must be finite; row {row} is {arr[row].tolist()} "
+            f"({int((~finite).sum())} non-finite rows in all)"
+        )
+    return np.array(arr, dtype=np.float64, order="C", copy=True)
+
+
+def as_faces(faces: ArrayLike, n_vertices: int, name: str = "faces") -> np.ndarray:
+    """Return `faces` as a C-contiguous int64 array of shape (K, 3) indexing `n_vertices` rows.
+
+    Raises
+    ------
+    ValueError
+        If the shape is wrong or an index is out of range.
+    """
+    arr = np.asarray(faces)
+    if arr.size == 0:
+        arr = arr.reshape(0, 3)
+    if arr.ndim != 2 or arr.shape[1] != 3:
+        raise ValueError(f"{name} must have shape (K, 3); got {arr.shape}")
+    if not np.issubdtype(arr.dtype, np.integer):
+        raise TypeError(f"{name} must hold integer vertex indices; got dtype {arr.dtype}")
+    arr = np.ascontiguousarray(arr, dtype=np.int64)
+    if arr.size and (arr.min() < 0 or arr.max() >= n_vertices):
+        bad = int(arr.min()) if arr.min() < 0 else int(arr.max())
+        raise ValueError(f"{name} index {bad} is out of range for {n_vertices} vertices")
+    return arr
+
+
+def check_choice(value: str, name: str, choices: Iterable[str]) -> str:
+    """Return `value` if it is one of `choices`, else raise a ValueError listing them."""
+    options = tuple(choices)
+    if value not in options:
+        listed = ", ".join(repr(c) for c in options)
+        raise ValueError(f"{name} must be one of {listed}; got {value!r}")
+    return value
+
+
+def check_range(
+    value: float, name: str, low: float | None = None, high: float | None = None,
+    *, low_open: bool = False, high_open: bool = False,
+) -> float:
+    """Return `value` as a float if it lies in the given interval, else raise a ValueError."""
+    try:
+        number = float(value)
+    except (TypeError, ValueError) as exc:
+        raise TypeError(f"{name} must be a number; got {value!r}") from exc
+    if not np.isfinite(number):
+        raise ValueError(f"{name} must be finite; got {value!r}")
+    too_low = low is not None and (number <= low if low_open else number < low)
+    too_high = high is not None and (number >= high if high_open else number > high)
+    if too_low or too_high:
+        lo = "-inf" if low is None else f"{low:g}"
+        hi = "inf" if high is None else f"{high:g}"
+        interval = f"{'(' if low_open or low is None else '['}{lo}, {hi}{')' if high_open or high is None else ']'}"
+        raise ValueError(f"{name} must lie in {interval}; got {value!r}")
+    return number
