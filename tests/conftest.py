@@ -1,0 +1,49 @@
+"""Fixtures shared by every test folder."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+# The real test files live beside the repository (``<repo>/../shared/data``) and are never copied
+# into it. ``CRUSTMESH_DATA`` points somewhere else when set.
+_REPO = Path(__file__).resolve().parents[1]
+_DEFAULT_DATA = _REPO / ".." / "shared" / "data"
+
+
+def shared_data_dir() -> Path | None:
+    """Return the folder of real test files, or None when it is absent."""
+    env = os.environ.get("CRUSTMESH_DATA")
+    candidate = Path(env) if env else _DEFAULT_DATA
+    candidate = candidate.resolve()
+    return candidate if candidate.is_dir() else None
+
+
+@pytest.fixture(scope="session")
+def shared_data() -> Path:
+    """The folder of real test files (``../shared/data`` or ``$CRUSTMESH_DATA``); skip if absent.
+
+    Tests needing one file should still check it exists, e.g.
+    ``path = shared_data / "knot.pts"; if not path.exists(): pytest.skip(...)``, or use
+    ``shared_file``.
+    """
+    found = shared_data_dir()
+    if found is None:
+        where = os.environ.get("CRUSTMESH_DATA") or str(_DEFAULT_DATA.resolve())
+        pytest.skip(f"shared test data not found at {where} (set CRUSTMESH_DATA)")
+    return found
+
+
+@pytest.fixture(scope="session")
+def shared_file(shared_data: Path):
+    """Return a function ``name -> Path`` that skips the test when that data file is missing."""
+
+    def get(name: str) -> Path:
+        path = shared_data / name
+        if not path.is_file():
+            pytest.skip(f"shared test file {name} not found in {shared_data}")
+        return path
+
+    return get
