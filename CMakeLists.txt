@@ -14,10 +14,9 @@ find_package(nanobind CONFIG REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(TBB QUIET)
 
-nanobind_add_module(_native NB_STATIC
-  cpp/module.cpp
-  cpp/delaunay.cpp
-  cpp/crust.cpp)
+# Every kernel is a cpp/*.cpp file; bind_*.cpp files register their Python functions themselves.
+file(GLOB NATIVE_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cpp/*.cpp")
+nanobind_add_module(_native NB_STATIC ${NATIVE_SOURCES})
 target_include_directories(_native PRIVATE cpp)
 target_link_libraries(_native PRIVATE CGAL::CGAL)
 if(TBB_FOUND)

@@ -1,1 +1,32 @@
-"""crustmesh."""
+"""crustmesh: watertight surface reconstruction from point clouds with Voronoi poles.
+
+The main entry point is `reconstruct`; `datasets` holds analytic test shapes.
+"""
+
+from importlib.metadata import PackageNotFoundError, version
+
+from . import datasets
+from ._diagnostics import Diagnostics
+from ._mesh import Mesh
+from .delaunay import Triangulation, delaunay_tetrahedra
+from .errors import (
+    BackendUnavailableError,
+    CrustmeshError,
+    CrustmeshWarning,
+    DegenerateInputError,
+    ReadError,
+    WriteError,
+)
+from .poles import Poles, compute_poles
+from .reconstruct import reconstruct
+
+try:
+    __version__ = version("crustmesh")
+except PackageNotFoundError:  # pragma: no cover - running from a source tree
+    __version__ = "0+unknown"
+
+__all__ = [
+    "BackendUnavailableError", "CrustmeshError", "CrustmeshWarning", "DegenerateInputError",
+    "Diagnostics", "Mesh", "Poles", "ReadError", "Triangulation", "WriteError", "compute_poles",
+    "datasets", "delaunay_tetrahedra", "reconstruct",
+]

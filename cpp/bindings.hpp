@@ -1,0 +1,43 @@
+// Each bind_*.cpp registers its functions here at static-initialisation time, so a new kernel
+// needs no edit to module.cpp or CMakeLists.txt.
+#pragma once
+
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace crustmesh {
+
+using Binder = void (*)(nanobind::module_&);
+std::vector<Binder>& binders();
+
+struct RegisterBindings {
+  explicit RegisterBindings(Binder binder) { binders().push_back(binder); }
+};
+
+using PointsArray =
+    nanobind::ndarray<const double, nanobind::shape<-1, 3>, nanobind::c_contig, nanobind::device::cpu>;
+template <std::size_t Cols>
+using IndexArray = nanobind::ndarray<nanobind::numpy, std::int64_t, nanobind::shape<-1, Cols>>;
+
+// Moves a vector into a NumPy array of shape (size / Cols, Cols) that owns it.
+template <std::size_t Cols>
+IndexArray<Cols> to_numpy(std::vector<std::int64_t>&& data) {
+  auto* heap = new std::vector<std::int64_t>(std::move(data));
+  nanobind::capsule owner(
+      heap, [](void* p) noexcept { delete static_cast<std::vector<std::int64_t>*>(p); });
+  return IndexArray<Cols>(heap->data(), {heap->size() / Cols, Cols}, owner);
+}
+
+inline void require_rows(const PointsArray& points, std::size_t minimum) {
+  if (points.shape(0) < minimum) {
+    throw std::invalid_argument("points must have at least " + std::to_string(minimum) +
+                                " rows; got " + std::to_string(points.shape(0)));
+  }
+}
+
+}  // namespace crustmesh

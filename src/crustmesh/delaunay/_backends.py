@@ -1,0 +1,145 @@
+"""Delaunay backends (CGAL through the native module, SciPy's Qhull) behind one function."""
+
+from __future__ import annotations
+
+import importlib
+import logging
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .._validation import as_points, check_choice
+from ..errors import BackendUnavailableError, DegenerateInputError
+from ._triangulation import Triangulation
+
+logger = logging.getLogger(__name__)
+
+Backend = Literal["auto", "cgal", "scipy"]
+BACKENDS = ("auto", "cgal", "scipy")
+_INSTALL_HINT = (
+    "the CGAL backend is not built; install CGAL (Debian/Ubuntu: apt-get install libcgal-dev "
+    "libtbb-dev) and reinstall crustmesh with a C++ compiler, or use backend='scipy'"
+)
+
+
+def native_module():
+    """Return the compiled module `crustmesh._native`, or None when it was not built."""
+    try:
+        return importlib.import_module("crustmesh._native")
+    except ImportError:
+        return None
+
+
+def resolve_backend(backend: str) -> str:
+    """Return the backend that `backend` selects: "cgal" or "scipy".
+
+    Raises
+    ------
+    BackendUnavailableError
+        If "cgal" is asked for and the native module is missing.
+    """
+    check_choice(backend, "backend", BACKENDS)
+    if backend == "scipy":
+        return "scipy"
+    if native_module() is not None:
+        return "cgal"
+    if backend == "cgal":
+        raise BackendUnavailableError(_INSTALL_HINT)
+    return "scipy"
+
+
+def delaunay_tetrahedra(points: ArrayLike, *, backend: Backend = "auto") -> Triangulation:
+    """Delaunay triangulation of 3D points.
+
+    Parameters
+    ----------
+    points : (N, 3) array_like of float
+        Points; exact duplicates are allowed and merged (see `Triangulation.vertex_map`).
+    backend : {"auto", "cgal", "scipy"}
+        "auto" uses CGAL when the native module is built, else SciPy's Qhull. Default: "auto".
+
+    Returns
+    -------
+    Triangulation
+
+    Raises
+    ------
+    DegenerateInputError
+        Fewer than 4 distinct points, or all points coplanar or collinear.
+
+    Notes
+    -----
+    CGAL inserts in parallel when built with TBB; both release the GIL. Expected cost is
+    O(N log N) for surface samples.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> tri = delaunay_tetrahedra(np.eye(4, 3), backend="scipy")
+    >>> tri.tetrahedra.shape
+    (1, 4)
+    """
+    pts = as_points(points)
+    chosen = resolve_backend(backend)
+    first, vertex_map = _first_copies(pts)
+    if np.count_nonzero(first) < 4:
+        raise DegenerateInputError(
+            f"points must contain at least 4 distinct points; got {np.count_nonzero(first)}"
+        )
+    if chosen == "cgal":
+        tets, nbrs = _cgal(pts)
+    else:
+        tets, nbrs = _scipy(pts)
+    if vertex_map is not None:
+        tets = vertex_map[tets]
+    else:
+        vertex_map = np.arange(len(pts), dtype=np.int64)
+    logger.debug("%s Delaunay: %d points, %d tetrahedra", chosen, len(pts), len(tets))
+    return Triangulation(pts, tets, nbrs, vertex_map, chosen)
+
+
+def _first_copies(pts: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+    """(N,) bool marking the first copy of each distinct row, and the map to it (None if no copies)."""
+    order = np.lexsort(pts.T[::-1])
+    sorted_pts = pts[order]
+    new_group = np.ones(len(pts), dtype=bool)
+    new_group[1:] = np.any(sorted_pts[1:] != sorted_pts[:-1], axis=1)
+    if new_group.all():
+        return new_group, None
+    group = np.cumsum(new_group) - 1
+    # lexsort is stable, so the first row of each group is the lowest input index.
+    representative = order[new_group][group]
+    vertex_map = np.empty(len(pts), dtype=np.int64)
+    vertex_map[order] = representative
+    return vertex_map == np.arange(len(pts)), vertex_map
+
+
+def _cgal(pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    native = native_module()
+    try:
+        tets, nbrs, _ = native.delaunay_tetrahedra(pts)
+    except ArithmeticError as exc:
+        raise DegenerateInputError(f"points cannot be triangulated in 3D: {exc}") from None
+    return tets, nbrs
+
+
+def _scipy(pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    from scipy.spatial import Delaunay, QhullError
+
+    try:
+        tri = Delaunay(pts)
+    except QhullError as exc:
+        first_line = str(exc).strip().splitlines()[0] if str(exc).strip() else "Qhull failed"
+        raise DegenerateInputError(
+            f"points cannot be triangulated in 3D (coplanar or collinear?): {first_line}"
+        ) from None
+    tets = tri.simplices.astype(np.int64)
+    nbrs = tri.neighbors.astype(np.int64)
+    # Qhull can emit flat simplices on degenerate input; orientation makes them positive or drops them.
+    a, b, c, d = (pts[tets[:, k]] for k in range(4))
+    det = np.einsum("ij,ij->i", np.cross(b - a, c - a), d - a)
+    flip = det < 0
+    tets[flip] = tets[flip][:, [1, 0, 2, 3]]
+    nbrs[flip] = nbrs[flip][:, [1, 0, 2, 3]]
+    return tets, nbrs

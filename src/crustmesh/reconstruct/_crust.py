@@ -1,0 +1,74 @@
+"""The Crust: Delaunay triangles of samples and poles whose three vertices are samples."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..delaunay import Triangulation, native_module
+
+
+def crust_triangles(triangulation: Triangulation, pole_tetrahedra: np.ndarray,
+                    centres: np.ndarray) -> np.ndarray:
+    """Triangles of Delaunay(samples ∪ poles) whose three vertices are samples.
+
+    Parameters
+    ----------
+    triangulation : Triangulation
+        Delaunay triangulation of the samples (its backend is used again here).
+    pole_tetrahedra : (P,) ndarray of int64
+        Tetrahedra whose circumcentres are the finite poles to add.
+    centres : (M, 3) ndarray of float64
+        Circumcentres of all tetrahedra.
+
+    Returns
+    -------
+    (K, 3) ndarray of int64
+        Triangles as rows of the input points, each listed once, vertices ascending.
+
+    Notes
+    -----
+    Poles farther than two bounding-box diagonals from the box's centre (circumcentres of
+    nearly flat hull tetrahedra) are moved toward a vertex of their tetrahedron until they are
+    that far: the shrunken ball lies inside the original empty ball, so it is still empty of
+    samples, and the second triangulation keeps a sane numerical range. With CGAL the second triangulation (up to 3N points) lives only in native code; only the
+    kept triangles cross into Python. Merged duplicates are left out.
+    """
+    vm = triangulation.vertex_map
+    samples = np.flatnonzero(vm == np.arange(len(vm)))
+    poles = _bounded_poles(triangulation, pole_tetrahedra, centres)
+    combined = np.concatenate([triangulation.points[samples], poles])
+    if triangulation.backend == "cgal":
+        local = native_module().sample_triangles(combined, len(samples))
+    else:
+        local = _scipy_sample_triangles(combined, len(samples))
+    return np.sort(samples[local], axis=1)
+
+
+def _bounded_poles(triangulation: Triangulation, pole_tetrahedra: np.ndarray,
+                   centres: np.ndarray) -> np.ndarray:
+    pts = triangulation.points
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    middle, limit = (lo + hi) / 2, 2.0 * np.linalg.norm(hi - lo)
+    poles = centres[pole_tetrahedra].copy()
+    far = np.linalg.norm(poles - middle, axis=1) > limit
+    if far.any():
+        anchor = pts[triangulation.tetrahedra[pole_tetrahedra[far], 0]]
+        ray = poles[far] - anchor
+        # Solve |anchor + t * ray - middle| = limit for t in (0, 1).
+        rel = anchor - middle
+        a = np.einsum("ij,ij->i", ray, ray)
+        b = 2 * np.einsum("ij,ij->i", ray, rel)
+        c = np.einsum("ij,ij->i", rel, rel) - limit**2
+        t = (-b + np.sqrt(b * b - 4 * a * c)) / (2 * a)
+        poles[far] = anchor + t[:, None] * ray
+    return poles
+
+
+def _scipy_sample_triangles(points: np.ndarray, n_samples: int) -> np.ndarray:
+    from scipy.spatial import Delaunay
+
+    simplices = Delaunay(points).simplices
+    faces = np.concatenate([simplices[:, [1, 2, 3]], simplices[:, [0, 2, 3]],
+                            simplices[:, [0, 1, 3]], simplices[:, [0, 1, 2]]])
+    faces = faces[(faces < n_samples).all(axis=1)]
+    return np.unique(np.sort(faces, axis=1), axis=0).astype(np.int64)
