@@ -1,0 +1,550 @@
+"""Combinatorial topology of a triangle mesh: edges, boundary loops, manifoldness, genus."""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+from scipy.sparse import coo_matrix, csr_matrix
+from scipy.sparse.csgraph import connected_components
+
+from .._validation import as_faces
+
+logger = logging.getLogger(__name__)
+
+__all__ = ["Topology", "mesh_topology"]
+
+
+@dataclass(frozen=True, repr=False)
+class Topology:
+    """Combinatorial facts about a triangle mesh, as returned by `mesh_topology`.
+
+    Attributes
+    ----------
+    n_vertices_used : int
+        Vertices referenced by at least one face.
+    n_edges : int
+        Distinct undirected edges of the non-degenerate faces.
+    n_faces : int
+        All faces, degenerate ones included.
+    n_boundary_edges : int
+        Edges in exactly one face.
+    boundary_loops : list of (L,) ndarray of int64
+        The boundary edges chained into loops, one array of vertex indices per loop, in walking
+        order (loop ``[a, b, c]`` has edges a-b, b-c, c-a). On an oriented mesh each loop runs in
+        the direction its faces traverse it. Loops touching at a pinched vertex stay separate.
+        Sorted by decreasing length. Only next to non-manifold edges, where a vertex ends an odd
+        number of boundary edges, can a chain stay open: its array then lists L + 1 vertices for
+        its L edges, and starts and ends at non-manifold vertices.
+    n_boundary_loops : int
+        ``len(boundary_loops)``.
+    n_nonmanifold_edges : int
+        Edges in more than two faces.
+    nonmanifold_vertices : (V,) ndarray of int64
+        Vertices whose incident faces do not form one fan (a disk or a half-disk): pinched
+        ("bowtie") vertices and the endpoints of non-manifold edges. Sorted.
+    n_components : int
+        Connected components of the used vertices, two vertices being connected when they share a
+        face (vertex connectivity; two cones touching only at their apex are one component).
+    euler_characteristic : int
+        V_used - E + F over the non-degenerate faces.
+    genus : int or None
+        Sum over components of g = (2 - chi - b) / 2, with chi and b the component's Euler
+        characteristic and boundary loop count. None unless the mesh is manifold and orientable.
+    n_duplicate_faces : int
+        Faces whose vertex set repeats an earlier face (each extra copy counts once).
+    n_degenerate_faces : int
+        Faces with a repeated vertex index. Zero-area faces with distinct indices are a geometric
+        matter, see `crustmesh.quality.face_quality`.
+    is_oriented : bool
+        Every edge in exactly two faces is traversed in opposite directions by them.
+    is_orientable : bool or None
+        Whether the faces could be re-oriented consistently; None when the mesh is not manifold.
+    is_manifold : bool
+        No non-manifold edges or vertices, no degenerate and no duplicate faces.
+    is_watertight : bool
+        Manifold, at least one face, and no boundary edges.
+    """
+
+    n_vertices_used: int
+    n_edges: int
+    n_faces: int
+    n_boundary_edges: int
+    boundary_loops: list[np.ndarray] = field(compare=False)
+    n_nonmanifold_edges: int = 0
+    nonmanifold_vertices: np.ndarray = field(
+        default_factory=lambda: np.empty(0, np.int64), compare=False
+    )
+    n_components: int = 0
+    euler_characteristic: int = 0
+    genus: int | None = None
+    n_duplicate_faces: int = 0
+    n_degenerate_faces: int = 0
+    is_oriented: bool = True
+    is_orientable: bool | None = None
+    is_manifold: bool = True
+    is_watertight: bool = False
+
+    @property
+    def n_boundary_loops(self) -> int:
+        """Number of boundary loops."""
+        return len(self.boundary_loops)
+
+    @property
+    def n_nonmanifold_vertices(self) -> int:
+        """Number of non-manifold vertices."""
+        return len(self.nonmanifold_vertices)
+
+    def as_dict(self, include_arrays: bool = True) -> dict[str, Any]:
+        """Return the facts as a JSON-ready dict of plain Python values.
+
+        Parameters
+        ----------
+        include_arrays : bool
+            Include ``boundary_loops`` (lists of vertex indices) and ``nonmanifold_vertices``.
+            Without them the dict stays small for badly broken meshes; the counts and
+            ``boundary_loop_lengths`` are always there.
+
+        Returns
+        -------
+        dict
+        """
+        out: dict[str, Any] = {
+            "n_vertices_used": self.n_vertices_used,
+            "n_edges": self.n_edges,
+            "n_faces": self.n_faces,
+            "n_boundary_edges": self.n_boundary_edges,
+            "n_boundary_loops": self.n_boundary_loops,
+            "boundary_loop_lengths": [len(loop) for loop in self.boundary_loops],
+            "n_nonmanifold_edges": self.n_nonmanifold_edges,
+            "n_nonmanifold_vertices": self.n_nonmanifold_vertices,
+            "n_components": self.n_components,
+            "euler_characteristic": self.euler_characteristic,
+            "genus": self.genus,
+            "n_duplicate_faces": self.n_duplicate_faces,
+            "n_degenerate_faces": self.n_degenerate_faces,
+            "is_oriented": self.is_oriented,
+            "is_orientable": self.is_orientable,
+            "is_manifold": self.is_manifold,
+            "is_watertight": self.is_watertight,
+        }
+        if include_arrays:
+            out["boundary_loops"] = [loop.tolist() for loop in self.boundary_loops]
+            out["nonmanifold_vertices"] = self.nonmanifold_vertices.tolist()
+        return out
+
+    def __repr__(self) -> str:
+        items = self.as_dict(include_arrays=False)
+        lengths = items.pop("boundary_loop_lengths")
+        if lengths:
+            shown = ", ".join(str(n) for n in lengths[:8]) + (", ..." if len(lengths) > 8 else "")
+            items["n_boundary_loops"] = f"{len(lengths)} (lengths {shown})"
+        if self.n_nonmanifold_vertices:
+            shown = ", ".join(str(v) for v in self.nonmanifold_vertices[:8])
+            more = ", ..." if self.n_nonmanifold_vertices > 8 else ""
+            items["n_nonmanifold_vertices"] = f"{self.n_nonmanifold_vertices} ({shown}{more})"
+        width = max(len(k) for k in items)
+        body = "\n".join(f"  {k.rjust(width)}: {v}" for k, v in items.items())
+        return f"Topology(\n{body}\n)"
+
+
+def _components(n_nodes: int, rows: np.ndarray, cols: np.ndarray) -> tuple[int, np.ndarray]:
+    """Return the connected components of an undirected graph given as edge lists."""
+    if n_nodes == 0:
+        return 0, np.empty(0, np.int64)
+    graph = coo_matrix(
+        (np.ones(len(rows), np.int8), (rows, cols)), shape=(n_nodes, n_nodes)
+    ).tocsr()
+    n, labels = connected_components(graph, directed=True, connection="weak")
+    return int(n), labels.astype(np.int64, copy=False)
+
+
+def _list_rank(nxt: np.ndarray) -> np.ndarray:
+    """Count the steps from each node to the end of its list, by pointer jumping.
+
+    ``nxt[i] == i`` marks the last node of a list; every other chain must end in one.
+    """
+    nxt = nxt.copy()
+    dist = (nxt != np.arange(len(nxt))).astype(np.int64)
+    while True:
+        nn = nxt[nxt]
+        if np.array_equal(nn, nxt):
+            return dist
+        dist = dist + dist[nxt]
+        nxt = nn
+
+
+def _boundary_loops(
+    edges: np.ndarray,
+    b_edges: np.ndarray,
+    b_dir: np.ndarray,
+    end_fan: np.ndarray,
+) -> list[np.ndarray]:
+    """Chain the boundary edges into ordered loops.
+
+    Parameters
+    ----------
+    edges : (E, 2) ndarray of int64
+        Undirected edges, ``edges[:, 0] < edges[:, 1]``.
+    b_edges : (m,) ndarray of int64
+        Indices of the boundary edges into `edges`.
+    b_dir : (m,) ndarray of bool
+        True when the boundary edge's face traverses it from ``edges[e, 0]`` to ``edges[e, 1]``.
+    end_fan : (2 m,) ndarray of int64
+        For end ``2 i + s`` of boundary edge i (at vertex ``edges[b_edges[i], s]``), a label of
+        the fan around that vertex that the edge bounds.
+
+    Notes
+    -----
+    At each end vertex a boundary edge is paired with the other boundary edge that ends the same
+    fan (the same fan label), so loops touching at a pinched vertex stay separate. Ends
+    that cannot be paired inside a fan (next to non-manifold edges) are paired within their vertex,
+    and an end left over after that ends an open chain.
+    """
+    m = len(b_edges)
+    if m == 0:
+        return []
+    # Edge ends: end 2i + s is boundary edge i at its vertex edges[b_edges[i], s].
+    ends_vertex = edges[b_edges].reshape(-1)
+    partner = np.full(2 * m, -1, np.int64)
+    remaining = np.arange(2 * m)
+    for key in (end_fan, ends_vertex):
+        if len(remaining) == 0:
+            break
+        k = key[remaining]
+        order = np.argsort(k, kind="stable")
+        srt = remaining[order]
+        ks = k[order]
+        # Rank within each group of equal keys; pair ranks (0, 1), (2, 3), ...
+        starts = np.r_[0, np.flatnonzero(ks[1:] != ks[:-1]) + 1]
+        group_len = np.diff(np.r_[starts, len(ks)])
+        rank = np.arange(len(ks)) - np.repeat(starts, group_len)
+        first = (rank % 2 == 0) & (rank + 1 < np.repeat(group_len, group_len))
+        i0 = np.flatnonzero(first)
+        partner[srt[i0]] = srt[i0 + 1]
+        partner[srt[i0 + 1]] = srt[i0]
+        remaining = srt[partner[srt] < 0]
+    # Directed boundary edges: node 2i + d walks boundary edge i starting from its end d. It
+    # leaves through end 2i + 1 - d, whose partner end 2j + s is where the walk enters edge j, so
+    # the next node is 2j + s itself. An unpaired end makes the node the last of an open chain.
+    node = np.arange(2 * m)
+    p = partner[2 * (node // 2) + (1 - node % 2)]
+    nxt = np.where(p >= 0, p, node)
+    # Underlying loops (undirected): edges joined through their paired ends.
+    n_loop, loop = _components(m, node // 2, np.where(partner >= 0, partner // 2, node // 2))
+    # Each loop is walked by two orbits (one per direction); keep the one that contains the
+    # loop's first edge in its face's direction.
+    n_orb, orbit = _components(2 * m, node, nxt)
+    first_edge = np.full(n_loop, m, np.int64)
+    np.minimum.at(first_edge, loop, np.arange(m))
+    start_node = 2 * first_edge + np.where(b_dir[first_edge], 0, 1)
+    keep_orbit = np.zeros(n_orb, bool)
+    keep_orbit[orbit[start_node]] = True
+    kept = keep_orbit[orbit]
+    is_open = np.zeros(n_orb, bool)
+    is_open[orbit[nxt == node]] = True
+    # Cut closed orbits just before their start node, then rank by the distance to the end.
+    is_start = np.zeros(2 * m, bool)
+    is_start[start_node] = True
+    cut = (is_start[nxt] & ~is_open[orbit]) | ~kept
+    dist = _list_rank(np.where(cut, node, nxt))
+    sel = np.flatnonzero(kept)
+    sel_loop = loop[sel // 2]
+    sel = sel[np.lexsort((-dist[sel], sel_loop))]
+    sel_loop = loop[sel // 2]
+    tail_vertex = edges[b_edges[sel // 2], sel % 2]
+    split = np.flatnonzero(np.diff(sel_loop)) + 1
+    loops = np.split(tail_vertex, split)
+    # An open chain (only next to non-manifold elements) also gets the head of its last edge.
+    last_nodes = sel[np.r_[split - 1, len(sel) - 1]]
+    for i in np.flatnonzero(is_open[orbit[last_nodes]]):
+        last = last_nodes[i]
+        head = edges[b_edges[last // 2], 1 - last % 2]
+        loops[i] = np.r_[loops[i], head]
+    loops.sort(key=len, reverse=True)
+    return loops
+
+
+def _fans_oriented(
+    tail: np.ndarray,
+    order: np.ndarray,
+    new: np.ndarray,
+    count: np.ndarray,
+    eid: np.ndarray,
+    b_half: np.ndarray,
+    k: int,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Count the fans per vertex of an oriented mesh without non-manifold edges.
+
+    Corner c = 3 f + j sits at vertex ``tail[c]`` and owns the outgoing half-edge c. Rotating
+    about its vertex, c moves to the corner of the twin half-edge's face at the same vertex; a
+    corner whose outgoing half-edge is on the boundary ends its (open) fan. The fans are the
+    orbits of this rotation: log2(max valence) doubling steps find, for each corner, the
+    smallest corner of its cycle or the last corner of its open fan, which labels the fan.
+
+    Returns
+    -------
+    fans_per_vertex : (n,) ndarray of int64
+    end_fan : (2 m,) ndarray of int64
+        Fan labels of the boundary edge ends, in the order `_boundary_loops` expects.
+    """
+    n_half = 3 * k
+    corner = np.arange(n_half)
+    twin = corner.copy()
+    # Interior edges hold two consecutive half-edges in the sorted order.
+    starts = np.flatnonzero(new)
+    pair = starts[count[eid[order[starts]]] == 2]
+    twin[order[pair]] = order[pair + 1]
+    twin[order[pair + 1]] = order[pair]
+    nxt_in_face = 3 * (twin // 3) + (twin % 3 + 1) % 3
+    rot = np.where(twin == corner, corner, nxt_in_face)
+    n_vertices = int(tail.max()) + 1 if n_half else 0
+    valence = int(np.bincount(tail).max()) if n_half else 1
+    smallest = corner.copy()
+    jump = rot.copy()
+    for _ in range(max(1, int(np.ceil(np.log2(max(valence, 2))))) + 1):
+        smallest = np.minimum(smallest, smallest[jump])
+        jump = jump[jump]
+    is_open = rot[jump] == jump
+    fan = np.where(is_open, jump, smallest)
+    rep = np.where(is_open, rot == corner, smallest == corner)
+    fans_per_vertex = np.bincount(tail[rep], minlength=n_vertices)
+    # Boundary half-edge h: its tail end is corner h, its head end the next corner of the face.
+    tail_fan = fan[b_half]
+    head_fan = fan[3 * (b_half // 3) + (b_half % 3 + 1) % 3]
+    fwd = tail[b_half] < tail[3 * (b_half // 3) + (b_half % 3 + 1) % 3]
+    end_fan = np.empty(2 * len(b_half), np.int64)
+    end_fan[0::2] = np.where(fwd, tail_fan, head_fan)
+    end_fan[1::2] = np.where(fwd, head_fan, tail_fan)
+    return fans_per_vertex, end_fan
+
+
+def _fans_general(
+    edges: np.ndarray,
+    eid: np.ndarray,
+    forward: np.ndarray,
+    b_edges: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Count the fans per vertex from the components of the vertex links (any mesh).
+
+    Node 2 e + s stands for edge e seen from its endpoint ``edges[e, s]``; corner c = 3 f + j
+    links the nodes of its outgoing half-edge c and its incoming half-edge 3 f + (j + 2) % 3.
+    A non-manifold edge joins more than two link edges at its node, so its fans merge into one
+    component (its endpoints are reported as non-manifold anyway).
+    """
+    n = int(edges.max()) + 1 if len(edges) else 0
+    eid3 = eid.reshape(-1, 3)
+    fwd3 = forward.reshape(-1, 3)
+    node_out = (2 * eid3 + ~fwd3).reshape(-1)
+    node_in = (2 * eid3 + fwd3)[:, [2, 0, 1]].reshape(-1)
+    _, link_label = _components(2 * len(edges), node_out, node_in)
+    n_link = int(link_label.max()) + 1 if len(link_label) else 0
+    link_vertex = np.empty(n_link, np.int64)
+    link_vertex[link_label] = edges.reshape(-1)
+    fans_per_vertex = np.bincount(link_vertex, minlength=n)
+    end_fan = link_label[(2 * b_edges[:, None] + np.arange(2)).reshape(-1)]
+    return fans_per_vertex, end_fan
+
+
+def mesh_topology(faces: ArrayLike, n_vertices: int) -> Topology:
+    """Measure the combinatorial topology of a triangle mesh.
+
+    Parameters
+    ----------
+    faces : (K, 3) array_like of int
+        Triangles as rows of vertex indices.
+    n_vertices : int
+        Number of vertices the indices refer to (unused vertices are allowed).
+
+    Returns
+    -------
+    Topology
+        Counts, boundary loops, non-manifold elements, Euler characteristic, genus and the
+        manifold / oriented / watertight flags; see `Topology` for the exact definitions.
+
+    Raises
+    ------
+    ValueError
+        If `faces` does not have shape (K, 3) or an index is outside ``[0, n_vertices)``.
+    TypeError
+        If `faces` does not hold integers.
+
+    Notes
+    -----
+    Fully vectorised: sorting the 3K half-edges and three sparse connected-component passes
+    (vertices, the links of the vertices, and the orientation double cover when the faces are
+    not consistently oriented). A 2-million-face mesh takes about a second.
+
+    Degenerate faces (a repeated index) are counted in ``n_faces`` and ``n_degenerate_faces`` and
+    make the mesh non-manifold, but they take no part in the edges, the links, the loops or the
+    Euler characteristic.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> tetra = np.array([[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]])
+    >>> t = mesh_topology(tetra, 4)
+    >>> t.euler_characteristic, t.genus, t.is_watertight
+    (2, 0, True)
+    """
+    if isinstance(n_vertices, bool) or not isinstance(n_vertices, (int, np.integer)):
+        raise TypeError(f"n_vertices must be an integer; got {n_vertices!r}")
+    if n_vertices < 0:
+        raise ValueError(f"n_vertices must be >= 0; got {n_vertices}")
+    n = int(n_vertices)
+    tri = as_faces(faces, n)
+    n_faces = len(tri)
+
+    used = np.zeros(n, bool)
+    used[tri.reshape(-1)] = True
+    n_used = int(used.sum())
+
+    degenerate = (tri[:, 0] == tri[:, 1]) | (tri[:, 1] == tri[:, 2]) | (tri[:, 2] == tri[:, 0])
+    n_degenerate = int(degenerate.sum())
+    good = tri[~degenerate] if n_degenerate else tri
+    k = len(good)
+
+    # Half-edge h = 3 f + j runs good[f, j] -> good[f, (j + 1) % 3].
+    tail = good.reshape(-1)
+    head = good[:, [1, 2, 0]].reshape(-1)
+    lo = np.minimum(tail, head)
+    hi = np.maximum(tail, head)
+    key = lo * n + hi
+    order = np.argsort(key)
+    ks = key[order]
+    new = np.empty(len(ks), bool)
+    if len(ks):
+        new[0] = True
+        np.not_equal(ks[1:], ks[:-1], out=new[1:])
+    edge_of_sorted = np.cumsum(new) - 1
+    n_edges = int(edge_of_sorted[-1] + 1) if len(ks) else 0
+    eid = np.empty(len(ks), np.int64)
+    eid[order] = edge_of_sorted
+    first_half = order[new]  # one half-edge per edge
+    edges = np.stack([lo[first_half], hi[first_half]], axis=1)
+    count = np.bincount(eid, minlength=n_edges)
+    forward = tail < head
+    n_forward = np.bincount(eid[forward], minlength=n_edges)
+
+    boundary = count == 1
+    nonmanifold_edge = count > 2
+    n_boundary_edges = int(boundary.sum())
+    n_nonmanifold_edges = int(nonmanifold_edge.sum())
+    interior = count == 2
+    is_oriented = bool(np.all(n_forward[interior] == 1))
+
+    # Duplicate faces: the same vertex set. A face's key is the smallest (edge id, opposite
+    # vertex) pair over its three edges, which does not depend on the order of its indices.
+    if k and n_edges * n < 2**62:
+        e3 = eid.reshape(-1, 3)
+        opposite = good[:, [2, 0, 1]]
+        fkey = np.sort(np.min(e3 * n + opposite, axis=1))
+        n_duplicate = int(np.count_nonzero(fkey[1:] == fkey[:-1]))
+    elif k:
+        srt = np.sort(good, axis=1)
+        n_duplicate = int(k - len(np.unique(srt, axis=0)))
+    else:
+        n_duplicate = 0
+
+    # Fans around the vertices, and for each boundary edge end the fan it closes.
+    b_edges = np.flatnonzero(boundary)
+    b_half = first_half[b_edges]
+    b_dir = forward[b_half]
+    if n_nonmanifold_edges == 0 and is_oriented:
+        fans_per_vertex, end_fan = _fans_oriented(tail, order, new, count, eid, b_half, k)
+    else:
+        fans_per_vertex, end_fan = _fans_general(edges, eid, forward, b_edges)
+    bad_vertex = fans_per_vertex > 1
+    if n_nonmanifold_edges:
+        bad_vertex[edges[nonmanifold_edge].reshape(-1)] = True
+    nonmanifold_vertices = np.flatnonzero(bad_vertex).astype(np.int64)
+
+    # Components by vertex connectivity (every face, degenerate ones included).
+    if n_degenerate:
+        _, vlabel = _components(n, np.r_[tri[:, 0], tri[:, 1]], np.r_[tri[:, 1], tri[:, 2]])
+    else:
+        # `edges` is sorted by its first column: a CSR adjacency without a conversion.
+        indptr = np.zeros(n + 1, np.int64)
+        np.cumsum(np.bincount(edges[:, 0], minlength=n), out=indptr[1:])
+        graph = csr_matrix((np.ones(n_edges, np.int8), edges[:, 1], indptr), shape=(n, n))
+        _, vlabel = connected_components(graph, directed=True, connection="weak")
+    present = np.bincount(vlabel[used], minlength=n) > 0 if n_used else np.zeros(0, bool)
+    n_components = int(present.sum())
+    relabel = np.cumsum(present) - 1
+    comp_of_vertex = np.full(n, -1, np.int64)
+    comp_of_vertex[used] = relabel[vlabel[used]]
+
+    # Boundary loops.
+    loops = _boundary_loops(edges, b_edges, b_dir, end_fan)
+
+    used_good = np.zeros(n, bool)
+    used_good[good.reshape(-1)] = True
+    chi = int(used_good.sum()) - n_edges + k
+
+    is_manifold = (
+        n_nonmanifold_edges == 0
+        and len(nonmanifold_vertices) == 0
+        and n_degenerate == 0
+        and n_duplicate == 0
+    )
+    is_orientable: bool | None = None
+    genus: int | None = None
+    if is_manifold:
+        is_orientable = is_oriented or _orientable(eid, forward, count, k)
+        if is_orientable and n_components:
+            v_c = np.bincount(comp_of_vertex[used], minlength=n_components)
+            e_c = np.bincount(comp_of_vertex[edges[:, 0]], minlength=n_components)
+            f_c = np.bincount(comp_of_vertex[good[:, 0]], minlength=n_components)
+            b_c = np.bincount(
+                comp_of_vertex[np.array([loop[0] for loop in loops], np.int64)],
+                minlength=n_components,
+            )
+            twice_genus = 2 - (v_c - e_c + f_c) - b_c
+            genus = int(twice_genus.sum() // 2)
+        elif is_orientable:
+            genus = 0
+    is_watertight = is_manifold and n_faces > 0 and n_boundary_edges == 0
+    logger.debug(
+        "topology: %d faces, %d edges, %d boundary loops, chi %d", n_faces, n_edges, len(loops), chi
+    )
+    return Topology(
+        n_vertices_used=n_used,
+        n_edges=n_edges,
+        n_faces=n_faces,
+        n_boundary_edges=n_boundary_edges,
+        boundary_loops=loops,
+        n_nonmanifold_edges=n_nonmanifold_edges,
+        nonmanifold_vertices=nonmanifold_vertices,
+        n_components=n_components,
+        euler_characteristic=chi,
+        genus=genus,
+        n_duplicate_faces=n_duplicate,
+        n_degenerate_faces=n_degenerate,
+        is_oriented=is_oriented,
+        is_orientable=is_orientable,
+        is_manifold=is_manifold,
+        is_watertight=is_watertight,
+    )
+
+
+def _orientable(eid: np.ndarray, forward: np.ndarray, count: np.ndarray, k: int) -> bool:
+    """Tell whether a manifold mesh's faces can be oriented consistently (double cover).
+
+    Node 2 f + o is face f with orientation o. Across an interior edge, two faces traversing it in
+    opposite directions keep the same orientation bit, otherwise they swap it. The mesh is
+    orientable iff no face meets its own flipped copy.
+    """
+    interior = count[eid] == 2
+    h = np.flatnonzero(interior)
+    order = np.argsort(eid[h], kind="stable")
+    h = h[order]
+    ha, hb = h[0::2], h[1::2]
+    fa, fb = ha // 3, hb // 3
+    swap = (forward[ha] == forward[hb]).astype(np.int64)
+    rows = np.r_[2 * fa, 2 * fa + 1]
+    cols = np.r_[2 * fb + swap, 2 * fb + 1 - swap]
+    _, label = _components(2 * k, rows, cols)
+    return bool(np.all(label[0::2] != label[1::2]))
