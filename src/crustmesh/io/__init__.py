@@ -1,0 +1,35 @@
+"""Reading and writing point clouds and meshes.
+
+One registry maps file extensions to reader and writer functions (one module per format).
+
+- `read_points` -> `PointCloud`: ``.pts`` ``.xyz`` ``.txt`` ``.csv`` ``.ply`` ``.off`` ``.obj``
+  ``.stl`` ``.pcd`` ``.mat`` ``.npy`` ``.npz`` ``.las`` ``.laz``
+- `read_mesh` -> `Mesh`: ``.ply`` ``.obj`` ``.off`` ``.stl``
+- `write_mesh`: ``.ply`` ``.obj`` ``.off`` ``.stl``
+- `write_points`: ``.ply`` ``.xyz`` ``.pts`` ``.npy``
+
+Writes are atomic: a temporary file in the destination folder is renamed into place when
+complete. New formats can be added with `register_reader` / `register_writer`.
+"""
+
+from __future__ import annotations
+
+# Each format module registers itself on import.
+from . import _las, _mat, _npy, _obj, _off, _pcd, _ply, _pts, _stl, _xyz  # noqa: F401
+from ._api import MeshArrays, read_mesh, read_points, write_mesh, write_points
+from ._las import LasBackendError
+from ._pointcloud import PointCloud
+from ._registry import register_reader, register_writer, supported_extensions
+
+__all__ = [
+    "LasBackendError",
+    "MeshArrays",
+    "PointCloud",
+    "read_mesh",
+    "read_points",
+    "register_reader",
+    "register_writer",
+    "supported_extensions",
+    "write_mesh",
+    "write_points",
+]

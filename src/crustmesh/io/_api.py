@@ -1,0 +1,255 @@
+"""The public entry points: `read_points`, `read_mesh`, `write_mesh`, `write_points`."""
+
+from __future__ import annotations
+
+import logging
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .._mesh import Mesh
+from .._validation import as_faces, as_points
+from ..errors import WriteError
+from ._atomic import atomic_output
+from ._pointcloud import PointCloud
+from ._registry import lookup
+
+__all__ = ["read_mesh", "read_points", "write_mesh", "write_points"]
+
+logger = logging.getLogger(__name__)
+
+PathLike = str | os.PathLike
+
+
+@dataclass
+class MeshArrays:
+    """Validated arrays handed to mesh writers.
+
+    Attributes
+    ----------
+    vertices : (N, 3) ndarray of float64
+    faces : (K, 3) ndarray of int64
+    vertex_data : dict of str to (N, ...) ndarray
+    face_data : dict of str to (K, ...) ndarray
+    """
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    vertex_data: dict[str, np.ndarray] = field(default_factory=dict)
+    face_data: dict[str, np.ndarray] = field(default_factory=dict)
+
+
+def _path(path: PathLike) -> Path:
+    try:
+        return Path(os.fspath(path))
+    except TypeError:
+        raise TypeError(f"path must be a str or os.PathLike; got {type(path).__name__}") from None
+
+
+def read_points(path: PathLike, *, variable: str | None = None) -> PointCloud:
+    """Read a point cloud from a file, choosing the format by extension.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file. Supported extensions: ``.pts`` (Power Crust), ``.xyz`` ``.txt`` ``.csv``
+        (delimited text), ``.ply``, ``.off``, ``.obj``, ``.stl`` (the vertices of a mesh),
+        ``.pcd`` (ascii, binary, binary_compressed), ``.mat`` (MATLAB v4-v7), ``.npy``,
+        ``.npz``, and ``.las`` ``.laz`` (with the optional laspy).
+    variable : str, optional
+        For ``.mat`` and ``.npz``: the name of the N x 3 variable. Default: ``p``, else the only
+        N x 3 numeric variable. Not accepted for other formats.
+
+    Returns
+    -------
+    PointCloud
+        ``points`` is a C-contiguous (N, 3) float64 array with N >= 1, all finite.
+
+    Raises
+    ------
+    FileNotFoundError
+        If `path` does not exist (the message names it).
+    ReadError
+        If the extension is not supported (the message lists those that are), or the file is
+        malformed: empty, fewer than 3 columns, a non-number, NaN/inf (PCD drops these
+        instead), truncated binary data, unsupported property types. The message names the
+        file, the line (1-based) or field, and the offending value.
+    ValueError
+        If `variable` is given for a format that has no variables.
+
+    See Also
+    --------
+    read_mesh, write_points
+
+    Notes
+    -----
+    Text formats are parsed by one vectorised `numpy.loadtxt` pass (millions of lines per
+    second); only after a failure is the file re-read line by line to report the bad line.
+    Degenerate geometry (fewer than 4 distinct points, coplanar points) is not checked here:
+    the reconstruction reports it.
+
+    Examples
+    --------
+    >>> import numpy as np, tempfile, pathlib
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> write_points(folder / "cube.xyz", np.indices((2, 2, 2)).reshape(3, -1).T)
+    >>> cloud = read_points(folder / "cube.xyz")
+    >>> cloud.points.shape, cloud.format
+    ((8, 3), 'xyz')
+    """
+    file = _path(path)
+    entry, reader = lookup(file, "read_points")
+    options: dict[str, Any] = {}
+    if variable is not None:
+        if "variable" not in entry.points_options:
+            raise ValueError(
+                f"variable= applies only to .mat and .npz files; got variable={variable!r} for "
+                f"{file.suffix or 'a file without extension'}"
+            )
+        options["variable"] = variable
+    if not file.exists():
+        raise FileNotFoundError(2, f"no such file: {file}", str(file))
+    cloud = reader(file, **options)
+    logger.info("read %d points from %s", cloud.n_points, file)
+    return cloud
+
+
+def read_mesh(path: PathLike) -> Mesh:
+    """Read a triangle mesh from a file, choosing the format by extension.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        ``.ply`` (ASCII or binary), ``.obj``, ``.off`` or ``.stl`` (ASCII or binary).
+
+    Returns
+    -------
+    Mesh
+        ``vertices`` (N, 3) float64 and ``faces`` (K, 3) int64. Polygons are fan-triangulated.
+        OBJ faces use position indices only (``v/vt/vn`` corners share the position). STL
+        corners with identical coordinates are merged. PLY vertex properties other than x, y, z
+        go to ``vertex_data`` (``"normal"``, ``"color"``, ...) and scalar face properties to
+        ``face_data``. Vertices no face uses are kept.
+
+    Raises
+    ------
+    FileNotFoundError
+        If `path` does not exist.
+    ReadError
+        If the extension is not supported or the file is malformed; the message names the file,
+        the line or element, and the value.
+
+    See Also
+    --------
+    write_mesh, read_points
+    """
+    file = _path(path)
+    _, reader = lookup(file, "read_mesh")
+    if not file.exists():
+        raise FileNotFoundError(2, f"no such file: {file}", str(file))
+    mesh = reader(file)
+    logger.info("read %d vertices and %d faces from %s", mesh.n_vertices, mesh.n_faces, file)
+    return mesh
+
+
+def _mesh_arrays(mesh: Any) -> MeshArrays:
+    if not (hasattr(mesh, "vertices") and hasattr(mesh, "faces")):
+        raise TypeError(
+            f"mesh must be a Mesh or have .vertices and .faces; got {type(mesh).__name__}"
+        )
+    vertices = as_points(mesh.vertices, "mesh.vertices", min_rows=0)
+    faces = as_faces(mesh.faces, len(vertices), "mesh.faces")
+    vertex_data = dict(getattr(mesh, "vertex_data", None) or {})
+    face_data = dict(getattr(mesh, "face_data", None) or {})
+    for name, data, rows in (
+        ("vertex_data", vertex_data, len(vertices)),
+        ("face_data", face_data, len(faces)),
+    ):
+        for key, values in data.items():
+            if len(np.asarray(values)) != rows:
+                raise ValueError(
+                    f"mesh.{name}[{key!r}] must have {rows} rows; got {len(np.asarray(values))}"
+                )
+    return MeshArrays(vertices, faces, vertex_data, face_data)
+
+
+def write_mesh(path: PathLike, mesh: Any, *, binary: bool = True) -> None:
+    """Write a triangle mesh, choosing the format by extension; atomically.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        ``.ply``, ``.obj``, ``.off`` or ``.stl``.
+    mesh : Mesh or object with ``vertices`` (N, 3) and ``faces`` (K, 3)
+        The mesh. For PLY, ``vertex_data`` / ``face_data`` arrays of shape (N,) or (N, k) with
+        int, float or bool values are written as extra properties (``"normal"`` as
+        ``nx ny nz``); for OBJ, ``vertex_data["normal"]`` is written as ``vn`` lines.
+    binary : bool
+        PLY: binary little-endian if True, ASCII if False. STL: binary (float32 coordinates) if
+        True, ASCII if False. OBJ and OFF are always text. Default: True.
+
+    Raises
+    ------
+    WriteError
+        If the extension is not supported, `mesh` is not a valid mesh (wrong shapes, indices
+        out of range, non-finite vertices) or writing fails. The message names `path`; the file
+        is written to a temporary file in the same folder and renamed into place only when
+        complete, so an existing `path` is left untouched on failure.
+
+    See Also
+    --------
+    read_mesh
+
+    Notes
+    -----
+    Text output uses 17 significant digits, so float64 coordinates read back exactly.
+    """
+    file = _path(path)
+    _, writer = lookup(file, "write_mesh")
+    try:
+        arrays = _mesh_arrays(mesh)
+    except (TypeError, ValueError) as exc:
+        raise WriteError(f"{file}: nothing written: {exc}") from exc
+    with atomic_output(file) as fh:
+        writer(fh, arrays, binary=binary)
+    logger.info(
+        "wrote %d vertices and %d faces to %s", len(arrays.vertices), len(arrays.faces), file
+    )
+
+
+def write_points(path: PathLike, points: ArrayLike, *, binary: bool = True) -> None:
+    """Write points, choosing the format by extension; atomically.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        ``.ply`` (a vertex-only PLY), ``.xyz`` or ``.pts`` (one ``x y z`` line per point, 17
+        significant digits), or ``.npy``.
+    points : (N, 3) array_like of float
+        The points, for example poles or medial-axis vertices. Must be finite.
+    binary : bool
+        PLY only: binary little-endian if True, ASCII if False. Default: True.
+
+    Raises
+    ------
+    WriteError
+        If the extension is not supported, `points` is not a finite (N, 3) array, or writing
+        fails; the message names `path` and an existing file is left untouched.
+
+    See Also
+    --------
+    read_points
+    """
+    file = _path(path)
+    _, writer = lookup(file, "write_points")
+    try:
+        array = as_points(points, "points", min_rows=0)
+    except (TypeError, ValueError) as exc:
+        raise WriteError(f"{file}: nothing written: {exc}") from exc
+    with atomic_output(file) as fh:
+        writer(fh, array, binary=binary)
+    logger.info("wrote %d points to %s", len(array), file)

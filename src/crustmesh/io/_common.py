@@ -1,0 +1,214 @@
+"""Helpers shared by the format modules: reading, number parsing, error messages, polygons."""
+
+from __future__ import annotations
+
+import io
+import logging
+import math
+from collections.abc import Callable, Iterable
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import ReadError
+
+logger = logging.getLogger(__name__)
+
+_BOM = b"\xef\xbb\xbf"
+
+
+def read_bytes(path: Path) -> bytes:
+    """Return the content of `path`; a missing file raises FileNotFoundError naming it."""
+    try:
+        with open(path, "rb") as fh:
+            return fh.read()
+    except FileNotFoundError as exc:
+        raise FileNotFoundError(exc.errno, f"no such file: {path}", str(path)) from None
+    except IsADirectoryError as exc:
+        raise ReadError(f"{path}: is a directory, not a file") from exc
+    except OSError as exc:
+        raise ReadError(f"{path}: cannot read: {exc}") from exc
+
+
+def strip_bom(data: bytes) -> bytes:
+    """Drop a UTF-8 byte-order mark (spreadsheet exports start with one)."""
+    return data[len(_BOM) :] if data.startswith(_BOM) else data
+
+
+def decode(data: bytes) -> str:
+    """Decode file content as UTF-8, replacing undecodable bytes (numbers are ASCII anyway)."""
+    return strip_bom(data).decode("utf-8", errors="replace")
+
+
+def loadtxt_fast(
+    data: bytes,
+    *,
+    usecols: Iterable[int] | None = (0, 1, 2),
+    delimiter: str | None = None,
+    comments: str | None = "#",
+    skiprows: int = 0,
+    max_rows: int | None = None,
+    dtype: type = np.float64,
+) -> np.ndarray | None:
+    """Vectorised parse with `numpy.loadtxt`; return None instead of raising on any problem.
+
+    The caller then re-parses line by line to find and report the offending line: loadtxt's own
+    messages do not follow our format and count rows differently.
+    """
+    try:
+        arr = np.loadtxt(
+            io.BytesIO(data),
+            dtype=dtype,
+            comments=comments,
+            delimiter=delimiter,
+            skiprows=skiprows,
+            usecols=None if usecols is None else tuple(usecols),
+            max_rows=max_rows,
+            ndmin=2,
+            encoding="utf-8",
+        )
+    except (ValueError, TypeError, IndexError, OverflowError, UnicodeDecodeError) as exc:
+        logger.debug("fast parse failed (%s); locating the error line by line", exc)
+        return None
+    return arr
+
+
+def parse_number(token: str, path: Path, where: str) -> float:
+    """Parse one coordinate; raise ReadError naming `where` and the token if it is not finite."""
+    try:
+        value = float(token)
+    except ValueError:
+        raise ReadError(f"{path}: {where}: {token!r} is not a number") from None
+    if not math.isfinite(value):
+        raise ReadError(
+            f"{path}: {where}: non-finite value {token!r}; NaN and infinite coordinates are "
+            "rejected (remove those rows)"
+        )
+    return value
+
+
+def parse_xyz_fields(fields: list[str], path: Path, lineno: int, line: str) -> list[float]:
+    """Parse the first three fields of a data line as coordinates, with line-numbered errors."""
+    if len(fields) < 3:
+        raise ReadError(
+            f"{path}: line {lineno}: expected at least 3 numbers (x y z), found "
+            f"{len(fields)} field(s): {line.strip()!r}"
+        )
+    return [parse_number(fields[c], path, f"line {lineno}, column {c + 1}") for c in range(3)]
+
+
+def parse_index(token: str, path: Path, where: str) -> int:
+    """Parse one integer index with an error naming `where` and the token."""
+    try:
+        return int(token)
+    except ValueError:
+        pass
+    try:
+        value = float(token)
+    except ValueError:
+        raise ReadError(f"{path}: {where}: {token!r} is not an integer index") from None
+    if not value.is_integer():
+        raise ReadError(f"{path}: {where}: {token!r} is not an integer index")
+    return int(value)
+
+
+def check_finite(
+    points: np.ndarray, path: Path, describe: Callable[[int], str] = lambda row: f"row {row}"
+) -> None:
+    """Raise ReadError naming the first row of `points` with a NaN or infinite coordinate.
+
+    `describe` maps the 0-based row to where it is in the file, such as ``"line 12"``.
+    """
+    bad = ~np.isfinite(points).all(axis=1)
+    if bad.any():
+        row = int(np.flatnonzero(bad)[0])
+        raise ReadError(
+            f"{path}: {describe(row)}: non-finite coordinate "
+            f"{points[row].tolist()}; NaN and infinite coordinates are rejected "
+            f"({int(bad.sum())} such rows in all)"
+        )
+
+
+def as_xyz(arr: np.ndarray) -> np.ndarray:
+    """Return the first three columns as a C-contiguous float64 (N, 3) array."""
+    return np.ascontiguousarray(arr[:, :3], dtype=np.float64).reshape(-1, 3)
+
+
+def fan_triangulate(counts: np.ndarray, flat: np.ndarray) -> np.ndarray:
+    """Split polygons into triangle fans.
+
+    Parameters
+    ----------
+    counts : (F,) ndarray of int
+        Number of corners of each polygon, each >= 3.
+    flat : (sum(counts),) ndarray of int
+        The corners of all polygons, one polygon after the other.
+
+    Returns
+    -------
+    (sum(counts) - 2 F, 3) ndarray of int64
+        Triangles ``(c0, ck, ck+1)`` for ``k = 1 .. n-2`` of each polygon, in polygon order.
+    """
+    counts = np.asarray(counts, dtype=np.int64)
+    flat = np.asarray(flat, dtype=np.int64)
+    if counts.size and (counts == 3).all():
+        return flat.reshape(-1, 3).copy()
+    starts = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
+    n_tri = counts - 2
+    first = np.repeat(starts, n_tri)
+    # k runs 1 .. n-2 within each polygon.
+    tri_starts = np.concatenate([[0], np.cumsum(n_tri)[:-1]]).astype(np.int64)
+    k = np.arange(int(n_tri.sum()), dtype=np.int64) - np.repeat(tri_starts, n_tri) + 1
+    return np.column_stack([flat[first], flat[first + k], flat[first + k + 1]])
+
+
+def fan_uniform(corners: np.ndarray) -> np.ndarray:
+    """Fan-triangulate a (F, n) array of polygons that all have n >= 3 corners."""
+    corners = np.asarray(corners, dtype=np.int64)
+    n = corners.shape[1]
+    if n == 3:
+        return np.ascontiguousarray(corners)
+    k = np.arange(1, n - 1)
+    tris = np.stack(
+        [np.repeat(corners[:, :1], n - 2, axis=1), corners[:, k], corners[:, k + 1]], axis=2
+    )
+    return tris.reshape(-1, 3)
+
+
+def merge_duplicate_vertices(coords: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Index a triangle soup by merging identical coordinates, in order of first appearance.
+
+    Parameters
+    ----------
+    coords : (3 K, 3) ndarray of float
+        The corners of K triangles, three rows per triangle.
+
+    Returns
+    -------
+    vertices : (N, 3) ndarray of float64
+        Distinct coordinates, in the order they first appear (``-0.0`` counts as ``0.0``).
+    faces : (K, 3) ndarray of int64
+    """
+    coords = np.asarray(coords, dtype=np.float64) + 0.0  # folds -0.0 into 0.0
+    if len(coords) == 0:
+        return np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64)
+    unique, first, inverse = np.unique(coords, axis=0, return_index=True, return_inverse=True)
+    order = np.argsort(first, kind="stable")
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    vertices = np.ascontiguousarray(unique[order])
+    faces = rank[np.asarray(inverse).reshape(-1)].reshape(-1, 3).astype(np.int64)
+    return vertices, faces
+
+
+def check_face_indices(faces: np.ndarray, n_vertices: int, path: Path, what: str = "face") -> None:
+    """Raise ReadError naming the first face with an index outside ``[0, n_vertices)``."""
+    if faces.size == 0:
+        return
+    bad = ((faces < 0) | (faces >= n_vertices)).any(axis=1)
+    if bad.any():
+        row = int(np.flatnonzero(bad)[0])
+        raise ReadError(
+            f"{path}: {what} {row} has vertex indices {faces[row].tolist()}, out of range for "
+            f"{n_vertices} vertices"
+        )

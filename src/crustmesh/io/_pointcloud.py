@@ -1,0 +1,64 @@
+"""The `PointCloud` result of `read_points`."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["PointCloud"]
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class PointCloud:
+    """Points read from a file, with where they came from.
+
+    Parameters
+    ----------
+    points : (N, 3) ndarray of float64
+        C-contiguous coordinates, all finite.
+    source : str
+        The path the points were read from.
+    format : str
+        The format name, for example ``"ply"`` or ``"pcd"``.
+    n_dropped : int
+        Points skipped because a coordinate was NaN or infinite. Only the PCD reader drops
+        points (organised PCD scans mark missing cells with NaN); every other reader rejects
+        non-finite values with a `ReadError`.
+    n_rows : int
+        Points (rows, vertices, cells) the file declared or held, ``N + n_dropped``.
+
+    Notes
+    -----
+    ``np.asarray(cloud)`` returns `points`, so a `PointCloud` can be passed wherever an
+    ``(N, 3)`` array is accepted.
+    """
+
+    points: np.ndarray
+    source: str
+    format: str
+    n_dropped: int = 0
+    n_rows: int = -1
+
+    def __post_init__(self) -> None:
+        if self.n_rows < 0:
+            object.__setattr__(self, "n_rows", len(self.points) + self.n_dropped)
+
+    @property
+    def n_points(self) -> int:
+        """Number of points kept, N."""
+        return len(self.points)
+
+    def __len__(self) -> int:
+        return len(self.points)
+
+    def __array__(self, dtype: np.dtype | None = None, copy: bool | None = None) -> np.ndarray:
+        if copy:
+            return np.array(self.points, dtype=dtype, copy=True)
+        return self.points if dtype is None else self.points.astype(dtype, copy=False)
+
+    def __repr__(self) -> str:
+        return (
+            f"PointCloud(n_points={self.n_points}, format={self.format!r}, "
+            f"source={self.source!r}, n_dropped={self.n_dropped}, n_rows={self.n_rows})"
+        )

@@ -1,0 +1,190 @@
+"""The one table of file formats: extension -> reader and writer functions.
+
+Each format module registers its functions when it is imported (``crustmesh.io`` imports them
+all). Extensions are matched case-insensitively, with the leading dot.
+
+Function contracts:
+
+- points reader: ``(path: Path, **options) -> PointCloud``; the accepted options are named at
+  registration (only ``variable`` exists today).
+- mesh reader: ``(path: Path) -> Mesh``.
+- points writer: ``(fh: BinaryIO, points: (N, 3) float64 ndarray, *, binary: bool) -> None``.
+- mesh writer: ``(fh: BinaryIO, mesh: MeshArrays, *, binary: bool) -> None``.
+
+Writers only serialise into an open binary file; making the write atomic is the caller's job.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..errors import ReadError, WriteError
+
+__all__ = ["FormatEntry", "lookup", "register_reader", "register_writer", "supported_extensions"]
+
+_KINDS = ("read_points", "read_mesh", "write_points", "write_mesh")
+
+
+@dataclass
+class FormatEntry:
+    """The functions registered for one file extension.
+
+    Attributes
+    ----------
+    name : str
+        Short format name reported as ``PointCloud.format`` (for example ``"ply"``).
+    read_points, read_mesh, write_points, write_mesh : callable or None
+        The registered functions; None where the format does not support the operation.
+    points_options : frozenset of str
+        Keyword options the points reader accepts (besides the path).
+    """
+
+    name: str
+    read_points: Callable[..., Any] | None = None
+    read_mesh: Callable[..., Any] | None = None
+    write_points: Callable[..., Any] | None = None
+    write_mesh: Callable[..., Any] | None = None
+    points_options: frozenset[str] = field(default_factory=frozenset)
+
+
+_FORMATS: dict[str, FormatEntry] = {}
+
+
+def _normalise(extension: str) -> str:
+    ext = extension.strip().lower()
+    if not ext:
+        raise ValueError("extension must be a non-empty string such as '.ply'; got ''")
+    return ext if ext.startswith(".") else "." + ext
+
+
+def _entry(extension: str, name: str | None) -> FormatEntry:
+    ext = _normalise(extension)
+    entry = _FORMATS.get(ext)
+    if entry is None:
+        entry = FormatEntry(name=name or ext[1:])
+        _FORMATS[ext] = entry
+    elif name is not None:
+        entry.name = name
+    return entry
+
+
+def _as_list(extensions: str | Iterable[str]) -> list[str]:
+    return [extensions] if isinstance(extensions, str) else list(extensions)
+
+
+def register_reader(
+    extensions: str | Iterable[str],
+    *,
+    name: str | None = None,
+    points: Callable[..., Any] | None = None,
+    mesh: Callable[..., Any] | None = None,
+    options: Iterable[str] = (),
+) -> None:
+    """Register reader functions for one or more file extensions.
+
+    Parameters
+    ----------
+    extensions : str or iterable of str
+        Extensions such as ``".ply"`` (the dot is optional; case is ignored).
+    name : str, optional
+        Format name reported in ``PointCloud.format``. Default: the extension without its dot.
+    points : callable, optional
+        ``(path, **options) -> PointCloud``.
+    mesh : callable, optional
+        ``(path) -> Mesh``.
+    options : iterable of str
+        Keyword options `points` accepts, such as ``("variable",)``.
+    """
+    for ext in _as_list(extensions):
+        entry = _entry(ext, name)
+        if points is not None:
+            entry.read_points = points
+            entry.points_options = frozenset(options)
+        if mesh is not None:
+            entry.read_mesh = mesh
+
+
+def register_writer(
+    extensions: str | Iterable[str],
+    *,
+    name: str | None = None,
+    points: Callable[..., Any] | None = None,
+    mesh: Callable[..., Any] | None = None,
+) -> None:
+    """Register writer functions for one or more file extensions.
+
+    Parameters
+    ----------
+    extensions : str or iterable of str
+        Extensions such as ``".ply"``.
+    name : str, optional
+        Format name. Default: the extension without its dot.
+    points : callable, optional
+        ``(fh, points, *, binary) -> None``.
+    mesh : callable, optional
+        ``(fh, mesh_arrays, *, binary) -> None``.
+    """
+    for ext in _as_list(extensions):
+        entry = _entry(ext, name)
+        if points is not None:
+            entry.write_points = points
+        if mesh is not None:
+            entry.write_mesh = mesh
+
+
+def supported_extensions(kind: str) -> tuple[str, ...]:
+    """Return the sorted extensions that support `kind`.
+
+    Parameters
+    ----------
+    kind : {"read_points", "read_mesh", "write_points", "write_mesh"}
+        The operation.
+
+    Returns
+    -------
+    tuple of str
+    """
+    if kind not in _KINDS:
+        listed = ", ".join(repr(k) for k in _KINDS)
+        raise ValueError(f"kind must be one of {listed}; got {kind!r}")
+    return tuple(sorted(ext for ext, entry in _FORMATS.items() if getattr(entry, kind)))
+
+
+def lookup(path: Path, kind: str) -> tuple[FormatEntry, Callable[..., Any]]:
+    """Find the function for `kind` registered for the extension of `path`.
+
+    Parameters
+    ----------
+    path : Path
+        The file; only its suffix is used.
+    kind : {"read_points", "read_mesh", "write_points", "write_mesh"}
+        The operation.
+
+    Returns
+    -------
+    entry : FormatEntry
+    function : callable
+
+    Raises
+    ------
+    ReadError
+        For a read of an extension with no such reader.
+    WriteError
+        For a write of an extension with no such writer.
+    """
+    error = ReadError if kind.startswith("read") else WriteError
+    supported = ", ".join(supported_extensions(kind))
+    ext = path.suffix.lower()
+    entry = _FORMATS.get(ext)
+    if entry is None or getattr(entry, kind) is None:
+        shown = repr(ext) if ext else "no extension"
+        hint = ""
+        if entry is not None:
+            other = [k for k in _KINDS if k.startswith(kind[:4]) and getattr(entry, k)]
+            if other:
+                hint = f" ({ext} files are supported by {' and '.join(other)})"
+        raise error(f"{path}: {kind} does not support {shown}{hint}; supported: {supported}")
+    return entry, getattr(entry, kind)
