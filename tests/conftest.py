@@ -47,3 +47,16 @@ def shared_file(shared_data: Path):
         return path
 
     return get
+
+
+@pytest.fixture(scope="session")
+def native():
+    """The compiled CGAL module; skip without it unless CRUSTMESH_REQUIRE_NATIVE=1 (then fail)."""
+    from crustmesh.delaunay import native_module
+
+    module = native_module()
+    if module is None:
+        if os.environ.get("CRUSTMESH_REQUIRE_NATIVE") == "1":
+            pytest.fail("CRUSTMESH_REQUIRE_NATIVE=1 but crustmesh._native is not built")
+        pytest.skip("the CGAL native module is not built")
+    return module

@@ -1,0 +1,58 @@
+import numpy as np
+import pytest
+
+from crustmesh import datasets
+
+
+@pytest.mark.parametrize("make", [datasets.sphere, datasets.torus, datasets.knot])
+def test_samples_lie_on_the_surface_with_outward_normals(make):
+    sample = make(5000, rng=1)
+    assert sample.points.shape == (5000, 3)
+    assert sample.shape.distance(sample.points).max() < 1e-9
+    step = 1e-4 * sample.shape.bbox_diagonal()
+    outside = sample.shape.signed_distance(sample.points + step * sample.normals)
+    assert (outside > 0).all()
+
+
+def test_sampling_is_uniform_by_area():
+    # Torus: the share of samples on the outer half (cos v > 0) is (pi R + 2 r) / (2 pi R).
+    sample = datasets.torus(200000, rng=0)
+    ring = np.hypot(sample.points[:, 0], sample.points[:, 1])
+    share = np.mean(ring > 1.0)
+    expected = (np.pi + 2 * 0.35) / (2 * np.pi)
+    assert abs(share - expected) < 0.005
+
+
+def test_knot_tube_sampling_is_uniform_by_area():
+    # The tube's area over a parameter slice [t0, t1] is 2 pi a * integral |c'(t)| dt (the
+    # curvature term integrates to zero around the tube), so slices hold samples in that ratio.
+    shape = datasets.KnotTube()
+    pts = shape.sample(100000, rng=2).points
+    _, nearest = shape._tree.query(pts)
+    t = shape._t[nearest]
+    edges = np.linspace(0, 2 * np.pi, 9)
+    counts, _ = np.histogram(t, edges)
+    fine = np.linspace(0, 2 * np.pi, 80001)
+    speed = np.linalg.norm(shape._tangent(fine), axis=1)
+    arc = np.array([speed[(fine >= lo) & (fine < hi)].sum() for lo, hi in zip(edges, edges[1:])])
+    assert np.allclose(counts / counts.sum(), arc / arc.sum(), atol=0.005)
+
+
+def test_noise_and_seeds():
+    a = datasets.sphere(1000, rng=5)
+    b = datasets.sphere(1000, rng=5)
+    assert np.array_equal(a.points, b.points)
+    noisy = datasets.sphere(20000, noise=0.01, rng=5)
+    sigma = np.std(noisy.shape.signed_distance(noisy.points))
+    assert abs(sigma - 0.01 * noisy.shape.bbox_diagonal()) < 0.002
+
+
+def test_invalid_input():
+    with pytest.raises(ValueError, match="n must be an integer >= 4"):
+        datasets.sphere(3)
+    with pytest.raises(ValueError, match="noise must lie in"):
+        datasets.torus(100, noise=-1)
+    with pytest.raises(ValueError, match="minor_radius must lie in"):
+        datasets.Torus(1.0, 2.0)
+    with pytest.raises(ValueError, match="shape must be one of"):
+        datasets.shape_by_name("cube")

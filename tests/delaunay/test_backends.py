@@ -1,0 +1,111 @@
+import numpy as np
+import pytest
+
+from crustmesh import DegenerateInputError
+from crustmesh.delaunay import delaunay_tetrahedra, resolve_backend
+
+
+def tet_set(tri):
+    return set(map(tuple, np.sort(tri.tetrahedra, axis=1)))
+
+
+def signed_volumes(tri):
+    a, b, c, d = (tri.points[tri.tetrahedra[:, k]] for k in range(4))
+    return np.einsum("ij,ij->i", np.cross(b - a, c - a), d - a)
+
+
+@pytest.mark.parametrize("n", [50, 3000])
+def test_backends_agree_on_general_position(native, n):
+    points = np.random.default_rng(n).random((n, 3))
+    cgal = delaunay_tetrahedra(points, backend="cgal")
+    qhull = delaunay_tetrahedra(points, backend="scipy")
+    assert cgal.backend == "cgal" and qhull.backend == "scipy"
+    assert tet_set(cgal) == tet_set(qhull)
+
+
+@pytest.mark.parametrize("backend", ["cgal", "scipy"])
+def test_tetrahedra_are_delaunay_and_fill_the_hull(native, backend):
+    from scipy.spatial import ConvexHull, cKDTree
+
+    points = np.random.default_rng(7).normal(size=(800, 3))
+    tri = delaunay_tetrahedra(points, backend=backend)
+    volumes = signed_volumes(tri)
+    assert (volumes > 0).all()
+    assert np.isclose(volumes.sum() / 6, ConvexHull(points).volume)
+    # Empty circumsphere: no point strictly inside any tetrahedron's circumsphere.
+    from crustmesh.poles import circumcentres
+
+    centres = circumcentres(tri.points, tri.tetrahedra)
+    radius = np.linalg.norm(centres - tri.points[tri.tetrahedra[:, 0]], axis=1)
+    nearest, _ = cKDTree(points).query(centres)
+    assert (nearest >= radius * (1 - 1e-9)).all()
+
+
+@pytest.mark.parametrize("backend", ["cgal", "scipy"])
+def test_neighbours_share_faces_and_hull_faces_point_outward(native, backend):
+    points = np.random.default_rng(3).random((500, 3))
+    tri = delaunay_tetrahedra(points, backend=backend)
+    t, k = np.nonzero(tri.neighbours >= 0)
+    other = tri.neighbours[t, k]
+    for i in range(len(t)):  # neighbours share the three vertices of the face between them
+        shared = set(tri.tetrahedra[t[i]]) - {tri.tetrahedra[t[i], k[i]]}
+        assert shared <= set(tri.tetrahedra[other[i]])
+        assert t[i] in tri.neighbours[other[i]]
+    hull = tri.hull_facets
+    normal = np.cross(points[hull[:, 1]] - points[hull[:, 0]], points[hull[:, 2]] - points[hull[:, 0]])
+    outward = points[hull].mean(axis=1) - points.mean(axis=0)
+    assert (np.einsum("ij,ij->i", normal, outward) > 0).all()
+    from scipy.spatial import ConvexHull
+
+    assert set(np.flatnonzero(tri.on_hull)) == set(ConvexHull(points).vertices)
+
+
+@pytest.mark.parametrize("backend", ["cgal", "scipy"])
+def test_exact_duplicates_are_merged_and_mapped(native, backend):
+    rng = np.random.default_rng(5)
+    base = rng.random((300, 3))
+    points = np.concatenate([base, base[[4, 4, 17]], base[:2]])
+    tri = delaunay_tetrahedra(points, backend=backend)
+    assert tri.n_duplicates == 5
+    assert list(tri.vertex_map[300:]) == [4, 4, 17, 0, 1]
+    assert tri.tetrahedra.max() < 300
+    assert tet_set(tri) == tet_set(delaunay_tetrahedra(base, backend=backend))
+
+
+@pytest.mark.parametrize("backend", ["cgal", "scipy"])
+def test_degenerate_input_is_rejected_with_a_reason(native, backend):
+    rng = np.random.default_rng(0)
+    plane = np.c_[rng.random((100, 2)), np.zeros(100)]
+    with pytest.raises(DegenerateInputError, match="coplanar"):
+        delaunay_tetrahedra(plane, backend=backend)
+    line = np.outer(rng.random(50), [1.0, 2.0, 3.0])
+    with pytest.raises(DegenerateInputError):
+        delaunay_tetrahedra(line, backend=backend)
+    with pytest.raises(DegenerateInputError, match="at least 4 distinct points; got 3"):
+        delaunay_tetrahedra(np.repeat(np.eye(3), 5, axis=0), backend=backend)
+
+
+def test_invalid_input():
+    with pytest.raises(ValueError, match=r"shape \(N, 3\).*got \(10, 2\)"):
+        delaunay_tetrahedra(np.zeros((10, 2)))
+    with pytest.raises(ValueError, match="row 2"):
+        delaunay_tetrahedra([[0, 0, 0], [1, 0, 0], [np.nan, 0, 0], [0, 0, 1]])
+    with pytest.raises(ValueError, match="backend must be one of"):
+        delaunay_tetrahedra(np.eye(4, 3), backend="qhull")
+    with pytest.raises(TypeError, match="array of numbers"):
+        delaunay_tetrahedra([["a", "b", "c"]] * 4)
+
+
+def test_auto_prefers_native(native):
+    assert resolve_backend("auto") == "cgal"
+
+
+def test_native_rejects_bad_buffers(native):
+    with pytest.raises(ValueError, match="at least 4 rows"):
+        native.delaunay_tetrahedra(np.zeros((3, 3)))
+    with pytest.raises(ValueError, match="non-finite"):
+        native.delaunay_tetrahedra(np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, np.inf]], float))
+    with pytest.raises(TypeError):
+        native.delaunay_tetrahedra(np.zeros((5, 2)))
+    with pytest.raises(ValueError, match="n_samples"):
+        native.sample_triangles(np.random.default_rng(0).random((10, 3)), 11)

@@ -1,0 +1,68 @@
+import numpy as np
+import pytest
+
+from crustmesh import datasets
+from crustmesh.delaunay import delaunay_tetrahedra
+from crustmesh.poles import circumcentres, compute_poles
+
+
+def angle_deg(u, v):
+    cos = np.abs(np.einsum("ij,ij->i", u, v)) / np.linalg.norm(u, axis=1) / np.linalg.norm(v, axis=1)
+    return np.degrees(np.arccos(np.clip(cos, 0, 1)))
+
+
+def test_sphere_pole_vectors_follow_the_hull_rule():
+    sample = datasets.sphere(20000, rng=1)
+    poles = compute_poles(delaunay_tetrahedra(sample.points))
+    assert poles.on_hull.all()  # every sample is on the hull: the hull rule decides n+
+    assert (poles.positive_index == -1).all() and np.isinf(poles.radii[:, 0]).all()
+    assert angle_deg(poles.vectors, sample.normals).max() < 5.0
+    # n+ points outward (hull normals); p- lies inside, near the centre for a sphere.
+    assert (np.einsum("ij,ij->i", poles.vectors, sample.normals) > 0).all()
+    assert np.median(np.linalg.norm(poles.negative, axis=1)) < 0.1
+
+
+def test_torus_pole_vectors_within_ten_degrees():
+    sample = datasets.torus(20000, rng=2)
+    poles = compute_poles(delaunay_tetrahedra(sample.points))
+    assert 0 < poles.on_hull.sum() < len(sample.points)  # hull and interior samples alike
+    ang = angle_deg(poles.vectors, sample.normals)
+    assert ang.max() < 10.0
+    inner = ~poles.on_hull
+    # Interior samples' poles: both finite, on opposite sides, both radii at most the lfs-scale.
+    assert (poles.positive_index[inner] >= 0).all() and (poles.negative_index[inner] >= 0).all()
+    side = np.einsum("ij,ij->i", poles.negative[inner] - sample.points[inner], poles.vectors[inner])
+    assert (side < 0).all()
+    assert (poles.radii[inner, 0] >= poles.radii[inner, 1]).all()
+
+
+def test_poles_are_voronoi_vertices_of_their_cell():
+    pts = np.random.default_rng(4).normal(size=(400, 3))
+    pts /= np.linalg.norm(pts, axis=1, keepdims=True)
+    pts *= 1 + 0.01 * np.random.default_rng(5).random((400, 1))
+    tri = delaunay_tetrahedra(pts)
+    poles = compute_poles(tri)
+    # Brute force: p+ is the farthest circumcentre among the sample's tetrahedra.
+    centres = circumcentres(pts, tri.tetrahedra)
+    for s in np.flatnonzero(~poles.on_hull)[:50]:
+        tets = np.flatnonzero((tri.tetrahedra == s).any(axis=1))
+        dist = np.linalg.norm(centres[tets] - pts[s], axis=1)
+        assert np.isclose(dist.max(), poles.radii[s, 0])
+        v = poles.vectors[s]
+        below = np.einsum("ij,j->i", centres[tets] - pts[s], v) < 0
+        assert np.isclose(dist[below].max(), poles.radii[s, 1])
+
+
+def test_flat_tetrahedra_have_no_circumcentre():
+    pts = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0], [0, 0, 1.0]])
+    centres = circumcentres(pts, np.array([[0, 1, 2, 3], [0, 1, 2, 4]]))
+    assert np.isnan(centres[0]).all()
+    assert np.allclose(centres[1], [0.5, 0.5, 0.5])
+
+
+def test_duplicates_get_no_poles():
+    pts = datasets.sphere(500, rng=0).points
+    tri = delaunay_tetrahedra(np.concatenate([pts, pts[:3]]))
+    poles = compute_poles(tri)
+    assert np.isnan(poles.vectors[500:]).all()
+    assert np.isfinite(poles.vectors[:500]).all()

@@ -1,0 +1,68 @@
+import numpy as np
+import pytest
+from scipy.spatial import cKDTree
+
+import crustmesh
+from crustmesh import DegenerateInputError, datasets
+
+
+def spacing(points):
+    dist, _ = cKDTree(points).query(points, k=2)
+    return float(np.median(dist[:, 1]))
+
+
+def triangle_points(vertices, faces):
+    """Centroids and edge midpoints: where a flat triangle strays farthest from a curved surface."""
+    a, b, c = (vertices[faces[:, k]] for k in range(3))
+    return np.concatenate([(a + b + c) / 3, (a + b) / 2, (b + c) / 2, (c + a) / 2])
+
+
+@pytest.mark.parametrize("make", [datasets.sphere, datasets.torus, datasets.knot])
+def test_raw_crust_uses_the_samples_and_hugs_the_surface(make):
+    sample = make(20000, rng=11)
+    mesh = crustmesh.reconstruct(sample.points, filter=None)
+    used = np.unique(mesh.faces)
+    assert len(used) >= 0.99 * len(sample.points)
+    far = sample.shape.distance(triangle_points(mesh.vertices, mesh.faces))
+    assert far.max() <= 2 * spacing(sample.points)
+    d = mesh.diagnostics
+    assert d.n_points == 20000 and d.n_duplicates == 0
+    assert d.n_crust_triangles == len(mesh.faces) > 1.9 * 20000
+    assert set(d.timings) >= {"delaunay", "poles", "crust"}
+
+
+def test_backends_give_the_same_crust(native):
+    sample = datasets.torus(3000, rng=3)
+    a = crustmesh.reconstruct(sample.points, filter=None, backend="cgal")
+    b = crustmesh.reconstruct(sample.points, filter=None, backend="scipy")
+    assert a.diagnostics.backend == "cgal" and b.diagnostics.backend == "scipy"
+    assert set(map(tuple, a.faces)) == set(map(tuple, b.faces))
+
+
+def test_duplicates_are_reported_and_never_faces():
+    pts = datasets.sphere(2000, rng=0).points
+    mesh = crustmesh.reconstruct(np.concatenate([pts, pts[:10], pts[:10]]), filter=None)
+    assert mesh.diagnostics.n_duplicates == 20
+    assert mesh.faces.max() < 2000
+    assert mesh.n_vertices == 2020
+
+
+def test_mesh_carries_pole_data():
+    sample = datasets.torus(2000, rng=0)
+    mesh = crustmesh.reconstruct(sample.points, filter=None)
+    assert mesh.vertex_data["pole_vector"].shape == (2000, 3)
+    assert mesh.vertex_data["polar_radius"].shape == (2000, 2)
+    text = repr(mesh.diagnostics)
+    assert "n_crust_triangles" in text and "timings" in text
+    assert mesh.diagnostics.as_dict()["n_points"] == 2000
+
+
+def test_invalid_input():
+    with pytest.raises(ValueError, match="method must be one of"):
+        crustmesh.reconstruct(np.eye(4, 3), "alpha")
+    with pytest.raises(DegenerateInputError, match="coplanar"):
+        crustmesh.reconstruct(np.c_[np.random.default_rng(0).random((50, 2)), np.ones(50)])
+    with pytest.raises(DegenerateInputError, match="at least 4 distinct points; got 3"):
+        crustmesh.reconstruct(np.eye(3))
+    with pytest.raises(ValueError, match=r"shape \(N, 3\).*got \(4,\)"):
+        crustmesh.reconstruct(np.ones(4))
