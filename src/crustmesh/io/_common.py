@@ -5,6 +5,7 @@ from __future__ import annotations
 import io
 import logging
 import math
+import warnings
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
@@ -56,17 +57,20 @@ def loadtxt_fast(
     messages do not follow our format and count rows differently.
     """
     try:
-        arr = np.loadtxt(
-            io.BytesIO(data),
-            dtype=dtype,
-            comments=comments,
-            delimiter=delimiter,
-            skiprows=skiprows,
-            usecols=None if usecols is None else tuple(usecols),
-            max_rows=max_rows,
-            ndmin=2,
-            encoding="utf-8",
-        )
+        with warnings.catch_warnings():
+            # "input contained no data": the caller reports an empty result in its own words.
+            warnings.filterwarnings("ignore", message="loadtxt: input contained no data")
+            arr = np.loadtxt(
+                io.BytesIO(data),
+                dtype=dtype,
+                comments=comments,
+                delimiter=delimiter,
+                skiprows=skiprows,
+                usecols=None if usecols is None else tuple(usecols),
+                max_rows=max_rows,
+                ndmin=2,
+                encoding="utf-8",
+            )
     except (ValueError, TypeError, IndexError, OverflowError, UnicodeDecodeError) as exc:
         logger.debug("fast parse failed (%s); locating the error line by line", exc)
         return None
@@ -151,7 +155,9 @@ def fan_triangulate(counts: np.ndarray, flat: np.ndarray) -> np.ndarray:
     """
     counts = np.asarray(counts, dtype=np.int64)
     flat = np.asarray(flat, dtype=np.int64)
-    if counts.size and (counts == 3).all():
+    if counts.size == 0:
+        return np.zeros((0, 3), dtype=np.int64)
+    if (counts == 3).all():
         return flat.reshape(-1, 3).copy()
     starts = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
     n_tri = counts - 2

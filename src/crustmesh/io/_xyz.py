@@ -55,10 +55,10 @@ def _strip_comment(line: str, comments: tuple[str, ...]) -> str:
     return line
 
 
-def _lines(data: bytes):
+def _lines(data: bytes, first_lineno: int = 1):
     """Yield (1-based line number, text) without splitting the whole file up front."""
     pos = 0
-    lineno = 0
+    lineno = first_lineno - 1
     size = len(data)
     while pos < size:
         end = data.find(b"\n", pos)
@@ -104,7 +104,7 @@ def read_delimited(
     if not data.strip():
         raise ReadError(f"{path}: empty file, no points")
 
-    # Sniff the first data line: delimiter, header, count line.
+    # Sniff the first data lines: a header, a count line, then the delimiter.
     delimiter: str | None = None
     skip_lines: set[int] = set()
     skiprows = 0
@@ -115,10 +115,9 @@ def read_delimited(
         line = _strip_comment(raw, _COMMENTS).strip()
         if not line:
             continue
+        fields = _split(line, "," if "," in line else None)
         if not first_seen:
             first_seen = True
-            delimiter = "," if "," in line else None
-            fields = _split(line, delimiter)
             if header and not any(_is_number(f) for f in fields):
                 logger.debug("%s: line %d is a header: %r", path, lineno, line)
                 skip_lines.add(lineno)
@@ -130,7 +129,7 @@ def read_delimited(
                 skip_lines.add(lineno)
                 skiprows = lineno
                 continue
-            break
+        delimiter = "," if "," in line else None
         break
     if not first_seen:
         raise ReadError(f"{path}: no points (only blank lines and comments)")
@@ -145,7 +144,8 @@ def read_delimited(
             comments = "%"
     arr = loadtxt_fast(buffer, delimiter=delimiter, comments=comments, skiprows=skiprows)
     if arr is None or not np.isfinite(arr).all():
-        arr = _parse_slow(data, path, delimiter, skip_lines)
+        arr = _parse_chunked(data, buffer, path, delimiter, comments, skiprows, skip_lines)
+    arr = arr.reshape(-1, 3) if arr.size == 0 else arr
     if len(arr) == 0:
         raise ReadError(f"{path}: no points (only a header, blank lines and comments)")
     if declared is not None and declared != len(arr):
@@ -158,9 +158,50 @@ def read_delimited(
     return PointCloud(points, source=str(path), format=format_name, n_rows=len(points))
 
 
-def _parse_slow(data: bytes, path: Path, delimiter: str | None, skip: set[int]) -> np.ndarray:
+_CHUNK_LINES = 20_000
+
+
+def _parse_chunked(
+    data: bytes,
+    buffer: bytes,
+    path: Path,
+    delimiter: str | None,
+    comments: str,
+    skiprows: int,
+    skip: set[int],
+) -> np.ndarray:
+    """Parse in blocks of lines with loadtxt; re-read only a failing block line by line.
+
+    `buffer` is `data` with its comment characters unified (same length, same line breaks).
+    The line-by-line pass either raises a ReadError naming the line or, where loadtxt was only
+    stricter than Python's float(), returns the block's rows.
+    """
+    breaks = np.flatnonzero(np.frombuffer(data, dtype=np.uint8) == ord("\n"))
+    starts = np.concatenate([[0], breaks + 1])
+    if starts[-1] >= len(data):
+        starts = starts[:-1]
+    bounds = np.append(starts, len(data))
+    parts = []
+    for first in range(0, len(starts), _CHUNK_LINES):
+        last = min(first + _CHUNK_LINES, len(starts))
+        begin, end = int(bounds[first]), int(bounds[last])
+        block = loadtxt_fast(
+            buffer[begin:end],
+            delimiter=delimiter,
+            comments=comments,
+            skiprows=skiprows if first == 0 else 0,
+        )
+        if block is None or not np.isfinite(block).all():
+            block = _parse_slow(data[begin:end], path, delimiter, skip, first + 1)
+        parts.append(block.reshape(-1, 3) if block.size == 0 else block[:, :3])
+    return np.concatenate(parts) if parts else np.zeros((0, 3))
+
+
+def _parse_slow(
+    data: bytes, path: Path, delimiter: str | None, skip: set[int], first_lineno: int = 1
+) -> np.ndarray:
     rows: list[list[float]] = []
-    for lineno, raw in _lines(data):
+    for lineno, raw in _lines(data, first_lineno):
         if lineno in skip:
             continue
         line = _strip_comment(raw, _COMMENTS)
