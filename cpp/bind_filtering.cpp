@@ -1,0 +1,83 @@
+// Python binding of the crust filter's native pipeline (see crustmesh.filtering).
+#include <nanobind/stl/pair.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/vector.h>
+
+#include <cmath>
+
+#include "bindings.hpp"
+#include "filtering.hpp"
+
+namespace nb = nanobind;
+using namespace crustmesh;
+
+namespace {
+
+using FacesArray = nb::ndarray<const std::int64_t, nb::shape<-1, 3>, nb::c_contig, nb::device::cpu>;
+using VectorArray = nb::ndarray<const double, nb::shape<-1>, nb::c_contig, nb::device::cpu>;
+using MaskArray = nb::ndarray<const std::uint8_t, nb::shape<-1>, nb::c_contig, nb::device::cpu>;
+
+template <class T>
+nb::ndarray<nb::numpy, T, nb::shape<-1>> vector_to_numpy(std::vector<T>&& data) {
+  auto* heap = new std::vector<T>(std::move(data));
+  nb::capsule owner(heap, [](void* p) noexcept { delete static_cast<std::vector<T>*>(p); });
+  return nb::ndarray<nb::numpy, T, nb::shape<-1>>(heap->data(), {heap->size()}, owner);
+}
+
+void bind(nb::module_& m) {
+  m.def(
+      "filter_crust",
+      [](const PointsArray& points, const FacesArray& faces, const PointsArray& normals,
+         const VectorArray& cost, const MaskArray& alive, double sharp_wedge_rad,
+         bool outer_sheet, int max_passes) {
+        const std::size_t n = points.shape(0), nf = faces.shape(0);
+        if (normals.shape(0) != n) {
+          throw std::invalid_argument("normals must have one row per point; got " +
+                                      std::to_string(normals.shape(0)) + " rows for " +
+                                      std::to_string(n) + " points");
+        }
+        if (cost.shape(0) != nf || alive.shape(0) != nf) {
+          throw std::invalid_argument("cost and alive must have one entry per face (" +
+                                      std::to_string(nf) + ")");
+        }
+        for (std::size_t f = 0; f < nf; ++f) {
+          if (!std::isfinite(cost.data()[f])) {
+            throw std::invalid_argument("cost must be finite; row " + std::to_string(f) +
+                                        " is not");
+          }
+        }
+        if (!(sharp_wedge_rad < 6.3) || max_passes < 0) {
+          throw std::invalid_argument("sharp_wedge_rad must be < 2 pi and max_passes >= 0");
+        }
+        filtering::FilterOptions options;
+        options.sharp_wedge_rad = sharp_wedge_rad;
+        options.outer_sheet = outer_sheet;
+        options.max_passes = max_passes;
+        filtering::FilterOutput out;
+        {
+          nb::gil_scoped_release release;
+          out = filtering::run_filter(points.data(), n, faces.data(), nf, normals.data(),
+                                      cost.data(), alive.data(), options);
+        }
+        nb::dict result;
+        result["state"] = vector_to_numpy<std::int8_t>(std::move(out.state));
+        result["flip"] = vector_to_numpy<std::uint8_t>(std::move(out.flip));
+        result["votes"] = vector_to_numpy<std::int8_t>(std::move(out.votes));
+        result["has_umbrella"] = vector_to_numpy<std::uint8_t>(std::move(out.has_umbrella));
+        result["n_filled_faces"] = out.n_filled_faces;
+        result["n_holes_filled"] = out.n_holes_filled;
+        result["timings"] = out.timings;
+        return result;
+      },
+      nb::arg("points"), nb::arg("faces"), nb::arg("normals"), nb::arg("cost"),
+      nb::arg("alive"), nb::arg("sharp_wedge_rad"), nb::arg("outer_sheet"),
+      nb::arg("max_passes"),
+      "Native crust filter after the normal test. Returns a dict: state (F,) int8 codes\n"
+      "(0 kept, 1 duplicate, 2 normal, 3 sharp_edge, 4 outer_sheet, 5 umbrella, 6 edge,\n"
+      "7 vertex, 8 orientation), flip (F,) uint8, votes (F,) int8, has_umbrella (N,) uint8,\n"
+      "n_filled_faces, n_holes_filled, timings [(step, seconds)].");
+}
+
+const RegisterBindings registered(bind);
+
+}  // namespace

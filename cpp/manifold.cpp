@@ -1,0 +1,543 @@
+// Sharp-edge pruning, the outer-sheet walk (Amenta, Choi, Dey & Leekha), greedy manifold
+// completion, and the final cleanup that makes every edge and vertex manifold and orients
+// each component outward.
+#include <algorithm>
+#include <deque>
+#include <limits>
+#include <numeric>
+
+#include "filtering.hpp"
+
+namespace crustmesh {
+namespace filtering {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTwoPi = 2.0 * kPi;
+
+inline double wrap_positive(double a) {
+  a = std::fmod(a, kTwoPi);
+  if (a < 0) a += kTwoPi;
+  if (a >= kTwoPi) a = 0.0;
+  return a;
+}
+
+struct Vec {
+  double x, y, z;
+};
+inline Vec pt(const double* p, Index i) { return {p[3 * i], p[3 * i + 1], p[3 * i + 2]}; }
+inline Vec sub(Vec a, Vec b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline double dot(Vec a, Vec b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Vec cross(Vec a, Vec b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+inline Vec scale(Vec a, double s) { return {a.x * s, a.y * s, a.z * s}; }
+inline double norm(Vec a) { return std::sqrt(dot(a, a)); }
+
+inline Index third_vertex(const Index* faces, Index f, Index a, Index b) {
+  for (int k = 0; k < 3; ++k) {
+    const Index v = faces[3 * f + k];
+    if (v != a && v != b) return v;
+  }
+  return -1;
+}
+
+// Angular frame around an edge a -> b.
+struct EdgeFrame {
+  Vec origin, u, w;
+  bool ok;
+  EdgeFrame(const double* points, Index a, Index b) {
+    origin = pt(points, a);
+    Vec d = sub(pt(points, b), origin);
+    const double len = norm(d);
+    ok = len > 0;
+    if (!ok) return;
+    d = scale(d, 1.0 / len);
+    Vec e{1, 0, 0};
+    if (std::fabs(d.y) < std::fabs(d.x) && std::fabs(d.y) <= std::fabs(d.z)) e = {0, 1, 0};
+    else if (std::fabs(d.z) < std::fabs(d.x)) e = {0, 0, 1};
+    u = cross(d, e);
+    u = scale(u, 1.0 / norm(u));
+    w = cross(d, u);
+  }
+  double angle(const double* points, Index c) const {
+    const Vec r = sub(pt(points, c), origin);
+    return std::atan2(dot(r, w), dot(r, u));
+  }
+};
+
+// The local edge index k of face f joining {x, y}, or -1.
+inline int edge_slot(const Index* faces, Index f, Index x, Index y) {
+  for (int k = 0; k < 3; ++k) {
+    const Index p = faces[3 * f + k], q = faces[3 * f + (k + 1) % 3];
+    if ((p == x && q == y) || (p == y && q == x)) return k;
+  }
+  return -1;
+}
+
+// True when face f's stored order traverses x -> y.
+inline bool traverses(const Index* faces, Index f, Index x, Index y) {
+  for (int k = 0; k < 3; ++k) {
+    if (faces[3 * f + k] == x && faces[3 * f + (k + 1) % 3] == y) return true;
+  }
+  return false;
+}
+
+struct UnionFind {
+  std::vector<Index> parent;
+  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  Index find(Index x) {
+    while (parent[x] != x) {
+      parent[x] = parent[parent[x]];
+      x = parent[x];
+    }
+    return x;
+  }
+  void unite(Index a, Index b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+}  // namespace
+
+std::size_t prune_sharp_edges(const double* points, const Adjacency& adj, std::uint8_t* alive,
+                              const std::uint8_t* protect, double wedge_rad) {
+  const std::size_t n_edges = adj.edge_a.size();
+  std::deque<Index> queue;
+  std::vector<std::uint8_t> queued(n_edges, 1);
+  for (std::size_t e = 0; e < n_edges; ++e) queue.push_back(static_cast<Index>(e));
+  std::size_t removed = 0;
+  std::vector<Index> faces;
+  std::vector<double> angles;
+  const auto remove = [&](Index f) {
+    alive[f] = 0;
+    ++removed;
+    for (int k = 0; k < 3; ++k) {
+      const Index e = adj.face_edge[3 * f + k];
+      if (!queued[e]) {
+        queued[e] = 1;
+        queue.push_back(e);
+      }
+    }
+  };
+  while (!queue.empty()) {
+    const Index e = queue.front();
+    queue.pop_front();
+    queued[e] = 0;
+    faces.clear();
+    for (Index i = adj.ef_offset[e]; i < adj.ef_offset[e + 1]; ++i) {
+      if (alive[adj.ef[i]]) faces.push_back(adj.ef[i]);
+    }
+    if (faces.empty()) continue;
+    bool sharp = faces.size() == 1;
+    if (!sharp) {
+      const EdgeFrame frame(points, adj.edge_a[e], adj.edge_b[e]);
+      if (!frame.ok) continue;
+      angles.clear();
+      for (Index f : faces) {
+        angles.push_back(wrap_positive(
+            frame.angle(points, third_vertex(adj.faces, f, adj.edge_a[e], adj.edge_b[e]))));
+      }
+      std::sort(angles.begin(), angles.end());
+      double gap = angles.front() + kTwoPi - angles.back();
+      for (std::size_t i = 1; i < angles.size(); ++i) gap = std::max(gap, angles[i] - angles[i - 1]);
+      sharp = gap > kTwoPi - wedge_rad;
+    }
+    if (!sharp) continue;
+    for (Index f : faces) {
+      if (!protect[f]) remove(f);
+    }
+  }
+  return removed;
+}
+
+std::vector<std::uint8_t> outer_walk(const double* points, const Adjacency& adj,
+                                     const std::uint8_t* alive, const std::vector<Index>& seeds) {
+  std::vector<std::uint8_t> visited(2 * adj.n_faces, 0);
+  std::deque<Index> queue;  // states 2f + side
+  for (std::size_t i = 0; i + 1 < seeds.size(); i += 2) {
+    const Index state = 2 * seeds[i] + seeds[i + 1];
+    if (alive[seeds[i]] && !visited[state]) {
+      visited[state] = 1;
+      queue.push_back(state);
+    }
+  }
+  std::vector<std::pair<double, Index>> around;
+  while (!queue.empty()) {
+    const Index state = queue.front();
+    queue.pop_front();
+    const Index f = state / 2;
+    const int side = static_cast<int>(state % 2);
+    const Index* F = adj.faces + 3 * f;
+    const Index oriented[3] = {F[0], side ? F[2] : F[1], side ? F[1] : F[2]};
+    for (int k = 0; k < 3; ++k) {
+      const Index x = oriented[k], y = oriented[(k + 1) % 3], z = oriented[(k + 2) % 3];
+      const Index e = adj.face_edge[3 * f + edge_slot(adj.faces, f, x, y)];
+      const Index a = adj.edge_a[e], b = adj.edge_b[e];
+      const EdgeFrame frame(points, a, b);
+      Index next = f;
+      if (frame.ok) {
+        const double theta = frame.angle(points, z);
+        const bool forward = (x == a);  // outside lies toward increasing angle
+        double best = std::numeric_limits<double>::infinity();
+        for (Index i = adj.ef_offset[e]; i < adj.ef_offset[e + 1]; ++i) {
+          const Index g = adj.ef[i];
+          if (g == f || !alive[g]) continue;
+          const double phi = frame.angle(points, third_vertex(adj.faces, g, a, b));
+          const double turn = forward ? wrap_positive(phi - theta) : wrap_positive(theta - phi);
+          if (turn < best) {
+            best = turn;
+            next = g;
+          }
+        }
+      }
+      // The next face traverses y -> x.
+      const int next_side = traverses(adj.faces, next, y, x) ? 0 : 1;
+      const Index next_state = 2 * next + next_side;
+      if (!visited[next_state]) {
+        visited[next_state] = 1;
+        queue.push_back(next_state);
+      }
+    }
+  }
+  return visited;
+}
+
+std::vector<Index> outside_seeds(const double* points, const Adjacency& adj,
+                                 const std::uint8_t* alive, const std::uint8_t* flip) {
+  const std::size_t nf = adj.n_faces;
+  UnionFind uf(adj.n_vertices);
+  for (std::size_t f = 0; f < nf; ++f) {
+    if (!alive[f]) continue;
+    uf.unite(adj.faces[3 * f], adj.faces[3 * f + 1]);
+    uf.unite(adj.faces[3 * f], adj.faces[3 * f + 2]);
+  }
+  // Faces grouped by component root.
+  std::vector<Index> root_of(nf, -1), comp_id(adj.n_vertices, -1);
+  std::vector<Index> comp_offset;
+  Index n_comp = 0;
+  for (std::size_t f = 0; f < nf; ++f) {
+    if (!alive[f]) continue;
+    const Index r = uf.find(adj.faces[3 * f]);
+    if (comp_id[r] < 0) comp_id[r] = n_comp++;
+    root_of[f] = comp_id[r];
+  }
+  comp_offset.assign(n_comp + 1, 0);
+  for (std::size_t f = 0; f < nf; ++f) {
+    if (root_of[f] >= 0) ++comp_offset[root_of[f] + 1];
+  }
+  for (Index c = 0; c < n_comp; ++c) comp_offset[c + 1] += comp_offset[c];
+  std::vector<Index> comp_faces(comp_offset[n_comp]);
+  {
+    std::vector<Index> fill(comp_offset.begin(), comp_offset.end() - 1);
+    for (std::size_t f = 0; f < nf; ++f) {
+      if (root_of[f] >= 0) comp_faces[fill[root_of[f]]++] = static_cast<Index>(f);
+    }
+  }
+  const auto normal_of = [&](Index f) {
+    const Index* F = adj.faces + 3 * f;
+    Vec n = cross(sub(pt(points, F[1]), pt(points, F[0])), sub(pt(points, F[2]), pt(points, F[0])));
+    return (flip != nullptr && flip[f]) ? scale(n, -1.0) : n;
+  };
+  std::vector<Index> seeds;
+  for (Index c = 0; c < n_comp; ++c) {
+    // The vertex of largest x, and its face most facing the x axis.
+    Index top = -1;
+    for (Index i = comp_offset[c]; i < comp_offset[c + 1]; ++i) {
+      const Index f = comp_faces[i];
+      for (int k = 0; k < 3; ++k) {
+        const Index v = adj.faces[3 * f + k];
+        if (top < 0 || points[3 * v] > points[3 * top]) top = v;
+      }
+    }
+    Index start = -1;
+    double best = -1;
+    for (Index i = adj.vf_offset[top]; i < adj.vf_offset[top + 1]; ++i) {
+      const Index f = adj.vf[i];
+      if (!alive[f]) continue;
+      const Vec n = normal_of(f);
+      const double len = norm(n);
+      const double score = len > 0 ? std::fabs(n.x) / len : 0;
+      if (score > best) {
+        best = score;
+        start = f;
+      }
+    }
+    const Index* S = adj.faces + 3 * start;
+    const double cy = (points[3 * S[0] + 1] + points[3 * S[1] + 1] + points[3 * S[2] + 1]) / 3;
+    const double cz = (points[3 * S[0] + 2] + points[3 * S[1] + 2] + points[3 * S[2] + 2]) / 3;
+    // First face met by the line {(t, cy, cz)} coming from x = +infinity.
+    Index hit = start;
+    double hit_x = -std::numeric_limits<double>::infinity();
+    for (Index i = comp_offset[c]; i < comp_offset[c + 1]; ++i) {
+      const Index f = comp_faces[i];
+      const Index* F = adj.faces + 3 * f;
+      const double y0 = points[3 * F[0] + 1], z0 = points[3 * F[0] + 2];
+      const double y1 = points[3 * F[1] + 1], z1 = points[3 * F[1] + 2];
+      const double y2 = points[3 * F[2] + 1], z2 = points[3 * F[2] + 2];
+      const double det = (y1 - y0) * (z2 - z0) - (y2 - y0) * (z1 - z0);
+      if (det == 0) continue;
+      const double l1 = ((cy - y0) * (z2 - z0) - (y2 - y0) * (cz - z0)) / det;
+      const double l2 = ((y1 - y0) * (cz - z0) - (cy - y0) * (z1 - z0)) / det;
+      const double l0 = 1 - l1 - l2;
+      const double tol = -1e-12;
+      if (l0 < tol || l1 < tol || l2 < tol) continue;
+      const double x = l0 * points[3 * F[0]] + l1 * points[3 * F[1]] + l2 * points[3 * F[2]];
+      if (x > hit_x) {
+        hit_x = x;
+        hit = f;
+      }
+    }
+    seeds.push_back(hit);
+    seeds.push_back(normal_of(hit).x > 0 ? 0 : 1);
+  }
+  return seeds;
+}
+
+namespace {
+
+// Oriented link of vertex v: (s, t) with the corner wedge running ccw from s to t, and the
+// wedge itself; s == t == -1 never happens (faces have distinct vertices).
+struct LinkEdge {
+  Index s, t;
+  double start, span;  // span NaN when the wedge is unknown
+};
+
+void vertex_link(const Adjacency& adj, const Wedges& wedges, const std::uint8_t* in_mesh,
+                 Index v, std::vector<LinkEdge>& link) {
+  link.clear();
+  for (Index i = adj.vf_offset[v]; i < adj.vf_offset[v + 1]; ++i) {
+    const Index g = adj.vf[i];
+    if (!in_mesh[g]) continue;
+    int k = 0;
+    while (adj.faces[3 * g + k] != v) ++k;
+    Index s = adj.faces[3 * g + (k + 1) % 3], t = adj.faces[3 * g + (k + 2) % 3];
+    if (wedges.flipped[3 * g + k]) std::swap(s, t);
+    link.push_back({s, t, wedges.start[3 * g + k], wedges.span[3 * g + k]});
+  }
+}
+
+// Whether face f may join the fan of its corner k.
+bool corner_accepts(const Adjacency& adj, const Wedges& wedges, const std::uint8_t* in_mesh,
+                    Index f, int k, std::vector<LinkEdge>& link) {
+  const Index v = adj.faces[3 * f + k];
+  const double span = wedges.span[3 * f + k];
+  if (!std::isfinite(span)) return false;
+  const double start = wedges.start[3 * f + k];
+  Index s = adj.faces[3 * f + (k + 1) % 3], t = adj.faces[3 * f + (k + 2) % 3];
+  if (wedges.flipped[3 * f + k]) std::swap(s, t);
+  vertex_link(adj, wedges, in_mesh, v, link);
+  if (link.empty()) return true;
+  int deg_s = 0, deg_t = 0;
+  const double tol = 1e-7;
+  for (const LinkEdge& g : link) {
+    deg_s += (g.s == s) + (g.t == s);
+    deg_t += (g.s == t) + (g.t == t);
+    if (std::isfinite(g.span)) {
+      if (g.s == s || g.t == t) return false;  // would reverse the fan's orientation
+      if (wrap_positive(g.start - start) < span - tol) return false;  // overlapping wedges
+      if (wrap_positive(start - g.start) < g.span - tol) return false;
+    }
+  }
+  if (deg_s > 1 || deg_t > 1) return false;
+  // Link graph: closed already? Does the new edge join the two ends of one chain?
+  std::vector<Index> nodes;
+  for (const LinkEdge& g : link) {
+    nodes.push_back(g.s);
+    nodes.push_back(g.t);
+  }
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  const auto id = [&](Index x) {
+    return static_cast<Index>(std::lower_bound(nodes.begin(), nodes.end(), x) - nodes.begin());
+  };
+  std::vector<int> deg(nodes.size(), 0);
+  UnionFind uf(nodes.size());
+  for (const LinkEdge& g : link) {
+    ++deg[id(g.s)];
+    ++deg[id(g.t)];
+    uf.unite(id(g.s), id(g.t));
+  }
+  std::size_t n_components = 0;
+  bool all_two = true;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    n_components += uf.find(static_cast<Index>(i)) == static_cast<Index>(i);
+    all_two = all_two && deg[i] == 2;
+  }
+  if (all_two) return false;  // already a closed disk (or worse)
+  const bool has_s = std::binary_search(nodes.begin(), nodes.end(), s);
+  const bool has_t = std::binary_search(nodes.begin(), nodes.end(), t);
+  if (has_s && has_t && uf.find(id(s)) == uf.find(id(t))) return n_components == 1;
+  return true;
+}
+
+}  // namespace
+
+std::size_t greedy_complete(const Adjacency& adj, const Wedges& wedges, std::uint8_t* in_mesh,
+                            const std::vector<Index>& order, int max_passes) {
+  std::size_t added = 0;
+  std::vector<LinkEdge> link;
+  for (int pass = 0; pass < max_passes; ++pass) {
+    std::size_t added_now = 0;
+    for (Index f : order) {
+      if (in_mesh[f]) continue;
+      bool ok = true;
+      for (int k = 0; k < 3 && ok; ++k) ok = corner_accepts(adj, wedges, in_mesh, f, k, link);
+      if (ok) {
+        in_mesh[f] = 1;
+        ++added_now;
+      }
+    }
+    added += added_now;
+    if (added_now == 0) break;
+  }
+  return added;
+}
+
+std::array<std::size_t, 3> cleanup_and_orient(const double* points, const Adjacency& adj,
+                                              std::uint8_t* in_mesh, const double* cost,
+                                              std::vector<std::uint8_t>& flip,
+                                              std::int8_t* state) {
+  const std::size_t nf = adj.n_faces, n_edges = adj.edge_a.size();
+  std::array<std::size_t, 3> removed{0, 0, 0};
+  flip.assign(nf, 0);
+  std::vector<Index> faces;
+  std::vector<std::pair<Index, Index>> link;  // (other vertex pair) per face at a vertex
+  std::vector<std::uint8_t> seen(nf, 0);
+  for (int round = 0;; ++round) {
+    std::size_t removed_round = 0;
+    // 1. Edges in more than two faces keep their two cheapest.
+    for (std::size_t e = 0; e < n_edges; ++e) {
+      faces.clear();
+      for (Index i = adj.ef_offset[e]; i < adj.ef_offset[e + 1]; ++i) {
+        if (in_mesh[adj.ef[i]]) faces.push_back(adj.ef[i]);
+      }
+      if (faces.size() <= 2) continue;
+      std::sort(faces.begin(), faces.end(), [&](Index x, Index y) {
+        return cost[x] < cost[y] || (cost[x] == cost[y] && x < y);
+      });
+      for (std::size_t i = 2; i < faces.size(); ++i) {
+        in_mesh[faces[i]] = 0;
+        state[faces[i]] = kEdge;
+        ++removed[0];
+        ++removed_round;
+      }
+    }
+    // 2. Vertices whose faces form several fans keep the fan with most faces.
+    std::vector<Index> nodes;
+    for (std::size_t v = 0; v < adj.n_vertices; ++v) {
+      faces.clear();
+      nodes.clear();
+      for (Index i = adj.vf_offset[v]; i < adj.vf_offset[v + 1]; ++i) {
+        const Index g = adj.vf[i];
+        if (!in_mesh[g]) continue;
+        faces.push_back(g);
+        for (int k = 0; k < 3; ++k) {
+          if (adj.faces[3 * g + k] != static_cast<Index>(v)) nodes.push_back(adj.faces[3 * g + k]);
+        }
+      }
+      if (faces.size() <= 1) continue;
+      std::sort(nodes.begin(), nodes.end());
+      nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+      const auto id = [&](Index x) {
+        return static_cast<Index>(std::lower_bound(nodes.begin(), nodes.end(), x) - nodes.begin());
+      };
+      UnionFind uf(nodes.size());
+      for (Index g : faces) {
+        Index o[2];
+        int j = 0;
+        for (int k = 0; k < 3; ++k) {
+          if (adj.faces[3 * g + k] != static_cast<Index>(v)) o[j++] = adj.faces[3 * g + k];
+        }
+        uf.unite(id(o[0]), id(o[1]));
+      }
+      std::vector<Index> comp_faces(nodes.size(), 0);
+      std::vector<double> comp_cost(nodes.size(), 0);
+      std::vector<Index> face_comp(faces.size());
+      std::size_t n_comp = 0;
+      for (std::size_t i = 0; i < nodes.size(); ++i) n_comp += uf.find(static_cast<Index>(i)) == static_cast<Index>(i);
+      if (n_comp <= 1) continue;
+      for (std::size_t i = 0; i < faces.size(); ++i) {
+        const Index g = faces[i];
+        const Index o = adj.faces[3 * g] != static_cast<Index>(v) ? adj.faces[3 * g] : adj.faces[3 * g + 1];
+        face_comp[i] = uf.find(id(o));
+        ++comp_faces[face_comp[i]];
+        comp_cost[face_comp[i]] += cost[g];
+      }
+      Index keep = -1;
+      for (std::size_t c = 0; c < nodes.size(); ++c) {
+        if (comp_faces[c] == 0) continue;
+        if (keep < 0 || comp_faces[c] > comp_faces[keep] ||
+            (comp_faces[c] == comp_faces[keep] && comp_cost[c] < comp_cost[keep])) {
+          keep = static_cast<Index>(c);
+        }
+      }
+      for (std::size_t i = 0; i < faces.size(); ++i) {
+        if (face_comp[i] != keep) {
+          in_mesh[faces[i]] = 0;
+          state[faces[i]] = kVertex;
+          ++removed[1];
+          ++removed_round;
+        }
+      }
+    }
+    // 3. Orientation by breadth-first search over the (now manifold) edges.
+    std::fill(seen.begin(), seen.end(), 0);
+    std::deque<Index> queue;
+    for (std::size_t root = 0; root < nf; ++root) {
+      if (!in_mesh[root] || seen[root]) continue;
+      seen[root] = 1;
+      flip[root] = 0;
+      queue.push_back(static_cast<Index>(root));
+      while (!queue.empty()) {
+        const Index f = queue.front();
+        queue.pop_front();
+        if (!in_mesh[f]) continue;
+        for (int k = 0; k < 3; ++k) {
+          Index x = adj.faces[3 * f + k], y = adj.faces[3 * f + (k + 1) % 3];
+          if (flip[f]) std::swap(x, y);  // f traverses x -> y
+          const Index e = adj.face_edge[3 * f + k];
+          for (Index i = adj.ef_offset[e]; i < adj.ef_offset[e + 1]; ++i) {
+            const Index g = adj.ef[i];
+            if (g == f || !in_mesh[g]) continue;
+            // g must traverse y -> x.
+            const std::uint8_t want = traverses(adj.faces, g, y, x) ? 0 : 1;
+            if (!seen[g]) {
+              seen[g] = 1;
+              flip[g] = want;
+              queue.push_back(g);
+            } else if (flip[g] != want) {
+              in_mesh[g] = 0;
+              state[g] = kOrientation;
+              ++removed[2];
+              ++removed_round;
+            }
+          }
+        }
+      }
+    }
+    if (removed_round == 0) break;
+  }
+  // Outward: per component, the face first met from +x must face +x.
+  const std::vector<Index> seeds = outside_seeds(points, adj, in_mesh, flip.data());
+  UnionFind uf(adj.n_vertices);
+  for (std::size_t f = 0; f < nf; ++f) {
+    if (!in_mesh[f]) continue;
+    uf.unite(adj.faces[3 * f], adj.faces[3 * f + 1]);
+    uf.unite(adj.faces[3 * f], adj.faces[3 * f + 2]);
+  }
+  std::vector<std::uint8_t> reverse(adj.n_vertices, 0);
+  for (std::size_t i = 0; i + 1 < seeds.size(); i += 2) {
+    if (seeds[i + 1] == 1) reverse[uf.find(adj.faces[3 * seeds[i]])] = 1;
+  }
+  for (std::size_t f = 0; f < nf; ++f) {
+    if (in_mesh[f] && reverse[uf.find(adj.faces[3 * f])]) flip[f] ^= 1;
+  }
+  return removed;
+}
+
+}  // namespace filtering
+}  // namespace crustmesh

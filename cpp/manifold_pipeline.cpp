@@ -1,0 +1,162 @@
+// The crust filter's native pipeline: duplicates, umbrellas, sharp edges, outer sheet, greedy
+// completion, cleanup and orientation, with per-step timings.
+#include <algorithm>
+#include <chrono>
+#include <numeric>
+
+#include "filtering.hpp"
+
+namespace crustmesh {
+namespace filtering {
+
+namespace {
+
+class Stopwatch {
+ public:
+  explicit Stopwatch(std::vector<std::pair<std::string, double>>& out) : out_(out) { reset(); }
+  void lap(const char* name) {
+    const auto now = std::chrono::steady_clock::now();
+    out_.emplace_back(name, std::chrono::duration<double>(now - last_).count());
+    last_ = now;
+  }
+  void reset() { last_ = std::chrono::steady_clock::now(); }
+
+ private:
+  std::vector<std::pair<std::string, double>>& out_;
+  std::chrono::steady_clock::time_point last_;
+};
+
+Index find_root(std::vector<Index>& parent, Index x) {
+  while (parent[x] != x) {
+    parent[x] = parent[parent[x]];
+    x = parent[x];
+  }
+  return x;
+}
+
+}  // namespace
+
+FilterOutput run_filter(const double* points, std::size_t n_vertices, const Index* faces,
+                        std::size_t n_faces, const double* normals, const double* cost,
+                        const std::uint8_t* alive_in, const FilterOptions& options) {
+  FilterOutput out;
+  Stopwatch clock(out.timings);
+  check_faces(faces, n_faces, n_vertices);
+  const Adjacency adj = build_adjacency(faces, n_faces, n_vertices);
+  out.state.assign(n_faces, kKept);
+  std::vector<std::uint8_t> alive(n_faces);
+  for (std::size_t f = 0; f < n_faces; ++f) {
+    alive[f] = alive_in[f] ? 1 : 0;
+    if (!alive[f]) out.state[f] = kNormal;
+  }
+  // Exact duplicates (same vertex set): keep the first.
+  for (std::size_t e = 0; e < adj.edge_a.size(); ++e) {
+    const Index lo = adj.ef_offset[e], hi = adj.ef_offset[e + 1];
+    for (Index i = lo; i < hi; ++i) {
+      for (Index j = i + 1; j < hi; ++j) {
+        const Index f = adj.ef[i], g = adj.ef[j];
+        const Index sf = faces[3 * f] + faces[3 * f + 1] + faces[3 * f + 2];
+        const Index sg = faces[3 * g] + faces[3 * g + 1] + faces[3 * g + 2];
+        if (sf == sg && f != g) {
+          const Index later = std::max(f, g);
+          if (out.state[later] != kDuplicate) {
+            out.state[later] = kDuplicate;
+            alive[later] = 0;
+          }
+        }
+      }
+    }
+  }
+  const Wedges wedges = corner_wedges(points, normals, adj);
+  clock.lap("adjacency");
+
+  const auto agreed_from = [&](const Umbrellas& u, std::vector<std::uint8_t>& agreed) {
+    agreed.assign(n_faces, 0);
+    for (std::size_t f = 0; f < n_faces; ++f) {
+      if (!alive[f]) continue;
+      int votes = 0, voters = 0;
+      for (int k = 0; k < 3; ++k) {
+        voters += u.has_umbrella[faces[3 * f + k]];
+        votes += u.in_umbrella[3 * f + k];
+      }
+      agreed[f] = voters >= 2 && votes == voters;
+    }
+  };
+
+  std::vector<std::uint8_t> agreed;
+  if (options.sharp_wedge_rad > 0) {
+    const Umbrellas first = select_umbrellas(adj, wedges, alive.data(), cost);
+    agreed_from(first, agreed);
+    clock.lap("umbrella");
+    const std::vector<std::uint8_t> before(alive);
+    prune_sharp_edges(points, adj, alive.data(), agreed.data(), options.sharp_wedge_rad);
+    for (std::size_t f = 0; f < n_faces; ++f) {
+      if (before[f] && !alive[f]) out.state[f] = kSharpEdge;
+    }
+    clock.lap("sharp_edge");
+  }
+  if (options.outer_sheet) {
+    const std::vector<Index> seeds = outside_seeds(points, adj, alive.data(), nullptr);
+    const std::vector<std::uint8_t> visited = outer_walk(points, adj, alive.data(), seeds);
+    for (std::size_t f = 0; f < n_faces; ++f) {
+      if (alive[f] && !visited[2 * f] && !visited[2 * f + 1]) {
+        alive[f] = 0;
+        out.state[f] = kOuterSheet;
+      }
+    }
+    clock.lap("outer_sheet");
+  }
+  const Umbrellas umbrellas = select_umbrellas(adj, wedges, alive.data(), cost);
+  agreed_from(umbrellas, agreed);
+  out.has_umbrella = umbrellas.has_umbrella;
+  out.votes.assign(n_faces, 0);
+  for (std::size_t f = 0; f < n_faces; ++f) {
+    for (int k = 0; k < 3; ++k) out.votes[f] += umbrellas.in_umbrella[3 * f + k];
+  }
+  clock.lap("umbrella");
+
+  // Completion: the agreed faces, then the other candidates by votes and cost.
+  std::vector<std::uint8_t> in_mesh(agreed);
+  std::vector<Index> order;
+  for (std::size_t f = 0; f < n_faces; ++f) {
+    if (alive[f] && !in_mesh[f]) order.push_back(static_cast<Index>(f));
+  }
+  std::stable_sort(order.begin(), order.end(), [&](Index x, Index y) {
+    if (out.votes[x] != out.votes[y]) return out.votes[x] > out.votes[y];
+    return cost[x] < cost[y];
+  });
+  out.n_filled_faces = greedy_complete(adj, wedges, in_mesh.data(), order, options.max_passes);
+  for (std::size_t f = 0; f < n_faces; ++f) {
+    if (alive[f] && !in_mesh[f]) out.state[f] = kUmbrella;
+  }
+  clock.lap("completion");
+
+  cleanup_and_orient(points, adj, in_mesh.data(), cost, out.flip, out.state.data());
+  clock.lap("cleanup");
+  // Holes filled: edge-connected groups of kept completion faces.
+  std::vector<Index> parent(n_faces);
+  std::iota(parent.begin(), parent.end(), 0);
+  std::vector<std::uint8_t> filled(n_faces, 0);
+  for (std::size_t f = 0; f < n_faces; ++f) filled[f] = in_mesh[f] && !agreed[f];
+  for (std::size_t e = 0; e < adj.edge_a.size(); ++e) {
+    Index first = -1;
+    for (Index i = adj.ef_offset[e]; i < adj.ef_offset[e + 1]; ++i) {
+      const Index g = adj.ef[i];
+      if (!filled[g]) continue;
+      if (first < 0) first = g;
+      else parent[find_root(parent, g)] = find_root(parent, first);
+    }
+  }
+  for (std::size_t f = 0; f < n_faces; ++f) {
+    if (filled[f] && find_root(parent, static_cast<Index>(f)) == static_cast<Index>(f)) {
+      ++out.n_holes_filled;
+    }
+  }
+  std::size_t kept_filled = 0;
+  for (std::size_t f = 0; f < n_faces; ++f) kept_filled += filled[f];
+  out.n_filled_faces = kept_filled;
+  return out;
+}
+
+}  // namespace filtering
+}  // namespace crustmesh

@@ -1,0 +1,287 @@
+"""`filter_crust`: from the raw crust to a manifold, oriented (and, on good samples, watertight)
+surface.
+
+Design
+------
+The raw crust of a good sample is already close to the surface: our measurements on uniform
+random samples of the built-in shapes show that every crust triangle lies within ~25 degrees of
+the pole vectors, and that the surplus (up to twice the faces of the true surface) comes from
+nearly flat Delaunay slivers whose four faces are all in the crust (both diagonals of a flat
+quadrilateral). The filter therefore spends its effort on choosing among near-coplanar
+alternatives and on guaranteeing the output rules, in this order:
+
+1. **Clean input** (NumPy). Degenerate faces (repeated index, or area below 1e-12 of the squared
+   longest edge) and exact duplicates (native) are dropped: rules "degenerate", "duplicate".
+2. **Normal filtering** (NumPy; Amenta, Bern & Kamvysselis 1998). A face survives when the angle
+   between its normal and the (unoriented) pole vector of each of its three vertices is at most
+   `max_angle_deg`: ``|cos| >= cos(max_angle_deg)`` at every vertex with a finite pole vector.
+   The default, 60 degrees, is the crust paper's kind of *large-angle* filter, not the cocone's
+   pi/8: pole vectors of real meshes' vertices (not epsilon-samples) and of samples next to sharp
+   creases deviate by 40-90 degrees from the true triangles' normals (fandisk: 90th percentile
+   44 degrees), so a tight angle opens holes no later step can close. Its job is to remove
+   triangles standing across the surface, whose tangent-plane projections (used below) degenerate.
+3. **Umbrellas** (native; Adamy, Giesen & John 2000/2002). In the tangent plane of each sample
+   (perpendicular to its pole vector) every candidate triangle at the sample is an angular wedge.
+   The sample's umbrella is the cycle of wedges that winds exactly once around it (a disk whose
+   projection does not fold) and minimises the sum of ``cost * angle`` over its wedges: the
+   weighting by angle makes one big triangle and two small ones covering the same angle
+   comparable. The cost of a triangle is ``R / h + 2 (1 - min |cos|)``: R its circumradius (the
+   radius of the smallest ball through its vertices, the "small empty ball" preference), h the
+   mean nearest-candidate-neighbour distance of its vertices, and the alignment term. The exact
+   minimum is found by a shortest path over the angularly sorted neighbours, started at every
+   wedge that crosses a reference ray. A vertex whose candidates leave an empty half-plane, or
+   that has no once-winding cycle (a real boundary, a sharp corner the pole vector misjudges), gets
+   no umbrella (`FilterResult.no_umbrella`) and abstains. A triangle is *agreed* when all its
+   voting vertices (at least two) chose it.
+4. **Sharp edges** (native; Amenta, Choi, Dey & Leekha 2000). Repeatedly remove candidates at an
+   edge with a single candidate or whose candidates all fit a wedge narrower than
+   `sharp_angle_deg`, except agreed triangles: protecting them keeps the pruning from eating the
+   surface from a real boundary (the bunny's base) or from a missing triangle inward.
+5. **Outer sheet** (native). Walk the outside of the candidate complex from, per
+   vertex-connected component, the triangle a ray from +x meets first, crossing each edge to the
+   next candidate in the angular order around the edge on the outer side. Candidates never reached
+   from either side (inner sheets, the lower faces of flat slivers) are removed.
+6. **Umbrellas again and completion** (native). Umbrellas are recomputed on the survivors; the
+   agreed triangles form the start set and the remaining candidates are added greedily, most
+   votes first, then cheapest, whenever every corner keeps a valid partial fan (each edge in at
+   most two faces, wedges not overlapping in the tangent plane, consistent ccw order, a fan closing
+   into a disk only if it is its vertex's only fan). This fills the holes left where umbrellas
+   disagree, with candidate triangles, without breaking the rules.
+7. **Cleanup and orientation** (native). Until nothing changes: an edge in more than two faces
+   keeps its two cheapest ("edge"); a vertex whose faces form several fans keeps the largest
+   ("vertex"); a breadth-first orientation over the manifold edges removes each face that
+   conflicts with its already oriented neighbours ("orientation"). Every round removes faces or
+   stops, so it terminates, and at the fixpoint the output rules hold by construction, whatever
+   the input. Finally each component is turned so that the face a ray from +x meets first faces
+   +x: outward, from the geometry, per component.
+
+Guarantees: for any input that does not raise, every edge is in at most two output faces, every
+vertex's faces form one fan (a disk, or a half-disk on a boundary), there are no duplicate or
+degenerate faces, and adjacent faces are consistently oriented. Watertightness is the goal on
+good samples, not a guarantee.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .._validation import as_faces, as_points
+from ..delaunay import native_module
+from ..errors import BackendUnavailableError
+
+logger = logging.getLogger(__name__)
+
+__all__ = ["FilterResult", "filter_crust"]
+
+# Native state codes (cpp/filtering.hpp) -> rule names.
+RULES = ("kept", "duplicate", "normal", "sharp_edge", "outer_sheet", "umbrella", "edge",
+         "vertex", "orientation")
+
+
+@dataclass(frozen=True, repr=False)
+class FilterResult:
+    """What `filter_crust` kept, and why it removed the rest.
+
+    Attributes
+    ----------
+    faces : (F, 3) ndarray of int64
+        Kept faces as rows of the input points, consistently oriented, each component outward
+        (counter-clockwise seen from outside; positive signed volume on a closed surface).
+    removed : dict of str to int
+        Input faces removed, per rule, each face counted once under the first rule that removed
+        it: "degenerate", "duplicate", "normal", "sharp_edge", "outer_sheet", "umbrella" (a
+        candidate neither agreed by the umbrellas nor admitted by the completion), "edge",
+        "vertex", "orientation" (the final cleanup).
+    n_holes_filled : int
+        Edge-connected groups of kept faces added by the completion step (each closes, or helps
+        close, one hole of the agreed umbrellas).
+    n_faces_filled : int
+        Kept faces added by the completion step.
+    no_umbrella : (N,) ndarray of bool
+        Vertices that could not get an umbrella from their surviving candidates (including
+        vertices with no candidate at all).
+    kept : (K,) ndarray of int64
+        Row of the input `faces` each output face comes from.
+    timings : dict of str to float
+        Wall-clock seconds per step.
+    """
+
+    faces: np.ndarray
+    removed: dict[str, int]
+    n_holes_filled: int
+    n_faces_filled: int
+    no_umbrella: np.ndarray
+    kept: np.ndarray
+    timings: dict[str, float] = field(default_factory=dict)
+
+    def __repr__(self) -> str:
+        removed = ", ".join(f"{k} {v}" for k, v in self.removed.items() if v)
+        timings = ", ".join(f"{k} {v:.3f} s" for k, v in self.timings.items())
+        return (f"FilterResult(faces={len(self.faces)}, removed: {removed or 'none'}, "
+                f"holes filled {self.n_holes_filled} ({self.n_faces_filled} faces), "
+                f"no umbrella {int(self.no_umbrella.sum())}, timings: {timings})")
+
+
+def filter_crust(
+    points: ArrayLike,
+    faces: ArrayLike,
+    pole_vectors: ArrayLike,
+    *,
+    max_angle_deg: float = 60.0,
+    sharp_angle_deg: float = 30.0,
+    outer_sheet: bool = True,
+    fill_holes: bool = True,
+) -> FilterResult:
+    """Filter crust triangles into a manifold, consistently oriented surface.
+
+    Parameters
+    ----------
+    points : (N, 3) array_like of float
+        The samples (the crust's vertices), any units.
+    faces : (K, 3) array_like of int
+        Candidate triangles (the raw crust) as rows of `points`, in any vertex order.
+    pole_vectors : (N, 3) array_like of float
+        Unoriented normal estimates per sample (``Poles.vectors``); NaN rows are allowed (merged
+        duplicates): such a vertex neither vetoes a face in the normal test nor votes for one.
+    max_angle_deg : float
+        Largest angle, in degrees within (0, 90], between a face's normal and the pole vector of
+        each of its vertices. Default: 60 (see the module notes for why).
+    sharp_angle_deg : float
+        An edge whose candidate triangles all fit a wedge narrower than this (degrees, in
+        [0, 180)) is sharp; 0 turns the sharp-edge pruning off. Default: 30.
+    outer_sheet : bool
+        Keep only the candidates reached by the walk over the outside. Default: True.
+    fill_holes : bool
+        Complete the agreed umbrellas with further candidate triangles. Default: True.
+
+    Returns
+    -------
+    FilterResult
+
+    Raises
+    ------
+    ValueError
+        If a shape is wrong, an index is out of range, or an option is outside its range.
+    BackendUnavailableError
+        If the native module was not built.
+
+    Notes
+    -----
+    O(K log K) time, dominated by the native adjacency and umbrella steps; the per-vertex
+    umbrella search runs in parallel with TBB. The output rules hold for every input; see the
+    module documentation for the steps and the choices behind them.
+
+    References
+    ----------
+    N. Amenta, M. Bern, M. Kamvysselis, "A new Voronoi-based surface reconstruction algorithm",
+    SIGGRAPH 1998.
+    N. Amenta, S. Choi, T. K. Dey, N. Leekha, "A simple algorithm for homeomorphic surface
+    reconstruction", SoCG 2000 (the Cocone).
+    U. Adamy, J. Giesen, M. John, "Surface reconstruction using umbrella filters", Computational
+    Geometry 21 (2002) 63-86.
+    T. K. Dey, S. Goswami, "Tight Cocone: a water-tight surface reconstructor", SM 2003.
+
+    Examples
+    --------
+    >>> import crustmesh
+    >>> sample = crustmesh.datasets.sphere(2000, rng=0)
+    >>> crust = crustmesh.reconstruct(sample.points)
+    >>> result = filter_crust(sample.points, crust.faces, crust.vertex_data["pole_vector"])
+    >>> result.faces.shape[1]
+    3
+    """
+    started = time.perf_counter()
+    pts = as_points(points)
+    n = len(pts)
+    tri = as_faces(faces, n)
+    normals = np.asarray(pole_vectors, dtype=np.float64)
+    if normals.shape != (n, 3):
+        raise ValueError(f"pole_vectors must have shape ({n}, 3) like points; got {normals.shape}")
+    normals = np.ascontiguousarray(normals)
+    if not (0 < float(max_angle_deg) <= 90):
+        raise ValueError(f"max_angle_deg must lie in (0, 90]; got {max_angle_deg!r}")
+    if not (0 <= float(sharp_angle_deg) < 180):
+        raise ValueError(f"sharp_angle_deg must lie in [0, 180); got {sharp_angle_deg!r}")
+    native = native_module()
+    if native is None or not hasattr(native, "filter_crust"):
+        raise BackendUnavailableError(
+            "filter_crust needs the native module crustmesh._native; reinstall crustmesh with a "
+            "C++ compiler and libcgal-dev available"
+        )
+    timings: dict[str, float] = {}
+    removed = dict.fromkeys(RULES[1:], 0)
+    removed = {"degenerate": 0, **removed}
+
+    # 1-2. Per-triangle geometry, vectorised: degenerate faces, normal test, cost.
+    t0 = time.perf_counter()
+    keep_rows = (tri[:, 0] != tri[:, 1]) & (tri[:, 1] != tri[:, 2]) & (tri[:, 0] != tri[:, 2])
+    rows = np.flatnonzero(keep_rows)
+    tri = tri[rows]
+    a, b, c = pts[tri[:, 0]], pts[tri[:, 1]], pts[tri[:, 2]]
+    ab, bc, ca = b - a, c - b, a - c
+    cross = np.cross(ab, -ca)
+    double_area = np.sqrt(np.einsum("ij,ij->i", cross, cross))
+    lab = np.sqrt(np.einsum("ij,ij->i", ab, ab))
+    lbc = np.sqrt(np.einsum("ij,ij->i", bc, bc))
+    lca = np.sqrt(np.einsum("ij,ij->i", ca, ca))
+    longest = np.maximum(np.maximum(lab, lbc), lca)
+    flat = ~(double_area > 1e-12 * longest * longest)
+    removed["degenerate"] = int(len(keep_rows) - len(rows) + flat.sum())
+    if flat.any():
+        good = ~flat
+        rows, tri, cross, double_area = rows[good], tri[good], cross[good], double_area[good]
+        lab, lbc, lca = lab[good], lbc[good], lca[good]
+    unit = cross / double_area[:, None]
+    cosines = np.abs(np.einsum("ikj,ij->ik", normals[tri], unit))  # (F, 3), NaN without a pole
+    cos_min = np.fmin(np.fmin(cosines[:, 0], cosines[:, 1]), cosines[:, 2])
+    cos_min = np.where(np.isnan(cos_min), 1.0, cos_min)
+    alive = cos_min >= math.cos(math.radians(float(max_angle_deg))) - 1e-12
+    # Local spacing: the shortest candidate edge at each vertex.
+    spacing = np.full(n, np.inf)
+    lengths = np.concatenate([lab, lbc, lca])
+    ends = np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]])
+    np.minimum.at(spacing, ends[:, 0], lengths)
+    np.minimum.at(spacing, ends[:, 1], lengths)
+    h = spacing[tri].mean(axis=1)
+    circumradius = lab * lbc * lca / (2.0 * double_area)
+    cost = np.ascontiguousarray(circumradius / h + 2.0 * (1.0 - cos_min))
+    timings["geometry"] = time.perf_counter() - t0
+
+    # 3-7. Native graph work.
+    t0 = time.perf_counter()
+    out = native.filter_crust(
+        pts, np.ascontiguousarray(tri), normals, cost, alive.astype(np.uint8),
+        math.radians(float(sharp_angle_deg)), bool(outer_sheet), 4 if fill_holes else 0,
+    )
+    for name, seconds in out["timings"]:
+        timings[name] = timings.get(name, 0.0) + seconds
+    timings["native"] = time.perf_counter() - t0
+    state = np.asarray(out["state"])
+    counts = np.bincount(state, minlength=len(RULES))
+    for code, name in enumerate(RULES[1:], start=1):
+        removed[name] = int(counts[code])
+    kept = np.flatnonzero(state == 0)
+    flip = np.asarray(out["flip"])[kept].astype(bool)
+    result_faces = tri[kept].copy()
+    result_faces[flip] = result_faces[flip][:, ::-1]
+    used = np.zeros(n, dtype=bool)
+    no_umbrella = ~np.asarray(out["has_umbrella"]).astype(bool)
+    timings["total"] = time.perf_counter() - started
+    logger.info("filter_crust: %d of %d faces kept in %.2f s", len(kept), len(tri),
+                timings["total"])
+    del used
+    return FilterResult(
+        faces=np.ascontiguousarray(result_faces, dtype=np.int64),
+        removed=removed,
+        n_holes_filled=int(out["n_holes_filled"]),
+        n_faces_filled=int(out["n_filled_faces"]),
+        no_umbrella=no_umbrella,
+        kept=rows[kept].astype(np.int64),
+        timings=timings,
+    )
