@@ -4,3 +4,8 @@ from ._poles import Poles, compute_poles
 from ._voronoi import circumcentres
 
 __all__ = ["Poles", "circumcentres", "compute_poles"]
+from ._bad_poles import POLICIES, BadPoles, flag_bad_poles, kept_pole_indices
+from ._compat import COMPAT, PoleCount, count_poles
+
+__all__ += ["BadPoles", "COMPAT", "POLICIES", "PoleCount", "count_poles", "flag_bad_poles",
+            "kept_pole_indices"]
