@@ -82,6 +82,20 @@ def test_ascii_with_nan_and_multi_count_fields(tmp_path, rng):
     assert cloud.n_dropped == 4
 
 
+def test_unusual_other_fields_are_skipped_by_size(tmp_path, rng):
+    # A half-float and a 16-byte opaque field: not decodable, but only their size matters.
+    dtype = np.dtype([("h", "<f2"), ("x", "<f4"), ("blob", "V16"), ("y", "<f4"), ("z", "<f4")])
+    rec = np.zeros(20, dtype)
+    for axis in "xyz":
+        rec[axis] = rng.normal(size=20)
+    hdr = header(["h", "x", "blob", "y", "z"], [2, 4, 16, 4, 4], ["F", "F", "X", "F", "F"],
+                 [1, 1, 1, 1, 1], 20, "binary")
+    path = tmp_path / "odd.pcd"
+    path.write_bytes(hdr + rec.tobytes())
+    expected = np.column_stack([rec["x"], rec["y"], rec["z"]]).astype(np.float64)
+    np.testing.assert_array_equal(read_points(path).points, expected)
+
+
 def test_old_header_without_count_and_with_width_only(tmp_path):
     text = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nDATA ascii\n1 2 3\n4 5 6\n"
     path = tmp_path / "old.pcd"
@@ -161,6 +175,7 @@ def test_ascii_non_numeric(tmp_path):
         ("FIELDS x y z\nSIZE 4 4 2\nTYPE F F F\nPOINTS 1\nDATA ascii\n",
          r"field 'z': unsupported TYPE 'F' SIZE '2'"),
         ("FIELDS x y z\nSIZE 4 4 4\nTYPE F F Q\nPOINTS 1\nDATA ascii\n", "unsupported TYPE 'Q'"),
+        ("FIELDS x y z w\nSIZE 4 4 4 0\nTYPE F F F F\nPOINTS 1\nDATA ascii\n", "must be >= 1"),
         ("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 2 1\nPOINTS 1\nDATA ascii\n",
          "field 'y' has COUNT 2"),
         ("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nDATA ascii\n", "needs an integer POINTS"),

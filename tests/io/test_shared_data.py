@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from crustmesh.io import read_mesh, read_points
+from crustmesh.io import read_mesh, read_points, write_mesh
 
 # Bounding boxes as SOURCES.md states them; each value is checked to the decimals written there.
 BBOXES = {
@@ -117,3 +117,23 @@ def test_spot_is_not_split_at_uv_seams(shared_file):
 def test_bun000_range_grid_is_not_read_as_faces(shared_file):
     mesh = read_mesh(shared_file("bun000.ply"))
     assert mesh.n_vertices == 40256 and mesh.n_faces == 0
+
+
+@pytest.mark.parametrize("name", ["bunny.ply", "spot.obj"])
+@pytest.mark.parametrize(("suffix", "binary"), [(".ply", True), (".ply", False), (".obj", True),
+                                                (".off", True), (".stl", True), (".stl", False)])
+def test_real_meshes_survive_every_writer(shared_file, tmp_path, name, suffix, binary):
+    mesh = read_mesh(shared_file(name))
+    path = tmp_path / f"copy{suffix}"
+    write_mesh(path, mesh, binary=binary)
+    back = read_mesh(path)
+    if suffix == ".stl":  # a triangle soup: compare corner coordinates; binary is float32
+        expected = mesh.vertices.astype(np.float32) if binary else mesh.vertices
+        np.testing.assert_array_equal(back.vertices[back.faces], expected[mesh.faces])
+        assert back.n_vertices == len(np.unique(mesh.faces))
+    else:
+        np.testing.assert_array_equal(back.vertices, mesh.vertices)
+        np.testing.assert_array_equal(back.faces, mesh.faces)
+    if suffix == ".ply":
+        for key, values in mesh.vertex_data.items():
+            np.testing.assert_array_equal(back.vertex_data[key], values)

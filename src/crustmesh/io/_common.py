@@ -181,6 +181,27 @@ def fan_uniform(corners: np.ndarray) -> np.ndarray:
     return tris.reshape(-1, 3)
 
 
+def write_rows(fh, table: np.ndarray, fmt: str, chunk: int = 65536) -> None:
+    """Write each row of a 2-D array as one line, ``fmt % tuple(row)``, in blocks.
+
+    Formatting Python floats from ``tolist()`` is about twice as fast as `numpy.savetxt`, and
+    ``%.17g`` keeps float64 exact.
+
+    Parameters
+    ----------
+    fh : BinaryIO
+        Open output.
+    table : (R, C) ndarray
+        The rows.
+    fmt : str
+        A format with C conversions and no line break (one is appended).
+    """
+    line = fmt + "\n"
+    for start in range(0, len(table), chunk):
+        rows = table[start:start + chunk].tolist()
+        fh.write("".join([line % tuple(row) for row in rows]).encode("ascii"))
+
+
 def merge_duplicate_vertices(coords: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Index a triangle soup by merging identical coordinates, in order of first appearance.
 
@@ -195,16 +216,24 @@ def merge_duplicate_vertices(coords: np.ndarray) -> tuple[np.ndarray, np.ndarray
         Distinct coordinates, in the order they first appear (``-0.0`` counts as ``0.0``).
     faces : (K, 3) ndarray of int64
     """
-    coords = np.asarray(coords, dtype=np.float64) + 0.0  # folds -0.0 into 0.0
-    if len(coords) == 0:
+    coords = np.asarray(coords, dtype=np.float64).reshape(-1, 3) + 0.0  # folds -0.0 into 0.0
+    n = len(coords)
+    if n == 0:
         return np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64)
-    unique, first, inverse = np.unique(coords, axis=0, return_index=True, return_inverse=True)
-    order = np.argsort(first, kind="stable")
-    rank = np.empty_like(order)
-    rank[order] = np.arange(len(order))
-    vertices = np.ascontiguousarray(unique[order])
-    faces = rank[np.asarray(inverse).reshape(-1)].reshape(-1, 3).astype(np.int64)
-    return vertices, faces
+    # lexsort is stable, so the first row of each run of equal rows is its first appearance.
+    order = np.lexsort((coords[:, 2], coords[:, 1], coords[:, 0]))
+    ordered = coords[order]
+    starts = np.ones(n, dtype=bool)
+    starts[1:] = (ordered[1:] != ordered[:-1]).any(axis=1)
+    group = np.cumsum(starts) - 1
+    first = order[starts]
+    by_appearance = np.argsort(first, kind="stable")
+    rank = np.empty(len(first), dtype=np.int64)
+    rank[by_appearance] = np.arange(len(first))
+    inverse = np.empty(n, dtype=np.int64)
+    inverse[order] = rank[group]
+    vertices = np.ascontiguousarray(ordered[starts][by_appearance])
+    return vertices, inverse.reshape(-1, 3)
 
 
 def check_face_indices(faces: np.ndarray, n_vertices: int, path: Path, what: str = "face") -> None:

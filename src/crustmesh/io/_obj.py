@@ -31,6 +31,7 @@ from ._common import (
     parse_xyz_fields,
     read_bytes,
     strip_bom,
+    write_rows,
 )
 from ._pointcloud import PointCloud
 from ._registry import register_reader, register_writer
@@ -166,7 +167,7 @@ def write_obj_mesh(fh: BinaryIO, mesh, *, binary: bool = False) -> None:
     """
     fh.write(b"# written by crustmesh\n")
     if len(mesh.vertices):
-        np.savetxt(fh, mesh.vertices, fmt="v %.17g %.17g %.17g")
+        write_rows(fh, mesh.vertices, "v %.17g %.17g %.17g")
     normal = mesh.vertex_data.get("normal")
     has_normals = (
         normal is not None
@@ -174,14 +175,14 @@ def write_obj_mesh(fh: BinaryIO, mesh, *, binary: bool = False) -> None:
         and np.issubdtype(np.asarray(normal).dtype, np.number)
     )
     if has_normals and len(mesh.vertices):
-        np.savetxt(fh, np.asarray(normal, dtype=np.float64), fmt="vn %.17g %.17g %.17g")
+        write_rows(fh, np.asarray(normal, dtype=np.float64), "vn %.17g %.17g %.17g")
     if len(mesh.faces):
         one = mesh.faces + 1
         if has_normals:
             table = np.repeat(one, 2, axis=1)
-            np.savetxt(fh, table, fmt="f %d//%d %d//%d %d//%d")
+            write_rows(fh, table, "f %d//%d %d//%d %d//%d")
         else:
-            np.savetxt(fh, one, fmt="f %d %d %d")
+            write_rows(fh, one, "f %d %d %d")
 
 
 register_reader(".obj", name="obj", points=read_obj_points, mesh=read_obj_mesh)

@@ -30,6 +30,7 @@ from ._common import (
     parse_xyz_fields,
     read_bytes,
     strip_bom,
+    write_rows,
 )
 from ._pointcloud import PointCloud
 from ._registry import register_reader, register_writer
@@ -240,10 +241,10 @@ def write_off_mesh(fh: BinaryIO, mesh, *, binary: bool = False) -> None:
         Ignored: only ASCII OFF is written.
     """
     fh.write(f"OFF\n{len(mesh.vertices)} {len(mesh.faces)} 0\n".encode("ascii"))
-    np.savetxt(fh, mesh.vertices, fmt="%.17g", delimiter=" ")
+    write_rows(fh, mesh.vertices, "%.17g %.17g %.17g")
     if len(mesh.faces):
         table = np.column_stack([np.full(len(mesh.faces), 3, dtype=np.int64), mesh.faces])
-        np.savetxt(fh, table, fmt="%d", delimiter=" ")
+        write_rows(fh, table, "%d %d %d %d")
 
 
 register_reader(".off", name="off", points=read_off_points, mesh=read_off_mesh)

@@ -113,10 +113,15 @@ def _parse_header(raw: bytes, path: Path) -> _Header:
             raise ReadError(
                 f"{path}: PCD field {name!r}: SIZE {size!r} and COUNT {count!r} must be integers"
             ) from None
-        if (field.type, field.size) not in _TYPES or field.count < 1:
+        if field.size < 1 or field.count < 1:
             raise ReadError(
-                f"{path}: PCD field {name!r}: unsupported TYPE {kind!r} SIZE {size!r} COUNT "
-                f"{count!r} (TYPE is F, I or U; SIZE 1, 2, 4 or 8; F only 4 or 8)"
+                f"{path}: PCD field {name!r}: SIZE {size!r} and COUNT {count!r} must be >= 1"
+            )
+        # Fields other than x, y, z are skipped by their byte size, whatever their type.
+        if name in ("x", "y", "z") and (field.type, field.size) not in _TYPES:
+            raise ReadError(
+                f"{path}: PCD field {name!r}: unsupported TYPE {kind!r} SIZE {size!r} (TYPE is "
+                "F, I or U; SIZE 1, 2, 4 or 8; F only 4 or 8)"
             )
         fields.append(field)
     for axis in "xyz":

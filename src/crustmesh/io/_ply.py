@@ -31,6 +31,7 @@ from ._common import (
     fan_triangulate,
     loadtxt_fast,
     read_bytes,
+    write_rows,
 )
 from ._pointcloud import PointCloud
 from ._registry import register_reader, register_writer
@@ -739,7 +740,7 @@ def _write_ascii_block(fh: BinaryIO, cols: list) -> None:
         return
     table = np.column_stack([np.asarray(v, dtype=np.float64) for _, _, v in cols])
     fmt = ["%.17g" if code == "f8" else "%.9g" if code == "f4" else "%d" for _, code, _ in cols]
-    np.savetxt(fh, table, fmt=fmt, delimiter=" ")
+    write_rows(fh, table, " ".join(fmt))
 
 
 def write_ply_mesh(fh: BinaryIO, mesh, *, binary: bool = True) -> None:

@@ -21,7 +21,13 @@ import numpy as np
 
 from .._mesh import Mesh
 from ..errors import ReadError
-from ._common import check_finite, merge_duplicate_vertices, parse_number, read_bytes
+from ._common import (
+    check_finite,
+    merge_duplicate_vertices,
+    parse_number,
+    read_bytes,
+    write_rows,
+)
 from ._pointcloud import PointCloud
 from ._registry import register_reader, register_writer
 
@@ -207,7 +213,7 @@ def write_stl_mesh(fh: BinaryIO, mesh, *, binary: bool = True) -> None:
             "  vertex %.17g %.17g %.17g\n  vertex %.17g %.17g %.17g\n"
             "  vertex %.17g %.17g %.17g\n endloop\nendfacet"
         )
-        np.savetxt(fh, table, fmt=fmt)
+        write_rows(fh, table, fmt)
     fh.write(b"endsolid crustmesh\n")
 
 

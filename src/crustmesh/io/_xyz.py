@@ -24,6 +24,7 @@ from ._common import (
     parse_xyz_fields,
     read_bytes,
     strip_bom,
+    write_rows,
 )
 from ._pointcloud import PointCloud
 from ._registry import register_reader, register_writer
@@ -225,7 +226,7 @@ def write_xyz(fh: BinaryIO, points: np.ndarray, *, binary: bool = False) -> None
     binary : bool
         Ignored: the format is text.
     """
-    np.savetxt(fh, points, fmt="%.17g", delimiter=" ")
+    write_rows(fh, points, "%.17g %.17g %.17g")
 
 
 def _read_xyz(path: Path) -> PointCloud:
