@@ -62,6 +62,13 @@ def test_negative_indices_are_relative_to_the_vertices_so_far(tmp_path):
     np.testing.assert_array_equal(read_mesh(write(tmp_path, text)).faces, [[0, 1, 2], [0, 3, 1]])
 
 
+def test_forward_references_are_allowed(tmp_path):
+    text = "v 0 0 0\nf 1 2 3\nf -1 2 3 4\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+    np.testing.assert_array_equal(
+        read_mesh(write(tmp_path, text)).faces, [[0, 1, 2], [0, 1, 2], [0, 2, 3]]
+    )
+
+
 def test_read_points_ignores_faces(tmp_path):
     text = "v 1 2 3\nvn 0 0 1\nv 4 5 6\nf 1 2 7\n"
     cloud = read_points(write(tmp_path, text))
@@ -77,7 +84,7 @@ def test_read_points_ignores_faces(tmp_path):
         ("v 0 0 0\nv 1 0\n", r"line 2: expected at least 3 numbers .* found 2"),
         ("v 0 0 0\nv 1 x 0\n", r"line 2, column 2: 'x' is not a number"),
         ("v 0 0 0\nv 1 nan 0\n", r"line 2, column 2: non-finite value 'nan'"),
-        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", r"line 4: vertex index 4 is out of range; 3"),
+        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", r"line 4: vertex index 4 is out of range for 3"),
         ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", r"line 4: vertex index 0 is invalid"),
         ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf -4 1 2\n", r"line 4: vertex index -4 is out of range"),
         ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n", r"line 4: a face needs at least 3 vertices"),

@@ -69,6 +69,7 @@ def _slow(data: bytes, path: Path, need_faces: bool):
     vertices: list[list[float]] = []
     counts: list[int] = []
     flat: list[int] = []
+    total = len(_V_LINES.findall(data))
     text = data.decode("utf-8", errors="replace")
     for lineno, raw in enumerate(text.splitlines(), start=1):
         line = raw.split("#", 1)[0]
@@ -93,12 +94,20 @@ def _slow(data: bytes, path: Path, need_faces: bool):
                         f"{path}: line {lineno}: vertex index 0 is invalid (OBJ "
                         f"indices start at 1): {raw.strip()!r}"
                     )
-                resolved = index - 1 if index > 0 else nv + index
-                if not 0 <= resolved < nv:
-                    raise ReadError(
-                        f"{path}: line {lineno}: vertex index {index} is out of range; "
-                        f"{nv} positions are defined before this face"
-                    )
+                if index > 0:  # absolute; may refer forward to a later "v" line
+                    resolved = index - 1
+                    if resolved >= total:
+                        raise ReadError(
+                            f"{path}: line {lineno}: vertex index {index} is out of range for "
+                            f"{total} positions"
+                        )
+                else:  # relative to the positions defined so far
+                    resolved = nv + index
+                    if resolved < 0:
+                        raise ReadError(
+                            f"{path}: line {lineno}: vertex index {index} is out of range; "
+                            f"{nv} positions are defined before this face"
+                        )
                 flat.append(resolved)
             counts.append(len(corners))
     points = np.array(vertices, dtype=np.float64).reshape(-1, 3)

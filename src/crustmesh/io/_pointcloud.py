@@ -27,6 +27,7 @@ class PointCloud:
         non-finite values with a `ReadError`.
     n_rows : int
         Points (rows, vertices, cells) the file declared or held, ``N + n_dropped``.
+        Default (or any negative value): computed as ``N + n_dropped``.
 
     Notes
     -----
@@ -55,7 +56,11 @@ class PointCloud:
     def __array__(self, dtype: np.dtype | None = None, copy: bool | None = None) -> np.ndarray:
         if copy:
             return np.array(self.points, dtype=dtype, copy=True)
-        return self.points if dtype is None else self.points.astype(dtype, copy=False)
+        if dtype is None or np.dtype(dtype) == self.points.dtype:
+            return self.points
+        if copy is False:
+            raise ValueError(f"cannot convert the float64 points to {dtype} without a copy")
+        return self.points.astype(dtype)
 
     def __repr__(self) -> str:
         return (
