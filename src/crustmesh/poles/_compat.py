@@ -254,15 +254,21 @@ class PowerCrustCounter:
     def count(self, threshold: float) -> PoleCount:
         """Return the program's "bad poles" and "num_poles" for ``-R threshold``."""
         r = check_threshold(threshold)
-        n = self.n_points
-        lfs = lfs_lower_bound(*self._incidences, n, r)
-        has_second = self.second >= 0
-        with np.errstate(invalid="ignore"):
-            bad = has_second & (self._second_radius < lfs)
+        bad = self.bad_samples(r)
         output, counted_bad = self._output(bad)
         return PoleCount(r, int(np.count_nonzero(counted_bad)), int(np.count_nonzero(output)),
-                         int(np.count_nonzero(bad)), "powercrust", self.backend, n,
+                         int(np.count_nonzero(bad)), "powercrust", self.backend, self.n_points,
                          self.n_duplicates)
+
+    def lfs_bound(self, threshold: float) -> np.ndarray:
+        """Return the (N,) lfs lower bound at each sample for ``-R threshold`` (0 if none)."""
+        return lfs_lower_bound(*self._incidences, self.n_points, check_threshold(threshold))
+
+    def bad_samples(self, threshold: float) -> np.ndarray:
+        """Return (N,) bool: samples whose second pole is closer than the lfs bound."""
+        lfs = self.lfs_bound(threshold)
+        with np.errstate(invalid="ignore"):
+            return (self.second >= 0) & (self._second_radius < lfs)
 
     def _output(self, bad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(M,) bool Voronoi vertices output and (N,) bool second poles counted as bad.
