@@ -1,4 +1,4 @@
-"""Fixtures for the quality tests: the shared data meshes.
+"""Fixtures for the quality tests: the shared data meshes (on top of ``shared_file``).
 
 Until ``crustmesh.io`` lands, `load_mesh` falls back to a tiny reader of the ASCII PLY / OFF / OBJ
 files in shared/data (positions and triangles only).
@@ -6,22 +6,10 @@ files in shared/data (positions and triangles only).
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import numpy as np
 import pytest
-
-
-def _data_dir() -> Path | None:
-    env = os.environ.get("CRUSTMESH_DATA")
-    candidates = [Path(env)] if env else []
-    here = Path(__file__).resolve()
-    candidates += [p / "shared" / "data" for p in here.parents] + [Path("/work/shared/data")]
-    for c in candidates:
-        if (c / "SOURCES.md").is_file() or (c / "bunny.ply").is_file():
-            return c
-    return None
 
 
 def _read_ascii_mesh(path: Path) -> tuple[np.ndarray, np.ndarray]:
@@ -66,23 +54,13 @@ def load_mesh(path: Path) -> tuple[np.ndarray, np.ndarray]:
 
 
 @pytest.fixture(scope="session")
-def shared_data_dir() -> Path:
-    found = _data_dir()
-    if found is None:
-        pytest.skip("shared test data not found (set CRUSTMESH_DATA to the shared/data folder)")
-    return found
-
-
-@pytest.fixture(scope="session")
-def shared_mesh(shared_data_dir):
+def shared_mesh(shared_file):
+    """Return a function ``name -> (vertices, faces)`` that skips when the file is missing."""
     cache: dict[str, tuple[np.ndarray, np.ndarray]] = {}
 
     def get(name: str) -> tuple[np.ndarray, np.ndarray]:
-        path = shared_data_dir / name
-        if not path.is_file():
-            pytest.skip(f"{name} is not in {shared_data_dir}")
         if name not in cache:
-            cache[name] = load_mesh(path)
+            cache[name] = load_mesh(shared_file(name))
         return cache[name]
 
     return get
