@@ -29,7 +29,7 @@ void bind(nb::module_& m) {
       "filter_crust",
       [](const PointsArray& points, const FacesArray& faces, const PointsArray& normals,
          const VectorArray& cost, const MaskArray& alive, double sharp_wedge_rad,
-         bool outer_sheet, int max_passes) {
+         int outer_sheet, int max_passes) {
         const std::size_t n = points.shape(0), nf = faces.shape(0);
         if (normals.shape(0) != n) {
           throw std::invalid_argument("normals must have one row per point; got " +
@@ -76,6 +76,46 @@ void bind(nb::module_& m) {
       "(0 kept, 1 duplicate, 2 normal, 3 sharp_edge, 4 outer_sheet, 5 umbrella, 6 edge,\n"
       "7 vertex, 8 orientation), flip (F,) uint8, votes (F,) int8, has_umbrella (N,) uint8,\n"
       "n_filled_faces, n_holes_filled, timings [(step, seconds)].");
+
+  m.def(
+      "fill_holes",
+      [](const PointsArray& points, const FacesArray& faces, std::size_t max_edges) {
+        const std::size_t n = points.shape(0), nf = faces.shape(0);
+        filtering::check_faces(faces.data(), nf, n);
+        filtering::HoleFill out;
+        {
+          nb::gil_scoped_release release;
+          out = filtering::fill_holes(points.data(), n, faces.data(), nf, max_edges);
+        }
+        return nb::make_tuple(to_numpy<3>(std::move(out.faces)), out.n_loops, out.n_filled);
+      },
+      nb::arg("points"), nb::arg("faces"), nb::arg("max_edges"),
+      "Minimum-area triangulations (k, 3) of the boundary loops of at most max_edges edges of\n"
+      "an oriented manifold (F, 3) face set, adding no existing edge; returns (faces, loops\n"
+      "seen, loops filled).");
+
+  m.def(
+      "cleanup_faces",
+      [](const PointsArray& points, const FacesArray& faces, const VectorArray& cost) {
+        const std::size_t n = points.shape(0), nf = faces.shape(0);
+        if (cost.shape(0) != nf) {
+          throw std::invalid_argument("cost must have one entry per face (" +
+                                      std::to_string(nf) + ")");
+        }
+        filtering::FilterOutput out;
+        {
+          nb::gil_scoped_release release;
+          out = filtering::run_cleanup(points.data(), n, faces.data(), nf, cost.data());
+        }
+        nb::dict result;
+        result["state"] = vector_to_numpy<std::int8_t>(std::move(out.state));
+        result["flip"] = vector_to_numpy<std::uint8_t>(std::move(out.flip));
+        result["timings"] = out.timings;
+        return result;
+      },
+      nb::arg("points"), nb::arg("faces"), nb::arg("cost"),
+      "The final cleanup and outward orientation alone, on (F, 3) faces with (F,) costs (lower\n"
+      "is kept first); returns a dict with state and flip as filter_crust does.");
 }
 
 const RegisterBindings registered(bind);

@@ -102,7 +102,7 @@ std::array<std::size_t, 3> cleanup_and_orient(const double* points, const Adjace
 
 struct FilterOptions {
   double sharp_wedge_rad = 0.0;  // <= 0 turns the sharp-edge pruning off
-  bool outer_sheet = true;
+  int outer_sheet = 1;  // 0 off, 1 remove the inner candidates, 2 only rank them last
   int max_passes = 4;
 };
 
@@ -119,6 +119,23 @@ struct FilterOutput {
 FilterOutput run_filter(const double* points, std::size_t n_vertices, const Index* faces,
                         std::size_t n_faces, const double* normals, const double* cost,
                         const std::uint8_t* alive_in, const FilterOptions& options);
+
+// Cleanup only (dedupe, cleanup_and_orient) of a face set: state and flip as in run_filter.
+FilterOutput run_cleanup(const double* points, std::size_t n_vertices, const Index* faces,
+                         std::size_t n_faces, const double* cost);
+
+// ---- manifold_holes.cpp ----------------------------------------------------------------------
+
+struct HoleFill {
+  std::vector<Index> faces;  // (3 * k) new faces, oriented against their loop
+  std::size_t n_loops = 0;   // closed boundary loops of at most max_edges edges
+  std::size_t n_filled = 0;  // loops triangulated
+};
+
+// Closes every boundary loop of at most max_edges edges of an oriented manifold face set with the
+// minimum-area triangulation of the loop that adds no edge already present.
+HoleFill fill_holes(const double* points, std::size_t n_vertices, const Index* faces,
+                    std::size_t n_faces, std::size_t max_edges);
 
 }  // namespace filtering
 }  // namespace crustmesh

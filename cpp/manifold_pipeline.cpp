@@ -34,6 +34,27 @@ Index find_root(std::vector<Index>& parent, Index x) {
   return x;
 }
 
+// Exact duplicates (same vertex set): the first copy stays.
+void mark_duplicates(const Adjacency& adj, std::vector<std::int8_t>& state,
+                     std::vector<std::uint8_t>& alive) {
+  const Index* faces = adj.faces;
+  for (std::size_t e = 0; e < adj.edge_a.size(); ++e) {
+    const Index lo = adj.ef_offset[e], hi = adj.ef_offset[e + 1];
+    for (Index i = lo; i < hi; ++i) {
+      for (Index j = i + 1; j < hi; ++j) {
+        const Index f = adj.ef[i], g = adj.ef[j];
+        const Index sf = faces[3 * f] + faces[3 * f + 1] + faces[3 * f + 2];
+        const Index sg = faces[3 * g] + faces[3 * g + 1] + faces[3 * g + 2];
+        if (sf == sg && f != g) {
+          const Index later = std::max(f, g);
+          state[later] = kDuplicate;
+          alive[later] = 0;
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 
 FilterOutput run_filter(const double* points, std::size_t n_vertices, const Index* faces,
@@ -49,24 +70,7 @@ FilterOutput run_filter(const double* points, std::size_t n_vertices, const Inde
     alive[f] = alive_in[f] ? 1 : 0;
     if (!alive[f]) out.state[f] = kNormal;
   }
-  // Exact duplicates (same vertex set): keep the first.
-  for (std::size_t e = 0; e < adj.edge_a.size(); ++e) {
-    const Index lo = adj.ef_offset[e], hi = adj.ef_offset[e + 1];
-    for (Index i = lo; i < hi; ++i) {
-      for (Index j = i + 1; j < hi; ++j) {
-        const Index f = adj.ef[i], g = adj.ef[j];
-        const Index sf = faces[3 * f] + faces[3 * f + 1] + faces[3 * f + 2];
-        const Index sg = faces[3 * g] + faces[3 * g + 1] + faces[3 * g + 2];
-        if (sf == sg && f != g) {
-          const Index later = std::max(f, g);
-          if (out.state[later] != kDuplicate) {
-            out.state[later] = kDuplicate;
-            alive[later] = 0;
-          }
-        }
-      }
-    }
-  }
+  mark_duplicates(adj, out.state, alive);
   const Wedges wedges = corner_wedges(points, normals, adj);
   clock.lap("adjacency");
 
@@ -95,19 +99,25 @@ FilterOutput run_filter(const double* points, std::size_t n_vertices, const Inde
     }
     clock.lap("sharp_edge");
   }
-  if (options.outer_sheet) {
+  // The outer sheet: removed (outer_sheet == 1) or preferred (2) over the inner candidates.
+  std::vector<std::uint8_t> outer(n_faces, 1);
+  if (options.outer_sheet != 0) {
     const std::vector<Index> seeds = outside_seeds(points, adj, alive.data(), nullptr);
     const std::vector<std::uint8_t> visited = outer_walk(points, adj, alive.data(), seeds);
     for (std::size_t f = 0; f < n_faces; ++f) {
-      if (alive[f] && !visited[2 * f] && !visited[2 * f + 1]) {
+      outer[f] = visited[2 * f] || visited[2 * f + 1];
+      if (alive[f] && !outer[f] && options.outer_sheet == 1) {
         alive[f] = 0;
         out.state[f] = kOuterSheet;
       }
     }
     clock.lap("outer_sheet");
   }
-  const Umbrellas umbrellas = select_umbrellas(adj, wedges, alive.data(), cost);
+  std::vector<std::uint8_t> voting(n_faces);
+  for (std::size_t f = 0; f < n_faces; ++f) voting[f] = alive[f] && outer[f];
+  const Umbrellas umbrellas = select_umbrellas(adj, wedges, voting.data(), cost);
   agreed_from(umbrellas, agreed);
+  for (std::size_t f = 0; f < n_faces; ++f) agreed[f] = agreed[f] && voting[f];
   out.has_umbrella = umbrellas.has_umbrella;
   out.votes.assign(n_faces, 0);
   for (std::size_t f = 0; f < n_faces; ++f) {
@@ -115,13 +125,15 @@ FilterOutput run_filter(const double* points, std::size_t n_vertices, const Inde
   }
   clock.lap("umbrella");
 
-  // Completion: the agreed faces, then the other candidates by votes and cost.
+  // Completion: the agreed faces, then the other candidates: outer sheet first, then by votes
+  // and cost.
   std::vector<std::uint8_t> in_mesh(agreed);
   std::vector<Index> order;
   for (std::size_t f = 0; f < n_faces; ++f) {
     if (alive[f] && !in_mesh[f]) order.push_back(static_cast<Index>(f));
   }
   std::stable_sort(order.begin(), order.end(), [&](Index x, Index y) {
+    if (outer[x] != outer[y]) return outer[x] > outer[y];
     if (out.votes[x] != out.votes[y]) return out.votes[x] > out.votes[y];
     return cost[x] < cost[y];
   });
@@ -155,6 +167,21 @@ FilterOutput run_filter(const double* points, std::size_t n_vertices, const Inde
   std::size_t kept_filled = 0;
   for (std::size_t f = 0; f < n_faces; ++f) kept_filled += filled[f];
   out.n_filled_faces = kept_filled;
+  return out;
+}
+
+FilterOutput run_cleanup(const double* points, std::size_t n_vertices, const Index* faces,
+                         std::size_t n_faces, const double* cost) {
+  FilterOutput out;
+  Stopwatch clock(out.timings);
+  check_faces(faces, n_faces, n_vertices);
+  const Adjacency adj = build_adjacency(faces, n_faces, n_vertices);
+  out.state.assign(n_faces, kKept);
+  std::vector<std::uint8_t> in_mesh(n_faces, 1);
+  mark_duplicates(adj, out.state, in_mesh);
+  clock.lap("adjacency");
+  cleanup_and_orient(points, adj, in_mesh.data(), cost, out.flip, out.state.data());
+  clock.lap("cleanup");
   return out;
 }
 

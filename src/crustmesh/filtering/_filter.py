@@ -106,8 +106,9 @@ class FilterResult:
     no_umbrella : (N,) ndarray of bool
         Vertices that could not get an umbrella from their surviving candidates (including
         vertices with no candidate at all).
-    kept : (K,) ndarray of int64
-        Row of the input `faces` each output face comes from.
+    source : (F,) ndarray of int64
+        Row of the input `faces` each output face comes from; -1 for faces of the final hole
+        triangulation (not candidates).
     timings : dict of str to float
         Wall-clock seconds per step.
     """
@@ -117,7 +118,7 @@ class FilterResult:
     n_holes_filled: int
     n_faces_filled: int
     no_umbrella: np.ndarray
-    kept: np.ndarray
+    source: np.ndarray
     timings: dict[str, float] = field(default_factory=dict)
 
     def __repr__(self) -> str:
@@ -135,8 +136,9 @@ def filter_crust(
     *,
     max_angle_deg: float = 60.0,
     sharp_angle_deg: float = 30.0,
-    outer_sheet: bool = True,
+    outer_sheet: bool | str = "prefer",
     fill_holes: bool = True,
+    max_hole_edges: int = 20,
 ) -> FilterResult:
     """Filter crust triangles into a manifold, consistently oriented surface.
 
@@ -257,7 +259,7 @@ def filter_crust(
     t0 = time.perf_counter()
     out = native.filter_crust(
         pts, np.ascontiguousarray(tri), normals, cost, alive.astype(np.uint8),
-        math.radians(float(sharp_angle_deg)), bool(outer_sheet), 4 if fill_holes else 0,
+        math.radians(float(sharp_angle_deg)), {False: 0, True: 1, "prefer": 2}[outer_sheet], 4 if fill_holes else 0,
     )
     for name, seconds in out["timings"]:
         timings[name] = timings.get(name, 0.0) + seconds
@@ -267,21 +269,50 @@ def filter_crust(
     for code, name in enumerate(RULES[1:], start=1):
         removed[name] = int(counts[code])
     kept = np.flatnonzero(state == 0)
-    flip = np.asarray(out["flip"])[kept].astype(bool)
-    result_faces = tri[kept].copy()
-    result_faces[flip] = result_faces[flip][:, ::-1]
-    used = np.zeros(n, dtype=bool)
+    oriented = _apply_flip(tri[kept], np.asarray(out["flip"])[kept])
+    source = rows[kept]
+    n_holes_filled = int(out["n_holes_filled"])
+    n_faces_filled = int(out["n_filled_faces"])
+
+    # 8. Small holes left: minimum-area triangulations of their loops, then the cleanup again.
+    if fill_holes and max_hole_edges >= 3 and len(oriented):
+        t0 = time.perf_counter()
+        patch, _, n_loops_filled = native.fill_holes(pts, oriented, int(max_hole_edges))
+        patch = np.asarray(patch)
+        if len(patch):
+            both = np.concatenate([oriented, patch])
+            worst = float(cost.max()) + 1.0 if len(cost) else 1.0
+            both_cost = np.concatenate([cost[kept], np.full(len(patch), worst)])
+            again = native.cleanup_faces(pts, both, np.ascontiguousarray(both_cost))
+            state2 = np.asarray(again["state"])
+            lost = state2[: len(oriented)]
+            for code in np.unique(lost[lost != 0]):
+                removed[RULES[code]] += int((lost == code).sum())
+            keep2 = np.flatnonzero(state2 == 0)
+            oriented = _apply_flip(both[keep2], np.asarray(again["flip"])[keep2])
+            source = np.concatenate([source, np.full(len(patch), -1)])[keep2]
+            n_holes_filled += int(n_loops_filled)
+            n_faces_filled += int((keep2 >= len(kept)).sum())
+        timings["hole_filling"] = time.perf_counter() - t0
+
     no_umbrella = ~np.asarray(out["has_umbrella"]).astype(bool)
     timings["total"] = time.perf_counter() - started
-    logger.info("filter_crust: %d of %d faces kept in %.2f s", len(kept), len(tri),
+    logger.info("filter_crust: %d faces from %d candidates in %.2f s", len(oriented), len(tri),
                 timings["total"])
-    del used
     return FilterResult(
-        faces=np.ascontiguousarray(result_faces, dtype=np.int64),
+        faces=np.ascontiguousarray(oriented, dtype=np.int64),
         removed=removed,
-        n_holes_filled=int(out["n_holes_filled"]),
-        n_faces_filled=int(out["n_filled_faces"]),
+        n_holes_filled=n_holes_filled,
+        n_faces_filled=n_faces_filled,
         no_umbrella=no_umbrella,
-        kept=rows[kept].astype(np.int64),
+        source=np.asarray(source, dtype=np.int64),
         timings=timings,
     )
+
+
+def _apply_flip(faces: np.ndarray, flip: np.ndarray) -> np.ndarray:
+    """(F, 3) copy of `faces` with the rows where `flip` (F,) is set reversed."""
+    out = faces.copy()
+    rev = flip.astype(bool)
+    out[rev] = out[rev][:, ::-1]
+    return out
