@@ -135,10 +135,11 @@ def filter_crust(
     pole_vectors: ArrayLike,
     *,
     max_angle_deg: float = 60.0,
-    sharp_angle_deg: float = 30.0,
+    sharp_angle_deg: float = 0.0,
     outer_sheet: bool | str = "prefer",
     fill_holes: bool = True,
     max_hole_edges: int = 20,
+    normal_test: str = "any",
 ) -> FilterResult:
     """Filter crust triangles into a manifold, consistently oriented surface.
 
@@ -243,7 +244,10 @@ def filter_crust(
     cosines = np.abs(np.einsum("ikj,ij->ik", normals[tri], unit))  # (F, 3), NaN without a pole
     cos_min = np.fmin(np.fmin(cosines[:, 0], cosines[:, 1]), cosines[:, 2])
     cos_min = np.where(np.isnan(cos_min), 1.0, cos_min)
-    alive = cos_min >= math.cos(math.radians(float(max_angle_deg))) - 1e-12
+    cos_max = np.fmax(np.fmax(cosines[:, 0], cosines[:, 1]), cosines[:, 2])
+    cos_max = np.where(np.isnan(cos_max), 1.0, cos_max)
+    tested = cos_min if normal_test == "all" else cos_max
+    alive = tested >= math.cos(math.radians(float(max_angle_deg))) - 1e-12
     # Local spacing: the shortest candidate edge at each vertex.
     spacing = np.full(n, np.inf)
     lengths = np.concatenate([lab, lbc, lca])
