@@ -1,4 +1,3 @@
-import argparse
 import csv
 import inspect
 import json
@@ -9,28 +8,16 @@ import pytest
 import crustmesh
 from crustmesh.cli import _main, _poles_cmd
 from crustmesh.cli._poles_cmd import parse_thresholds
-from crustmesh.errors import CrustmeshError
 
 SEED = "0.5,0.55,0.58,0.6,0.62,0.65"
 
 
 def cli(argv):
-    """`crustmesh.cli.main` once it registers `poles`; until then the same parser and mapping."""
+    """`crustmesh.cli.main` once it registers `poles`; until then the module's own entry."""
     if "_poles_cmd" in getattr(_main, "_SUBCOMMANDS", ()):
         return _main.main(argv)
-    parser = argparse.ArgumentParser(prog="crustmesh")
-    parser.add_argument("-q", "--quiet", action="store_true")
-    parser.add_argument("-v", "--verbose", action="store_true")
-    _poles_cmd.register(parser.add_subparsers(dest="command", required=True))
-    try:
-        args = parser.parse_args(argv)
-    except SystemExit as exc:
-        return int(exc.code or 0)
-    try:
-        return int(args.run(args) or 0)
-    except (CrustmeshError, ValueError, TypeError, FileNotFoundError) as exc:
-        print(f"crustmesh {args.command}: error: {exc}", file=__import__("sys").stderr)
-        return 2
+    assert argv[0] == "poles"
+    return _poles_cmd.standalone_main(argv[1:])
 
 
 @pytest.fixture(scope="module")

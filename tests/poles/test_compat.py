@@ -80,6 +80,13 @@ def test_the_rounding_matters(knot):
 
 
 @needs_cgal
+def test_the_origin_row_is_a_sample(knot):
+    # knot.pts starts with "0 0 0"; the program counts it as a point, and so must we.
+    c = PowerCrustCounter(load(knot)[1:], backend="cgal")
+    assert counts(c, (0.5, 0.65)) == {0.5: (911, 1524), 0.65: (0, 2201)}
+
+
+@needs_cgal
 def test_counts_are_monotone_in_the_threshold(knot):
     c = counter(knot, "cgal")
     rs = np.round(np.arange(0.3, 1.21, 0.02), 2)

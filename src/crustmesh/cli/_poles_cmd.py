@@ -150,17 +150,22 @@ def parse_thresholds(spec: str) -> list[float]:
 
 def write_plots(sweep, prefix: str) -> list[Path]:
     """Write PREFIX_bad_poles.png/.svg and PREFIX_total_poles.png/.svg; return the paths."""
+    import matplotlib
+
     from ..io._atomic import atomic_output
 
     plot_pole_sweep = _plotter()
     figures = dict(zip(("bad_poles", "total_poles"), plot_pole_sweep(sweep), strict=True))
     paths = []
-    for name, fig in figures.items():
-        for ext in ("png", "svg"):
-            path = Path(f"{prefix}_{name}.{ext}")
-            with atomic_output(path) as handle:
-                fig.savefig(handle, format=ext, dpi=150)
-            paths.append(path)
+    # A fixed SVG id salt and no date: regenerating unchanged figures gives identical files.
+    with matplotlib.rc_context({"svg.hashsalt": "crustmesh"}):
+        for name, fig in figures.items():
+            for ext in ("png", "svg"):
+                path = Path(f"{prefix}_{name}.{ext}")
+                metadata = {"Date": None} if ext == "svg" else {"Software": None}
+                with atomic_output(path) as handle:
+                    fig.savefig(handle, format=ext, dpi=150, metadata=metadata)
+                paths.append(path)
     return paths
 
 
@@ -196,3 +201,31 @@ def _write_or_print(target: str, write, text) -> Path | None:
         print(text())
         return None
     return write(os.fspath(target))
+
+
+def standalone_main(argv=None) -> int:
+    """Run `poles` on its own (``python -m crustmesh.cli._poles_cmd INPUT ...``).
+
+    The same options and exit codes as ``crustmesh poles``: 0 success, 2 bad usage or input.
+    """
+    import argparse
+
+    from ..errors import CrustmeshError
+
+    parser = argparse.ArgumentParser(prog="crustmesh")
+    parser.add_argument("-q", "--quiet", action="store_true", help="no summary output")
+    parser.add_argument("-v", "--verbose", action="store_true", help="log every stage")
+    register(parser.add_subparsers(dest="command", required=True))
+    try:
+        args = parser.parse_args(["poles", *(sys.argv[1:] if argv is None else argv)])
+    except SystemExit as exc:
+        return int(exc.code or 0)
+    try:
+        return int(args.run(args) or 0)
+    except (CrustmeshError, ValueError, TypeError, FileNotFoundError, IsADirectoryError) as exc:
+        print(f"crustmesh poles: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(standalone_main())
