@@ -6,6 +6,7 @@ import pytest
 
 from crustmesh import datasets
 from crustmesh.delaunay import native_module
+from crustmesh.errors import DegenerateInputError
 from crustmesh.poles import COMPAT, PoleCount, count_poles
 from crustmesh.poles._compat import PowerCrustCounter, exactly_flat, powercrust_corners
 
@@ -162,6 +163,16 @@ def test_exactly_flat_tetrahedra():
     assert flat.tolist() == [True, False, False]
 
 
+def test_coplanar_input_and_rounding_duplicates_in_compat_mode():
+    # The bounding sites make a flat point set triangulable; rows equal after rounding merge.
+    square = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0.0]])
+    assert count_poles(square, compat="powercrust", backend="scipy").n_poles > 0
+    pts = datasets.torus(500, rng=0).points
+    twins = np.vstack([pts, pts[:10] + 2e-7])
+    result = count_poles(twins, compat="powercrust", backend="scipy")
+    assert result.n_points == 510 and 0 < result.n_duplicates <= 10
+
+
 def test_general_mode_on_a_torus():
     pts = datasets.torus(2000, noise=0.005, rng=1).points
     low, high = count_poles(pts, 0.4, backend="scipy"), count_poles(pts, 1.0, backend="scipy")
@@ -194,5 +205,11 @@ def test_invalid_input(kwargs, match):
 def test_invalid_points():
     with pytest.raises(ValueError, match=r"points must have shape \(N, 3\)"):
         count_poles(np.zeros((5, 2)), compat="powercrust")
+    with pytest.raises(ValueError, match=r"points must have shape \(N, 3\) with N >= 4"):
+        count_poles(np.eye(3), compat="powercrust")
+    with pytest.raises(DegenerateInputError, match=r"points must not all coincide"):
+        count_poles(np.ones((6, 3)) + 1e-7 * np.arange(6)[:, None], compat="powercrust")
+    with pytest.raises(DegenerateInputError, match=r"at least 4 distinct points"):
+        count_poles(np.ones((6, 3)), backend="scipy")
     with pytest.raises(ValueError, match=r"points must be finite"):
         count_poles([[0, 0, 0], [1, 0, np.nan], [0, 1, 0], [0, 0, 1]], compat="powercrust")

@@ -12,6 +12,7 @@ from numpy.typing import ArrayLike
 
 from .._validation import as_points, check_choice
 from ..delaunay import BACKENDS, delaunay_tetrahedra
+from ..errors import DegenerateInputError
 from ._bad_poles import (
     check_threshold,
     flag_from_incidences,
@@ -82,7 +83,7 @@ def count_poles(
     Parameters
     ----------
     points : (N, 3) array_like of float
-        Samples, every row used (exact duplicates are merged and get no poles).
+        Samples, N >= 4, every row used (exact duplicates are merged and get no poles).
     threshold : float
         Noise threshold r > 0; ``r >= 1`` turns the bad-pole test off. Default: 0.6.
     compat : {"powercrust"} or None
@@ -102,7 +103,8 @@ def count_poles(
     ValueError
         If `threshold` is not a finite number > 0, or `compat` or `backend` is unknown.
     DegenerateInputError
-        Without compat, if the points cannot be triangulated in 3D.
+        Without compat, if the points cannot be triangulated in 3D; with compat, if they all
+        coincide (the bounding sites make anything else triangulable).
 
     See Also
     --------
@@ -201,12 +203,17 @@ class PowerCrustCounter:
     compat = "powercrust"
 
     def __init__(self, points: ArrayLike, *, backend: str = "auto", rounding: bool = True) -> None:
-        raw = as_points(points)
+        raw = as_points(points, min_rows=4)
         n = len(raw)
         self.n_points = n
         scaled = raw * POWERCRUST_SCALE
         if rounding:  # False only to show what the rounding changes
             scaled = np.floor(scaled + 0.5)
+        if not np.ptp(scaled, axis=0).any():
+            raise DegenerateInputError(
+                f"points must not all coincide (after rounding to 1e-5); got {n} copies of "
+                f"{raw[0].tolist()}"
+            )
         corners = powercrust_corners(scaled)
         # Delaunay is scale-invariant, so triangulating the integers gives the program's
         # (exact, integer) triangulation; the geometry uses the values divided back.
