@@ -267,6 +267,19 @@ class PowerCrustCounter:
                          int(np.count_nonzero(bad)), "powercrust", self.backend, self.n_points,
                          self.n_duplicates)
 
+    def output_pole_indices(self, threshold: float) -> np.ndarray:
+        """Return the tetrahedra whose Voronoi vertices the program outputs, in its order.
+
+        Returns
+        -------
+        (P,) ndarray of int64
+            ``P == count(threshold).n_poles``; positions are ``voronoi_vertices[result]``.
+        """
+        bad = self.bad_samples(threshold)
+        earliest = self._earliest(bad)
+        output = np.flatnonzero(earliest != np.iinfo(np.int64).max)
+        return output[np.argsort(earliest[output], kind="stable")]
+
     def lfs_bound(self, threshold: float) -> np.ndarray:
         """Return the (N,) lfs lower bound at each sample for ``-R threshold`` (0 if none)."""
         return lfs_lower_bound(*self._incidences, self.n_points, check_threshold(threshold))
@@ -277,23 +290,30 @@ class PowerCrustCounter:
         with np.errstate(invalid="ignore"):
             return (self.second >= 0) & (self._second_radius < lfs)
 
-    def _output(self, bad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(M,) bool Voronoi vertices output and (N,) bool second poles counted as bad.
+    def _earliest(self, bad: np.ndarray) -> np.ndarray:
+        """(M,) int64: time of the first event that outputs each vertex (int64 max: never).
 
-        Sample i's first-pole event happens at time 2i, its second-pole event at 2i + 1. A
-        vertex is output by its earliest output-capable event (any first pole, a good second
-        pole); a bad second pole is counted only if no such event on its vertex came earlier.
+        Sample i's first-pole event happens at time 2i, its second-pole event at 2i + 1. Any
+        first pole and any good second pole output their vertex unless it is already output.
         """
-        never = np.iinfo(np.int64).max
-        earliest = np.full(self.n_tetrahedra, never, dtype=np.int64)
+        earliest = np.full(self.n_tetrahedra, np.iinfo(np.int64).max, dtype=np.int64)
         time = 2 * np.arange(self.n_points, dtype=np.int64)
         has_first = self.first >= 0
         np.minimum.at(earliest, self.first[has_first], time[has_first])
         good = (self.second >= 0) & ~bad
         np.minimum.at(earliest, self.second[good], time[good] + 1)
+        return earliest
+
+    def _output(self, bad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(M,) bool Voronoi vertices output and (N,) bool second poles counted as bad.
+
+        A bad second pole is counted only if no output event on its vertex came earlier.
+        """
+        earliest = self._earliest(bad)
+        time = 2 * np.arange(self.n_points, dtype=np.int64)
         counted = bad.copy()
         counted[bad] = time[bad] + 1 < earliest[self.second[bad]]
-        return earliest != never, counted
+        return earliest != np.iinfo(np.int64).max, counted
 
 
 def powercrust_corners(scaled: np.ndarray) -> np.ndarray:
