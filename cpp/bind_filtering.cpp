@@ -66,6 +66,7 @@ void bind(nb::module_& m) {
         result["has_umbrella"] = vector_to_numpy<std::uint8_t>(std::move(out.has_umbrella));
         result["n_filled_faces"] = out.n_filled_faces;
         result["n_holes_filled"] = out.n_holes_filled;
+        result["n_boundary_edges"] = out.n_boundary_edges;
         result["timings"] = out.timings;
         return result;
       },

@@ -144,6 +144,11 @@ FilterOutput run_filter(const double* points, std::size_t n_vertices, const Inde
   clock.lap("completion");
 
   cleanup_and_orient(points, adj, in_mesh.data(), cost, out.flip, out.state.data());
+  for (std::size_t e = 0; e < adj.edge_a.size(); ++e) {
+    int count = 0;
+    for (Index i = adj.ef_offset[e]; i < adj.ef_offset[e + 1]; ++i) count += in_mesh[adj.ef[i]];
+    out.n_boundary_edges += count == 1;
+  }
   clock.lap("cleanup");
   // Holes filled: edge-connected groups of kept completion faces.
   std::vector<Index> parent(n_faces);

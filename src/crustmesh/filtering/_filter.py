@@ -279,7 +279,7 @@ def filter_crust(
     n_faces_filled = int(out["n_filled_faces"])
 
     # 8. Small holes left: minimum-area triangulations of their loops, then the cleanup again.
-    if fill_holes and max_hole_edges >= 3 and len(oriented):
+    if fill_holes and max_hole_edges >= 3 and out["n_boundary_edges"] > 0:
         t0 = time.perf_counter()
         patch, _, n_loops_filled = native.fill_holes(pts, oriented, int(max_hole_edges))
         patch = np.asarray(patch)
