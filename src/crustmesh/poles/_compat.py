@@ -19,7 +19,7 @@ from ._bad_poles import (
     lfs_lower_bound,
     pole_incidences,
 )
-from ._poles import _farthest, compute_poles
+from ._poles import compute_poles
 from ._voronoi import circumcentres
 
 logger = logging.getLogger(__name__)
@@ -377,3 +377,15 @@ def _exact_orientation(corners: np.ndarray) -> Fraction:
     return (u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0])
             + u[2] * (v[0] * w[1] - v[1] * w[0]))
 
+
+def _farthest(
+    sample: np.ndarray, tet: np.ndarray, dist2: np.ndarray, mask: np.ndarray, n: int
+) -> np.ndarray:
+    """For each of n samples, the tetrahedron of largest dist2 among the masked incidences."""
+    best = np.full(n, -np.inf)
+    s, t, d = sample[mask], tet[mask], dist2[mask]
+    np.maximum.at(best, s, d)
+    winner = d == best[s]
+    out = np.full(n, -1, dtype=np.int64)
+    out[s[winner]] = t[winner]
+    return out
