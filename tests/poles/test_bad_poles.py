@@ -76,6 +76,7 @@ def test_bad_count_rises_with_absolute_noise_on_a_sparse_torus():
     assert (np.diff(counts) > 0).all(), counts
 
 
+@pytest.mark.slow  # four Delaunay triangulations of 20,000 points (~3 s idle)
 def test_bad_count_peaks_once_the_noise_exceeds_the_spacing():
     # torus(20000): spacing ~0.0032 of the diagonal. At sigma = 0.01 the noise is ~3 spacings,
     # the sample is a thick shell with round Voronoi cells, and the skinny-cell test flags
