@@ -4,9 +4,9 @@
 namespace crustmesh {
 
 std::vector<std::int64_t> sample_triangles(const double* xyz, std::size_t n,
-                                           std::size_t n_samples) {
+                                           std::size_t n_samples, bool parallel) {
   const IndexedPoints pts = indexed_points(xyz, n);
-  const auto dt = build_delaunay(pts);
+  const auto dt = build_delaunay(pts, parallel);
   require_full_dimension(*dt);
 
   const auto is_sample = [n_samples](const Delaunay::Vertex_handle& v) {

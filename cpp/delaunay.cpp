@@ -3,9 +3,9 @@
 
 namespace crustmesh {
 
-TetrahedraResult delaunay_tetrahedra(const double* xyz, std::size_t n) {
+TetrahedraResult delaunay_tetrahedra(const double* xyz, std::size_t n, bool parallel) {
   const IndexedPoints pts = indexed_points(xyz, n);
-  const auto dt = build_delaunay(pts);
+  const auto dt = build_delaunay(pts, parallel);
   require_full_dimension(*dt);
 
   TetrahedraResult out;

@@ -50,10 +50,15 @@ inline IndexedPoints indexed_points(const double* xyz, std::size_t n) {
   return out;
 }
 
-// Delaunay triangulation of the points, inserted in parallel when TBB is present.
-// Exact duplicates keep the first vertex CGAL meets; callers deduplicate beforehand.
-inline std::unique_ptr<Delaunay> build_delaunay(const IndexedPoints& pts) {
+// Delaunay triangulation of the points, inserted in parallel when TBB is present and
+// `parallel` is set. Exact duplicates keep the first vertex CGAL meets.
+inline std::unique_ptr<Delaunay> build_delaunay(const IndexedPoints& pts, bool parallel = kParallel) {
 #ifdef CRUSTMESH_WITH_TBB
+  if (!parallel) {
+    auto dt = std::make_unique<Delaunay>();
+    dt->insert(pts.begin(), pts.end());
+    return dt;
+  }
   CGAL::Bbox_3 box;
   for (const auto& p : pts) box += p.first.bbox();
   Delaunay::Lock_data_structure lock(box, 50);
@@ -61,6 +66,7 @@ inline std::unique_ptr<Delaunay> build_delaunay(const IndexedPoints& pts) {
   dt->insert(pts.begin(), pts.end());
   dt->set_lock_data_structure(nullptr);
 #else
+  (void)parallel;
   auto dt = std::make_unique<Delaunay>();
   dt->insert(pts.begin(), pts.end());
 #endif

@@ -1,6 +1,7 @@
 """Delaunay tetrahedralisation with interchangeable backends (CGAL, SciPy's Qhull)."""
 
-from ._backends import BACKENDS, delaunay_tetrahedra, native_module, resolve_backend
+from ._backends import BACKENDS, delaunay_tetrahedra, native_module, resolve_backend, use_parallel
 from ._triangulation import Triangulation
 
-__all__ = ["BACKENDS", "Triangulation", "delaunay_tetrahedra", "native_module", "resolve_backend"]
+__all__ = ["BACKENDS", "Triangulation", "delaunay_tetrahedra", "native_module", "resolve_backend",
+           "use_parallel"]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib
 import logging
+import os
 from typing import Literal
 
 import numpy as np
@@ -29,6 +30,15 @@ def native_module():
         return importlib.import_module("crustmesh._native")
     except ImportError:
         return None
+
+
+def use_parallel() -> bool:
+    """Whether CGAL inserts points with TBB threads: on when built with TBB, unless the
+    environment sets ``CRUSTMESH_PARALLEL=0`` (parallel insertion slows down badly when the
+    cores are already busy)."""
+    native = native_module()
+    return bool(native is not None and native.parallel
+                and os.environ.get("CRUSTMESH_PARALLEL", "1") != "0")
 
 
 def resolve_backend(backend: str) -> str:
@@ -118,7 +128,7 @@ def _first_copies(pts: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
 def _cgal(pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     native = native_module()
     try:
-        tets, nbrs, _ = native.delaunay_tetrahedra(pts)
+        tets, nbrs, _ = native.delaunay_tetrahedra(pts, use_parallel())
     except ArithmeticError as exc:
         raise DegenerateInputError(f"points cannot be triangulated in 3D: {exc}") from None
     return tets, nbrs

@@ -79,7 +79,8 @@ def compute_poles(triangulation: Triangulation) -> Poles:
 
     Notes
     -----
-    Vectorised over the 4M (sample, tetrahedron) incidences: O(M) time and memory.
+    Vectorised over the 4M (sample, tetrahedron) incidences, in chunks of about a million
+    tetrahedra: O(M) time, O(M) memory for the circumcentres and O(N) for the rest.
 
     References
     ----------
@@ -90,25 +91,23 @@ def compute_poles(triangulation: Triangulation) -> Poles:
     tets = triangulation.tetrahedra
     n = len(pts)
     centres = circumcentres(pts, tets)
-
-    sample = tets.ravel()
-    tet = np.repeat(np.arange(len(tets), dtype=np.int64), 4)
-    offset = centres[tet] - pts[sample]
-    dist2 = np.einsum("ij,ij->i", offset, offset)
-    valid = np.isfinite(dist2)
-
     on_hull = triangulation.on_hull
+
     vectors = np.full((n, 3), np.nan)
     vectors[on_hull] = _hull_normals(pts, triangulation.hull_facets)[on_hull]
-
-    interior = valid & ~on_hull[sample]
-    positive_index = _farthest(sample, tet, dist2, interior, n)
+    positive = _Farthest(n)
+    for sample, tet, offset, dist2 in _incidences(pts, tets, centres):
+        positive.update(sample, tet, dist2, ~on_hull[sample])
+    positive_index = positive.tet
     inner = positive_index >= 0
     vectors[inner] = centres[positive_index[inner]] - pts[inner]
     vectors /= np.linalg.norm(vectors, axis=1, keepdims=True)
 
-    side = np.einsum("ij,ij->i", offset, vectors[sample])
-    negative_index = _farthest(sample, tet, dist2, valid & (side < 0), n)
+    negative = _Farthest(n)
+    for sample, tet, offset, dist2 in _incidences(pts, tets, centres):
+        side = np.einsum("ij,ij->i", offset, vectors[sample])
+        negative.update(sample, tet, dist2, side < 0)
+    negative_index = negative.tet
 
     radii = np.full((n, 2), np.nan)
     radii[on_hull, 0] = np.inf
@@ -118,17 +117,36 @@ def compute_poles(triangulation: Triangulation) -> Poles:
     return Poles(centres, positive_index, negative_index, vectors, radii, on_hull)
 
 
-def _farthest(
-    sample: np.ndarray, tet: np.ndarray, dist2: np.ndarray, mask: np.ndarray, n: int
-) -> np.ndarray:
-    """For each of n samples, the tetrahedron of largest dist2 among the masked incidences."""
-    best = np.full(n, -np.inf)
-    s, t, d = sample[mask], tet[mask], dist2[mask]
-    np.maximum.at(best, s, d)
-    winner = d == best[s]
-    out = np.full(n, -1, dtype=np.int64)
-    out[s[winner]] = t[winner]
-    return out
+_CHUNK = 1 << 20  # tetrahedra per chunk: bounds the (sample, tetrahedron) temporaries
+
+
+def _incidences(pts: np.ndarray, tets: np.ndarray, centres: np.ndarray):
+    """Yield (sample, tet, offset (K, 3), dist2) for the finite circumcentres, chunk by chunk."""
+    for start in range(0, len(tets), _CHUNK):
+        stop = min(start + _CHUNK, len(tets))
+        sample = tets[start:stop].ravel()
+        tet = np.repeat(np.arange(start, stop, dtype=np.int64), 4)
+        offset = centres[tet] - pts[sample]
+        dist2 = np.einsum("ij,ij->i", offset, offset)
+        ok = np.isfinite(dist2)
+        yield sample[ok], tet[ok], offset[ok], dist2[ok]
+
+
+class _Farthest:
+    """Running argmax per sample of dist2 over chunks of incidences."""
+
+    def __init__(self, n: int) -> None:
+        self.dist2 = np.full(n, -np.inf)
+        self.tet = np.full(n, -1, dtype=np.int64)
+
+    def update(self, sample: np.ndarray, tet: np.ndarray, dist2: np.ndarray,
+               mask: np.ndarray) -> None:
+        s, t, d = sample[mask], tet[mask], dist2[mask]
+        local = np.full_like(self.dist2, -np.inf)
+        np.maximum.at(local, s, d)
+        win = (d == local[s]) & (d > self.dist2[s])
+        self.tet[s[win]] = t[win]
+        np.maximum(self.dist2, local, out=self.dist2)
 
 
 def _hull_normals(points: np.ndarray, facets: np.ndarray) -> np.ndarray:

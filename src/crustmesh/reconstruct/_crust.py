@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..delaunay import Triangulation, native_module
+from ..delaunay import Triangulation, native_module, use_parallel
 
 
 def crust_triangles(triangulation: Triangulation, pole_tetrahedra: np.ndarray,
@@ -38,7 +38,7 @@ def crust_triangles(triangulation: Triangulation, pole_tetrahedra: np.ndarray,
     poles = _bounded_poles(triangulation, pole_tetrahedra, centres)
     combined = np.concatenate([triangulation.points[samples], poles])
     if triangulation.backend == "cgal":
-        local = native_module().sample_triangles(combined, len(samples))
+        local = native_module().sample_triangles(combined, len(samples), use_parallel())
     else:
         local = _scipy_sample_triangles(combined, len(samples))
     return np.sort(samples[local], axis=1)
