@@ -10,7 +10,8 @@ import numpy as np
 
 def read_png(path) -> np.ndarray:
     """Return the image as an (H, W, C) uint8 array."""
-    data = open(path, "rb").read()
+    with open(path, "rb") as fh:
+        data = fh.read()
     if data[:8] != b"\x89PNG\r\n\x1a\n":
         raise ValueError(f"{path} is not a PNG file")
     pos, idat = 8, []
