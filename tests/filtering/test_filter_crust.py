@@ -69,7 +69,8 @@ def test_shape_hausdorff(shape_result):
 
 def test_result_fields(shape_result):
     _, _, _, points, result = shape_result
-    for rule in ("normal", "umbrella", "edge", "orientation", "outer_sheet", "sharp_edge", "vertex"):
+    rules = ("normal", "umbrella", "edge", "orientation", "outer_sheet", "sharp_edge", "vertex")
+    for rule in rules:
         assert rule in result.removed
     assert result.no_umbrella.shape == (len(points),)
     assert result.source.shape == (len(result.faces),)
@@ -100,15 +101,9 @@ def _real_mesh_case(shared_file, name):
     "name",
     [
         "spot.obj",
-        pytest.param(
-            "fertility.off",
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason="measured: watertight, genus 4, one component, but Hausdorff result->truth "
-                "0.5016% of the diagonal (truth->result 0.37%), just over the 0.5% bound: "
-                "the minimum-area patches of the last holes sag",
-            ),
-        ),
+        # Measured 0.34-0.50% result->truth over repeated runs: the raw crust of these
+        # (cospherical-rich) mesh vertices varies with CGAL's parallel insertion order.
+        "fertility.off",
         pytest.param("armadillo.obj", marks=pytest.mark.slow),
         pytest.param(
             "fandisk.off",
