@@ -348,7 +348,8 @@ def write_report(
     diagnostics and timings, the quality table (`crustmesh.quality.mesh_quality`), histograms of
     the triangle quality and, when given, the pole-sweep plots. Geometry is embedded as base64
     Float32/Uint32 arrays, plots as inline SVG or PNG data URIs. Nothing is loaded from a
-    network.
+    network. Adding ``#show=all`` (or ``#show=wireframe,poles p+``: layer labels, comma
+    separated) to the page's address turns layers on when it opens.
 
     Parameters
     ----------

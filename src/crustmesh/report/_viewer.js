@@ -199,8 +199,18 @@
     });
 
     // ---- controls ----
+    // "#show=all" or "#show=wireframe,poles p+" in the address turns layers on at start.
     var controls = document.getElementById("crustmesh-controls");
     var state = { wireframe: false };
+    var hash = decodeURIComponent((window.location.hash || "").replace(/^#/, ""));
+    if (hash.indexOf("show=") === 0) {
+      var wanted = hash.slice(5).split(",");
+      var all = wanted.indexOf("all") >= 0;
+      layers.forEach(function (layer) {
+        if (all || wanted.indexOf(layer.spec.label) >= 0) layer.visible = true;
+      });
+      state.wireframe = all || wanted.indexOf("wireframe") >= 0;
+    }
     function addToggle(label, checked, onChange, count) {
       var wrap = document.createElement("label");
       var box = document.createElement("input");
@@ -214,7 +224,7 @@
     layers.forEach(function (layer) {
       addToggle(layer.spec.label, layer.visible, function (on) { layer.visible = on; }, layer.spec.n);
       if (layer.wire) {
-        addToggle("wireframe", false, function (on) { state.wireframe = on; });
+        addToggle("wireframe", state.wireframe, function (on) { state.wireframe = on; });
       }
     });
 
@@ -249,7 +259,8 @@
       var e = eye();
       var view = lookAt(e, cam.target, [0, 1, 0]);
       var near = Math.max(cam.distance - 2 * radius, cam.distance * 0.01, 1e-6);
-      var proj = perspective(0.7, canvas.width / canvas.height, near, cam.distance + 2 * radius);
+      // The far plane leaves room for poles well outside the mesh's box.
+      var proj = perspective(0.7, canvas.width / canvas.height, near, cam.distance + 20 * radius);
       var mvp = multiply(proj, view);
       // A head light, a little above and to the right of the eye.
       var toEye = normalize(sub(e, cam.target));
