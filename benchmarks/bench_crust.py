@@ -1,0 +1,62 @@
+"""Delaunay (CGAL vs SciPy) and the crust on uniform torus samples.
+
+Prints, per size: the median native and SciPy Delaunay times and their ratio, the crust's total
+time (raw crust: Delaunay, poles, second Delaunay, extraction) as a multiple of one native
+Delaunay of the same input, and the crust's peak resident memory. Each measurement runs in a
+fresh process so peak memory is its own.
+
+    python benchmarks/bench_crust.py --sizes 10k,100k,1M
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from _common import parse_sizes, run_child
+
+CHILD = """
+import json, numpy as np
+from _common import median_time
+from crustmesh import datasets, reconstruct
+from crustmesh.delaunay import delaunay_tetrahedra
+points = datasets.torus({n}, rng=0).points
+out = {{}}
+if "{what}" == "native":
+    out["delaunay"] = median_time(lambda: delaunay_tetrahedra(points, backend="cgal"), {repeats})
+    mesh = []
+    out["crust"] = median_time(lambda: mesh.append(reconstruct(points, filter=None)), {repeats})
+    out["stages"] = mesh[-1].diagnostics.timings
+    out["tetrahedra"] = mesh[-1].diagnostics.n_tetrahedra
+else:
+    out["delaunay"] = median_time(lambda: delaunay_tetrahedra(points, backend="scipy"), {repeats})
+print(json.dumps(out))
+"""
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sizes", default="10k,100k,1M")
+    parser.add_argument("--repeats", type=int, default=3, help="repeats below 1M points")
+    parser.add_argument("--scipy-max", default="1M", help="largest size timed with SciPy")
+    args = parser.parse_args()
+    scipy_max = parse_sizes(args.scipy_max)[0]
+    header = (f"{'points':>9} {'tets/pt':>7} {'cgal s':>8} {'scipy s':>8} {'scipy/cgal':>10} "
+              f"{'crust s':>8} {'crust/cgal':>10} {'crust peak GB':>13}")
+    print(header)
+    print("-" * len(header))
+    for n in parse_sizes(args.sizes):
+        repeats = args.repeats if n < 1_000_000 else 1
+        native = run_child(CHILD.format(n=n, what="native", repeats=repeats))
+        scipy = (run_child(CHILD.format(n=n, what="scipy", repeats=repeats))
+                 if n <= scipy_max else None)
+        scipy_s = f"{scipy['delaunay']:8.2f}" if scipy else f"{'-':>8}"
+        ratio = f"{scipy['delaunay'] / native['delaunay']:10.1f}" if scipy else f"{'-':>10}"
+        print(f"{n:9d} {native['tetrahedra'] / n:7.1f} {native['delaunay']:8.2f} {scipy_s} {ratio} "
+              f"{native['crust']:8.2f} {native['crust'] / native['delaunay']:10.2f} "
+              f"{native['peak_gb']:13.2f}", flush=True)
+        stages = ", ".join(f"{k} {v:.2f}" for k, v in native["stages"].items())
+        print(f"{'':9} stages (s): {stages}", flush=True)
+
+
+if __name__ == "__main__":
+    main()
