@@ -150,12 +150,13 @@ def parse_thresholds(spec: str) -> list[float]:
 
 def write_plots(sweep, prefix: str) -> list[Path]:
     """Write PREFIX_bad_poles.png/.svg and PREFIX_total_poles.png/.svg; return the paths."""
+    from ..io._atomic import atomic_output
+    from ..report._sweep import plot_pole_sweep
+
+    # Raises BackendUnavailableError (exit 2, with the install hint) without matplotlib.
+    figures = dict(zip(("bad_poles", "total_poles"), plot_pole_sweep(sweep), strict=True))
     import matplotlib
 
-    from ..io._atomic import atomic_output
-
-    plot_pole_sweep = _plotter()
-    figures = dict(zip(("bad_poles", "total_poles"), plot_pole_sweep(sweep), strict=True))
     paths = []
     # A fixed SVG id salt and no date: regenerating unchanged figures gives identical files.
     with matplotlib.rc_context({"svg.hashsalt": "crustmesh"}):
@@ -167,17 +168,6 @@ def write_plots(sweep, prefix: str) -> list[Path]:
                     fig.savefig(handle, format=ext, dpi=150, metadata=metadata)
                 paths.append(path)
     return paths
-
-
-def _plotter():
-    """`crustmesh.report._sweep.plot_pole_sweep` when it exists, else the analysis one."""
-    try:
-        from ..report._sweep import plot_pole_sweep
-    except ModuleNotFoundError as exc:
-        if not (exc.name or "").startswith("crustmesh.report"):
-            raise
-        from ..analysis._plots import plot_pole_sweep
-    return plot_pole_sweep
 
 
 def _reconstructor(backend: str):
