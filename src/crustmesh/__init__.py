@@ -5,7 +5,7 @@ The main entry point is `reconstruct`; `datasets` holds analytic test shapes.
 
 from importlib.metadata import PackageNotFoundError, version
 
-from . import datasets
+from . import datasets, io
 from ._diagnostics import Diagnostics
 from ._mesh import Mesh
 from .delaunay import Triangulation, delaunay_tetrahedra
@@ -17,6 +17,7 @@ from .errors import (
     ReadError,
     WriteError,
 )
+from .io import read_mesh, read_points, write_mesh, write_points
 from .poles import Poles, compute_poles
 from .reconstruct import reconstruct
 
@@ -28,5 +29,6 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
 __all__ = [
     "BackendUnavailableError", "CrustmeshError", "CrustmeshWarning", "DegenerateInputError",
     "Diagnostics", "Mesh", "Poles", "ReadError", "Triangulation", "WriteError", "compute_poles",
-    "datasets", "delaunay_tetrahedra", "reconstruct",
+    "datasets", "delaunay_tetrahedra", "io", "read_mesh", "read_points", "reconstruct",
+    "write_mesh", "write_points",
 ]

@@ -1,0 +1,75 @@
+import json
+
+import numpy as np
+import pytest
+
+from crustmesh import datasets, read_mesh
+from crustmesh.cli import main
+from crustmesh.io import write_points
+
+
+@pytest.fixture
+def torus_file(tmp_path):
+    path = tmp_path / "torus.xyz"
+    write_points(path, datasets.torus(3000, rng=0).points)
+    return path
+
+
+def test_reconstruct_end_to_end(torus_file, tmp_path, capsys):
+    out = tmp_path / "torus.ply"
+    assert main(["reconstruct", str(torus_file), "-o", str(out)]) == 0
+    summary = capsys.readouterr().out
+    assert "3000 points" in summary and "triangles" in summary
+    mesh = read_mesh(out)
+    assert mesh.n_vertices == 3000 and mesh.n_faces > 5000
+
+
+def test_json_diagnostics(torus_file, tmp_path, capsys):
+    report = tmp_path / "d.json"
+    code = main(["-q", "reconstruct", str(torus_file), "-o", str(tmp_path / "t.obj"),
+                 "--json", str(report)])
+    assert code == 0
+    assert capsys.readouterr().out == ""  # --quiet prints nothing
+    data = json.loads(report.read_text())
+    assert data["n_points"] == 3000 and data["backend"] in {"cgal", "scipy"}
+
+
+def test_demo_writes_to_the_current_folder(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(["-q", "demo", "--points", "2000"]) == 0
+    mesh = read_mesh(tmp_path / "crustmesh-demo-knot.ply")
+    assert mesh.n_vertices == 2000
+
+
+def test_info(capsys):
+    assert main(["info"]) == 0
+    out = capsys.readouterr().out
+    assert "crustmesh" in out and "backend (auto)" in out
+
+
+def test_exit_codes(tmp_path, capsys):
+    assert main([]) == 2  # no subcommand: usage error
+    assert main(["reconstruct"]) == 2  # missing arguments
+    assert main(["reconstruct", str(tmp_path / "missing.xyz"), "-o", str(tmp_path / "o.ply")]) == 2
+    assert "missing.xyz" in capsys.readouterr().err
+    bad = tmp_path / "bad.xyz"
+    bad.write_text("0 0 0\n1 0 0\n0 1 oops\n0 0 1\n")
+    assert main(["reconstruct", str(bad), "-o", str(tmp_path / "o.ply")]) == 2
+    err = capsys.readouterr().err
+    assert "line 3" in err and "oops" in err
+    flat = tmp_path / "flat.xyz"
+    write_points(flat, np.c_[np.random.default_rng(0).random((20, 2)), np.zeros(20)])
+    assert main(["reconstruct", str(flat), "-o", str(tmp_path / "o.ply")]) == 2
+    assert "coplanar" in capsys.readouterr().err
+    assert not (tmp_path / "o.ply").exists()  # nothing half-written
+
+
+def test_internal_errors_exit_1(torus_file, tmp_path, monkeypatch, capsys):
+    import crustmesh
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("boom")
+
+    monkeypatch.setattr(crustmesh, "reconstruct", broken)
+    assert main(["reconstruct", str(torus_file), "-o", str(tmp_path / "o.ply")]) == 1
+    assert "internal error" in capsys.readouterr().err
