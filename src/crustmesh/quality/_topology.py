@@ -274,52 +274,64 @@ def _fans_oriented(
     new: np.ndarray,
     count: np.ndarray,
     eid: np.ndarray,
-    b_half: np.ndarray,
-    k: int,
-) -> tuple[np.ndarray, np.ndarray]:
-    """Count the fans per vertex of an oriented mesh without non-manifold edges.
+    edges: np.ndarray,
+    b_edges: np.ndarray,
+    n: int,
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """Find the vertices with more than one fan, on an oriented mesh without non-manifold edges.
 
     Corner c = 3 f + j sits at vertex ``tail[c]`` and owns the outgoing half-edge c. Rotating
-    about its vertex, c moves to the corner of the twin half-edge's face at the same vertex; a
-    corner whose outgoing half-edge is on the boundary ends its (open) fan. The fans are the
-    orbits of this rotation: log2(max valence) doubling steps find, for each corner, the
-    smallest corner of its cycle or the last corner of its open fan, which labels the fan.
+    about its vertex, c moves to the corner, at the same vertex, of the face across that
+    half-edge; a corner whose outgoing half-edge is on the boundary ends an open fan, and one
+    whose incoming half-edge is on the boundary starts one. A vertex with b boundary edges has
+    b / 2 open fans, so it is a single fan iff b <= 2 and one walk, from its fan start (or from
+    any corner when b = 0), visits all its corners. All vertices walk together; the walk costs
+    the largest valence in steps, each over the vertices still walking.
 
     Returns
     -------
-    fans_per_vertex : (n,) ndarray of int64
-    end_fan : (2 m,) ndarray of int64
-        Fan labels of the boundary edge ends, in the order `_boundary_loops` expects.
+    (fans_per_vertex, end_fan) or None
+        ``fans_per_vertex`` (n,) is 1 or 2 ("more than one"), 0 for unused vertices; ``end_fan``
+        labels the boundary edge ends by their vertex, which pairs them correctly when no
+        vertex ends more than two boundary edges. None when some vertex ends four or more
+        boundary edges: the caller then uses the general method.
     """
-    n_half = 3 * k
+    n_half = len(tail)
+    b_per_vertex = np.bincount(edges[b_edges].reshape(-1), minlength=n)
+    if len(b_per_vertex) and b_per_vertex.max() > 2:
+        return None
     corner = np.arange(n_half)
-    twin = corner.copy()
-    # Interior edges hold two consecutive half-edges in the sorted order.
+    twin = np.full(n_half, -1, np.int64)
     starts = np.flatnonzero(new)
     pair = starts[count[eid[order[starts]]] == 2]
     twin[order[pair]] = order[pair + 1]
     twin[order[pair + 1]] = order[pair]
-    nxt_in_face = 3 * (twin // 3) + (twin % 3 + 1) % 3
-    rot = np.where(twin == corner, corner, nxt_in_face)
-    n_vertices = int(tail.max()) + 1 if n_half else 0
-    valence = int(np.bincount(tail).max()) if n_half else 1
-    smallest = corner.copy()
-    jump = rot.copy()
-    for _ in range(max(1, int(np.ceil(np.log2(max(valence, 2))))) + 1):
-        smallest = np.minimum(smallest, smallest[jump])
-        jump = jump[jump]
-    is_open = rot[jump] == jump
-    fan = np.where(is_open, jump, smallest)
-    rep = np.where(is_open, rot == corner, smallest == corner)
-    fans_per_vertex = np.bincount(tail[rep], minlength=n_vertices)
-    # Boundary half-edge h: its tail end is corner h, its head end the next corner of the face.
-    tail_fan = fan[b_half]
-    head_fan = fan[3 * (b_half // 3) + (b_half % 3 + 1) % 3]
-    fwd = tail[b_half] < tail[3 * (b_half // 3) + (b_half % 3 + 1) % 3]
-    end_fan = np.empty(2 * len(b_half), np.int64)
-    end_fan[0::2] = np.where(fwd, tail_fan, head_fan)
-    end_fan[1::2] = np.where(fwd, head_fan, tail_fan)
-    return fans_per_vertex, end_fan
+    has_twin = twin >= 0
+    rot = np.where(has_twin, 3 * (twin // 3) + (twin % 3 + 1) % 3, corner)
+    # The incoming half-edge of corner c is the previous one of its face.
+    incoming = 3 * (corner // 3) + (corner % 3 + 2) % 3
+    is_start = ~has_twin[incoming]
+    corners_per_vertex = np.bincount(tail, minlength=n)
+    # One start per vertex: its fan start if it has one, else any corner.
+    start = np.full(n, -1, np.int64)
+    start[tail] = corner  # any corner (the last written wins)
+    start[tail[is_start]] = corner[is_start]
+    walkers = np.flatnonzero(corners_per_vertex > 0)
+    first = start[walkers]
+    cur = first.copy()
+    visited = np.ones(len(walkers), np.int64)
+    active = np.arange(len(walkers))
+    while len(active):
+        c = cur[active]
+        nxt = rot[c]
+        done = (nxt == first[active]) | (nxt == c)
+        cur[active] = nxt
+        active = active[~done]
+        visited[active] += 1
+    fans = np.zeros(n, np.int64)
+    fans[walkers] = np.where(visited == corners_per_vertex[walkers], 1, 2)
+    end_fan = edges[b_edges].reshape(-1).astype(np.int64)
+    return fans, end_fan
 
 
 def _fans_general(
@@ -374,9 +386,11 @@ def mesh_topology(faces: ArrayLike, n_vertices: int) -> Topology:
 
     Notes
     -----
-    Fully vectorised: sorting the 3K half-edges and three sparse connected-component passes
-    (vertices, the links of the vertices, and the orientation double cover when the faces are
-    not consistently oriented). A 2-million-face mesh takes about a second.
+    Fully vectorised: one sort of the 3K half-edges, a walk around all vertices at once (or,
+    when the faces are not consistently oriented or an edge is non-manifold, the connected
+    components of the vertex links), and sparse connected components of the vertices (and of
+    the orientation double cover when the faces are not consistently oriented). A 2-million-face
+    mesh takes about a second on an idle core.
 
     Degenerate faces (a repeated index) are counted in ``n_faces`` and ``n_degenerate_faces`` and
     make the mesh non-manifold, but they take no part in the edges, the links, the loops or the
@@ -413,8 +427,17 @@ def mesh_topology(faces: ArrayLike, n_vertices: int) -> Topology:
     lo = np.minimum(tail, head)
     hi = np.maximum(tail, head)
     key = lo * n + hi
-    order = np.argsort(key)
-    ks = key[order]
+    n_half = len(key)
+    if n_half and float(n) * n * n_half < 2.0**62:
+        # Pack the half-edge index into the key: a plain sort is several times faster than an
+        # argsort of the same length.
+        packed = np.sort(key * n_half + np.arange(n_half))
+        order = packed % n_half
+        ks = packed // n_half
+        del packed
+    else:
+        order = np.argsort(key)
+        ks = key[order]
     new = np.empty(len(ks), bool)
     if len(ks):
         new[0] = True
@@ -453,10 +476,12 @@ def mesh_topology(faces: ArrayLike, n_vertices: int) -> Topology:
     b_edges = np.flatnonzero(boundary)
     b_half = first_half[b_edges]
     b_dir = forward[b_half]
+    fans = None
     if n_nonmanifold_edges == 0 and is_oriented:
-        fans_per_vertex, end_fan = _fans_oriented(tail, order, new, count, eid, b_half, k)
-    else:
-        fans_per_vertex, end_fan = _fans_general(edges, eid, forward, b_edges)
+        fans = _fans_oriented(tail, order, new, count, eid, edges, b_edges, n)
+    if fans is None:
+        fans = _fans_general(edges, eid, forward, b_edges)
+    fans_per_vertex, end_fan = fans
     bad_vertex = fans_per_vertex > 1
     if n_nonmanifold_edges:
         bad_vertex[edges[nonmanifold_edge].reshape(-1)] = True
