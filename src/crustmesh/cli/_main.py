@@ -19,6 +19,9 @@ EXIT_OK, EXIT_INTERNAL, EXIT_USAGE = 0, 1, 2
 _SUBCOMMANDS = (
     "_reconstruct_cmd",
     "_demo_cmd",
+    "_poles_cmd",
+    "_quality_cmd",
+    "_report_cmd",
     "_info_cmd",
 )
 

@@ -11,87 +11,160 @@ from numpy.typing import ArrayLike
 from .._diagnostics import Diagnostics
 from .._mesh import Mesh
 from .._stages import StageTimer
-from .._validation import as_points, check_choice
+from .._validation import as_points, check_choice, check_range
 from ..delaunay import delaunay_tetrahedra
-from ..poles import compute_poles
-from ._crust import crust_triangles
+from ..poles import POLICIES, compute_poles, flag_bad_poles
 
 logger = logging.getLogger(__name__)
 
-METHODS = ("crust",)
-FILTERS = ("none",)
+METHODS = ("crust", "powercrust")
+FILTERS = ("umbrella", "none")
 
 
 def reconstruct(
     points: ArrayLike,
-    method: Literal["crust"] = "crust",
+    method: Literal["crust", "powercrust"] = "crust",
     *,
-    filter: Literal["none"] | None = None,
+    filter: Literal["umbrella", "none"] | None = "umbrella",
+    noise_threshold: float = 0.6,
+    bad_pole_policy: Literal["second", "both"] = "second",
+    max_angle_deg: float = 60.0,
     backend: Literal["auto", "cgal", "scipy"] = "auto",
 ) -> Mesh:
-    """Reconstruct a triangle mesh whose vertices are the input points.
+    """Reconstruct a triangle mesh from surface samples.
 
     Parameters
     ----------
     points : (N, 3) array_like of float
         Samples of a surface, in any units; exact duplicates are merged and counted.
-    method : {"crust"}
-        Reconstruction algorithm. Default: "crust".
-    filter : {"none"} or None
-        Post-filter of the candidate triangles; None or "none" returns the raw crust.
+    method : {"crust", "powercrust"}
+        "crust": Delaunay triangles of samples and poles between samples (Amenta, Bern &
+        Kamvysselis), the mesh's vertices are the input points. "powercrust": the boundary of
+        the union of inner polar balls' power cells (Amenta, Choi & Kolluri); its vertices are
+        power-diagram vertices near the surface, and ``mesh.medial_axis`` holds the power shape.
+        Default: "crust".
+    filter : {"umbrella", "none"} or None
+        For the crust: "umbrella" turns the candidate triangles into a manifold, oriented
+        surface (`crustmesh.filtering.filter_crust`); None or "none" returns the raw crust
+        (unoriented, possibly non-manifold). Default: "umbrella".
+    noise_threshold : float
+        Bad-pole threshold r > 0 (Power Crust's ``-R``): a sample whose Voronoi cell is not long
+        and skinny under r has bad poles, which are left out of the crust's second
+        triangulation and of the power crust. r >= 1 turns the test off. Default: 0.6.
+    bad_pole_policy : {"second", "both"}
+        Poles left out at a bad sample. Default: "second".
+    max_angle_deg : float
+        The umbrella filter's normal test angle, degrees in (0, 90]. Default: 60.
     backend : {"auto", "cgal", "scipy"}
-        Delaunay backend. Default: "auto" (CGAL when built).
+        Delaunay backend. Default: "auto" (CGAL when built). Filtering and the power crust
+        always need the native module.
 
     Returns
     -------
     Mesh
-        ``vertices`` are the input points (N, 3); ``faces`` (K, 3); ``vertex_data`` holds
-        "pole_vector" (N, 3), "polar_radius" (N, 2), "pole_positive" and "pole_negative" (N, 3),
-        "on_hull" (N,); ``diagnostics`` the counts and timings per stage.
+        ``faces`` (K, 3), counter-clockwise seen from outside when filtered; ``vertex_data``
+        holds, per input point, "pole_vector" (N, 3), "polar_radius" (N, 2), "pole_positive" and
+        "pole_negative" (N, 3, NaN where a pole is at infinity or absent), "on_hull" (N,),
+        "bad_pole" (N,), "lfs_bound" (N,) and, when filtered, "no_umbrella" (N,); ``diagnostics`` holds the counts,
+        the topology of the result and the timings per stage.
 
     Raises
     ------
     DegenerateInputError
         Fewer than 4 distinct points, or all points coplanar or collinear.
+    ValueError
+        An option outside its range; the message names it.
+
+    References
+    ----------
+    N. Amenta, M. Bern, M. Kamvysselis, "A new Voronoi-based surface reconstruction
+    algorithm", SIGGRAPH 1998.
+    U. Adamy, J. Giesen, M. John, "Surface reconstruction using umbrella filters",
+    Computational Geometry 21 (2002).
+    N. Amenta, S. Choi, R. K. Kolluri, "The power crust", Solid Modeling 2001.
 
     Examples
     --------
     >>> from crustmesh import datasets
     >>> mesh = reconstruct(datasets.sphere(2000).points)
-    >>> mesh.n_vertices
-    2000
+    >>> mesh.n_vertices, mesh.diagnostics.is_watertight
+    (2000, True)
     """
     pts = as_points(points)
     check_choice(method, "method", METHODS)
-    check_choice("none" if filter is None else filter, "filter", FILTERS)
+    filter_name = check_choice("none" if filter is None else filter, "filter", FILTERS)
+    threshold = check_range(noise_threshold, "noise_threshold", 0.0, low_open=True)
+    check_choice(bad_pole_policy, "bad_pole_policy", POLICIES)
+    check_range(max_angle_deg, "max_angle_deg", 0.0, 90.0, low_open=True)
+    if method == "powercrust":
+        from ._power_crust import reconstruct_power_crust
+
+        return reconstruct_power_crust(pts, noise_threshold=threshold, policy=bad_pole_policy,
+                                       backend=backend)
+
+    from ._crust import crust_triangles
+
     timer = StageTimer()
     with timer.stage("delaunay"):
         tri = delaunay_tetrahedra(pts, backend=backend)
     with timer.stage("poles"):
         poles = compute_poles(tri)
-        pole_ids = poles.finite_pole_indices()
+        bad = flag_bad_poles(tri, poles, threshold, policy=bad_pole_policy)
     with timer.stage("crust"):
-        faces = crust_triangles(tri, pole_ids, poles.voronoi_vertices)
-
-    used = np.zeros(len(pts), dtype=bool)
-    used[faces.ravel()] = True
-    diagnostics = Diagnostics(
-        method=method,
-        backend=tri.backend,
-        n_points=len(pts),
-        n_duplicates=tri.n_duplicates,
-        n_tetrahedra=len(tri.tetrahedra),
-        n_poles=len(pole_ids),
-        n_crust_triangles=len(faces),
-        n_faces=len(faces),
-        n_vertices_unused=int(len(pts) - tri.n_duplicates - used.sum()),
-        timings=dict(timer.timings),
-    )
+        faces = crust_triangles(tri, bad.kept_pole_indices, poles.voronoi_vertices)
+    n_crust = len(faces)
     vertex_data = {
         "pole_vector": poles.vectors,
         "polar_radius": poles.radii,
         "pole_positive": poles.positive,
         "pole_negative": poles.negative,
         "on_hull": poles.on_hull,
+        "bad_pole": bad.bad,
+        "lfs_bound": bad.lfs_bound,
     }
+    filtered: dict = {}
+    if filter_name == "umbrella":
+        from ..filtering import filter_crust
+
+        with timer.stage("filter"):
+            result = filter_crust(pts, faces, poles.vectors, max_angle_deg=max_angle_deg)
+        faces = result.faces
+        vertex_data["no_umbrella"] = result.no_umbrella
+        filtered = {"removed": {k: v for k, v in result.removed.items() if v},
+                    "n_holes_filled": result.n_holes_filled}
+    with timer.stage("topology"):
+        topology_fields = _topology_fields(faces, len(pts), tri.n_duplicates)
+
+    diagnostics = Diagnostics(
+        method=method,
+        backend=tri.backend,
+        n_points=len(pts),
+        n_duplicates=tri.n_duplicates,
+        n_tetrahedra=len(tri.tetrahedra),
+        n_poles=bad.n_poles,
+        n_bad_poles=bad.n_dropped,
+        n_crust_triangles=n_crust,
+        n_faces=len(faces),
+        **filtered,
+        **topology_fields,
+        timings=dict(timer.timings),
+    )
     return Mesh(pts, faces, vertex_data=vertex_data, diagnostics=diagnostics)
+
+
+def _topology_fields(faces: np.ndarray, n_vertices: int, n_duplicates: int) -> dict:
+    """Diagnostics fields describing the topology of `faces`."""
+    from ..quality import mesh_topology
+
+    topo = mesh_topology(faces, n_vertices)
+    return {
+        "is_manifold": topo.is_manifold,
+        "is_watertight": topo.is_watertight,
+        "is_oriented": topo.is_oriented,
+        "n_boundary_edges": topo.n_boundary_edges,
+        "n_boundary_loops": topo.n_boundary_loops,
+        "n_components": topo.n_components,
+        "euler_characteristic": topo.euler_characteristic,
+        "genus": topo.genus,
+        "n_vertices_unused": n_vertices - n_duplicates - topo.n_vertices_used,
+    }
