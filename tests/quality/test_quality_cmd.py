@@ -96,7 +96,8 @@ def test_reference_files(mesh_file, tmp_path, capsys):
 
 def test_bad_input(mesh_file, tmp_path, capsys):
     assert _run(["quality", str(mesh_file), "--reference", "teapot"]) == 2
-    assert "teapot" in capsys.readouterr().out + capsys.readouterr().err
+    captured = capsys.readouterr()
+    assert "teapot" in captured.out + captured.err
     missing = tmp_path / "missing.ply"
     assert _run(["quality", str(missing)]) == 2
 
