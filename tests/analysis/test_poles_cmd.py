@@ -1,5 +1,4 @@
 import csv
-import inspect
 import json
 
 import numpy as np
@@ -94,10 +93,7 @@ def test_usage_errors_exit_2(knot, capsys):
 def test_mesh_outcome(knot, capsys):
     rc = cli(["poles", knot, "--sweep", "0.5,0.6", "--mesh-outcome"])
     captured = capsys.readouterr()
-    if "noise_threshold" in inspect.signature(crustmesh.reconstruct).parameters:
-        assert rc == 0 and "watertight" in captured.out
-    else:  # until reconstruct takes the threshold, say so rather than repeat one mesh
-        assert rc == 2 and "needs crustmesh.reconstruct(..., noise_threshold=r)" in captured.err
+    assert rc == 0 and "watertight" in captured.out
 
 
 def test_parse_thresholds():

@@ -14,7 +14,6 @@ A regular grid (STOP is included when it lies on the grid)::
 
 from __future__ import annotations
 
-import inspect
 import json
 import math
 import os
@@ -173,12 +172,6 @@ def write_plots(sweep, prefix: str) -> list[Path]:
 def _reconstructor(backend: str):
     """``(points, threshold) -> Mesh`` through `crustmesh.reconstruct`'s noise threshold."""
     from .. import reconstruct
-
-    if "noise_threshold" not in inspect.signature(reconstruct).parameters:
-        raise ValueError(
-            "--mesh-outcome needs crustmesh.reconstruct(..., noise_threshold=r), which this "
-            "build does not have yet; run without --mesh-outcome"
-        )
 
     def run_one(points, threshold):
         return reconstruct(points, noise_threshold=threshold, backend=backend)
