@@ -27,8 +27,11 @@ def run_child(code: str) -> dict:
         "_hwm = [l for l in open('/proc/self/status') if l.startswith('VmHWM')][0]\n"
         "print(_j.dumps({'peak_gb': int(_hwm.split()[1]) / 1e6}))\n"
     )
-    out = subprocess.run([sys.executable, "-c", wrapper], check=True, capture_output=True,
-                         text=True).stdout.strip().splitlines()
+    out = (
+        subprocess.run([sys.executable, "-c", wrapper], check=True, capture_output=True, text=True)
+        .stdout.strip()
+        .splitlines()
+    )
     result = json.loads(out[-2])
     result.update(json.loads(out[-1]))
     return result

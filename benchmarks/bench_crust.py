@@ -40,20 +40,26 @@ def main() -> None:
     parser.add_argument("--scipy-max", default="1M", help="largest size timed with SciPy")
     args = parser.parse_args()
     scipy_max = parse_sizes(args.scipy_max)[0]
-    header = (f"{'points':>9} {'tets/pt':>7} {'cgal s':>8} {'scipy s':>8} {'scipy/cgal':>10} "
-              f"{'crust s':>8} {'crust/cgal':>10} {'crust peak GB':>13}")
+    header = (
+        f"{'points':>9} {'tets/pt':>7} {'cgal s':>8} {'scipy s':>8} {'scipy/cgal':>10} "
+        f"{'crust s':>8} {'crust/cgal':>10} {'crust peak GB':>13}"
+    )
     print(header)
     print("-" * len(header))
     for n in parse_sizes(args.sizes):
         repeats = args.repeats if n < 1_000_000 else 1
         native = run_child(CHILD.format(n=n, what="native", repeats=repeats))
-        scipy = (run_child(CHILD.format(n=n, what="scipy", repeats=repeats))
-                 if n <= scipy_max else None)
+        scipy = (
+            run_child(CHILD.format(n=n, what="scipy", repeats=repeats)) if n <= scipy_max else None
+        )
         scipy_s = f"{scipy['delaunay']:8.2f}" if scipy else f"{'-':>8}"
         ratio = f"{scipy['delaunay'] / native['delaunay']:10.1f}" if scipy else f"{'-':>10}"
-        print(f"{n:9d} {native['tetrahedra'] / n:7.1f} {native['delaunay']:8.2f} {scipy_s} {ratio} "
-              f"{native['crust']:8.2f} {native['crust'] / native['delaunay']:10.2f} "
-              f"{native['peak_gb']:13.2f}", flush=True)
+        print(
+            f"{n:9d} {native['tetrahedra'] / n:7.1f} {native['delaunay']:8.2f} {scipy_s} {ratio} "
+            f"{native['crust']:8.2f} {native['crust'] / native['delaunay']:10.2f} "
+            f"{native['peak_gb']:13.2f}",
+            flush=True,
+        )
         stages = ", ".join(f"{k} {v:.2f}" for k, v in native["stages"].items())
         print(f"{'':9} stages (s): {stages}", flush=True)
 

@@ -27,8 +27,23 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
     __version__ = "0+unknown"
 
 __all__ = [
-    "BackendUnavailableError", "CrustmeshError", "CrustmeshWarning", "DegenerateInputError",
-    "Diagnostics", "Mesh", "Poles", "ReadError", "Triangulation", "WriteError", "compute_poles",
-    "datasets", "delaunay_tetrahedra", "io", "read_mesh", "read_points", "reconstruct",
-    "write_mesh", "write_points",
+    "BackendUnavailableError",
+    "CrustmeshError",
+    "CrustmeshWarning",
+    "DegenerateInputError",
+    "Diagnostics",
+    "Mesh",
+    "Poles",
+    "ReadError",
+    "Triangulation",
+    "WriteError",
+    "compute_poles",
+    "datasets",
+    "delaunay_tetrahedra",
+    "io",
+    "read_mesh",
+    "read_points",
+    "reconstruct",
+    "write_mesh",
+    "write_points",
 ]

@@ -34,7 +34,9 @@ def as_points(points: ArrayLike, name: str = "points", min_rows: int = 1) -> np.
     try:
         arr = np.asarray(points, dtype=np.float64)
     except (TypeError, ValueError) as exc:
-        raise TypeError(f"{name} must be an (N, 3) array of numbers; got {type(points).__name__}") from exc
+        raise TypeError(
+            f"{name} must be an (N, 3) array of numbers; got {type(points).__name__}"
+        ) from exc
     if arr.ndim != 2 or arr.shape[1] != 3 or arr.shape[0] < min_rows:
         raise ValueError(f"{name} must have shape (N, 3) with N >= {min_rows}; got {arr.shape}")
     finite = np.isfinite(arr).all(axis=1)
@@ -79,8 +81,13 @@ def check_choice(value: str, name: str, choices: Iterable[str]) -> str:
 
 
 def check_range(
-    value: float, name: str, low: float | None = None, high: float | None = None,
-    *, low_open: bool = False, high_open: bool = False,
+    value: float,
+    name: str,
+    low: float | None = None,
+    high: float | None = None,
+    *,
+    low_open: bool = False,
+    high_open: bool = False,
 ) -> float:
     """Return `value` as a float if it lies in the given interval, else raise a ValueError."""
     try:
@@ -94,6 +101,8 @@ def check_range(
     if too_low or too_high:
         lo = "-inf" if low is None else f"{low:g}"
         hi = "inf" if high is None else f"{high:g}"
-        interval = f"{'(' if low_open or low is None else '['}{lo}, {hi}{')' if high_open or high is None else ']'}"
+        opening = "(" if low_open or low is None else "["
+        closing = ")" if high_open or high is None else "]"
+        interval = f"{opening}{lo}, {hi}{closing}"
         raise ValueError(f"{name} must lie in {interval}; got {value!r}")
     return number

@@ -26,8 +26,9 @@ def test_reconstruct_end_to_end(torus_file, tmp_path, capsys):
 
 def test_json_diagnostics(torus_file, tmp_path, capsys):
     report = tmp_path / "d.json"
-    code = main(["-q", "reconstruct", str(torus_file), "-o", str(tmp_path / "t.obj"),
-                 "--json", str(report)])
+    code = main(
+        ["-q", "reconstruct", str(torus_file), "-o", str(tmp_path / "t.obj"), "--json", str(report)]
+    )
     assert code == 0
     assert capsys.readouterr().out == ""  # --quiet prints nothing
     data = json.loads(report.read_text())

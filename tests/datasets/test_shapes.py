@@ -34,7 +34,12 @@ def test_knot_tube_sampling_is_uniform_by_area():
     counts, _ = np.histogram(t, edges)
     fine = np.linspace(0, 2 * np.pi, 80001)
     speed = np.linalg.norm(shape._tangent(fine), axis=1)
-    arc = np.array([speed[(fine >= lo) & (fine < hi)].sum() for lo, hi in zip(edges, edges[1:])])
+    arc = np.array(
+        [
+            speed[(fine >= lo) & (fine < hi)].sum()
+            for lo, hi in zip(edges[:-1], edges[1:], strict=True)
+        ]
+    )
     assert np.allclose(counts / counts.sum(), arc / arc.sum(), atol=0.005)
 
 

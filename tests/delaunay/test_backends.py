@@ -52,7 +52,9 @@ def test_neighbours_share_faces_and_hull_faces_point_outward(native, backend):
         assert shared <= set(tri.tetrahedra[other[i]])
         assert t[i] in tri.neighbours[other[i]]
     hull = tri.hull_facets
-    normal = np.cross(points[hull[:, 1]] - points[hull[:, 0]], points[hull[:, 2]] - points[hull[:, 0]])
+    normal = np.cross(
+        points[hull[:, 1]] - points[hull[:, 0]], points[hull[:, 2]] - points[hull[:, 0]]
+    )
     outward = points[hull].mean(axis=1) - points.mean(axis=0)
     assert (np.einsum("ij,ij->i", normal, outward) > 0).all()
     from scipy.spatial import ConvexHull
@@ -104,7 +106,9 @@ def test_native_rejects_bad_buffers(native):
     with pytest.raises(ValueError, match="at least 4 rows"):
         native.delaunay_tetrahedra(np.zeros((3, 3)))
     with pytest.raises(ValueError, match="non-finite"):
-        native.delaunay_tetrahedra(np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, np.inf]], float))
+        native.delaunay_tetrahedra(
+            np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, np.inf]], float)
+        )
     with pytest.raises(TypeError):
         native.delaunay_tetrahedra(np.zeros((5, 2)))
     with pytest.raises(ValueError, match="n_samples"):

@@ -1,5 +1,4 @@
 import numpy as np
-import pytest
 
 from crustmesh import datasets
 from crustmesh.delaunay import delaunay_tetrahedra
@@ -7,7 +6,9 @@ from crustmesh.poles import circumcentres, compute_poles
 
 
 def angle_deg(u, v):
-    cos = np.abs(np.einsum("ij,ij->i", u, v)) / np.linalg.norm(u, axis=1) / np.linalg.norm(v, axis=1)
+    cos = (
+        np.abs(np.einsum("ij,ij->i", u, v)) / np.linalg.norm(u, axis=1) / np.linalg.norm(v, axis=1)
+    )
     return np.degrees(np.arccos(np.clip(cos, 0, 1)))
 
 

@@ -58,6 +58,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_INTERNAL
     except Exception as exc:  # an internal error: say so, with the traceback when verbose
         logging.getLogger("crustmesh").debug("internal error", exc_info=True)
-        print(f"crustmesh {args.command}: internal error: {type(exc).__name__}: {exc}",
-              file=sys.stderr)
+        print(
+            f"crustmesh {args.command}: internal error: {type(exc).__name__}: {exc}",
+            file=sys.stderr,
+        )
         return EXIT_INTERNAL

@@ -13,7 +13,8 @@ from ..reconstruct import METHODS
 def register(subparsers) -> None:
     """Add the `reconstruct` subcommand."""
     parser = subparsers.add_parser(
-        "reconstruct", help="reconstruct a mesh from a point file",
+        "reconstruct",
+        help="reconstruct a mesh from a point file",
         description="Reconstruct a triangle mesh from a point file (.pts .xyz .txt .csv .ply "
         ".off .obj .pcd .mat .npy .las/.laz) and write it (.ply .obj .off .stl).",
     )
@@ -27,18 +28,40 @@ def add_reconstruction_options(parser) -> None:
     """Options shared by `reconstruct` and `demo`."""
     parser.add_argument("--method", choices=METHODS, default="crust", help="default: crust")
     parser.add_argument("--backend", choices=BACKENDS, default="auto", help="default: auto")
-    parser.add_argument("--raw", action="store_true",
-                        help="write the raw crust (no umbrella filtering; may be non-manifold)")
-    parser.add_argument("--noise-threshold", type=float, default=0.6, metavar="R",
-                        help="bad-pole threshold r (Power Crust's -R); r >= 1 turns it off "
-                        "(default: 0.6)")
-    parser.add_argument("--max-angle", type=float, default=60.0, metavar="DEG",
-                        help="umbrella filter's normal angle in degrees (default: 60)")
-    parser.add_argument("--medial-axis", type=Path, metavar="FILE.ply",
-                        help="with --method powercrust: write the power shape (medial axis)")
-    parser.add_argument("--report", type=Path, metavar="FILE.html",
-                        help="write a self-contained HTML report of the result")
-    parser.add_argument("--json", metavar="FILE", help="write the diagnostics as JSON ('-': stdout)")
+    parser.add_argument(
+        "--raw",
+        action="store_true",
+        help="write the raw crust (no umbrella filtering; may be non-manifold)",
+    )
+    parser.add_argument(
+        "--noise-threshold",
+        type=float,
+        default=0.6,
+        metavar="R",
+        help="bad-pole threshold r (Power Crust's -R); r >= 1 turns it off (default: 0.6)",
+    )
+    parser.add_argument(
+        "--max-angle",
+        type=float,
+        default=60.0,
+        metavar="DEG",
+        help="umbrella filter's normal angle in degrees (default: 60)",
+    )
+    parser.add_argument(
+        "--medial-axis",
+        type=Path,
+        metavar="FILE.ply",
+        help="with --method powercrust: write the power shape (medial axis)",
+    )
+    parser.add_argument(
+        "--report",
+        type=Path,
+        metavar="FILE.html",
+        help="write a self-contained HTML report of the result",
+    )
+    parser.add_argument(
+        "--json", metavar="FILE", help="write the diagnostics as JSON ('-': stdout)"
+    )
 
 
 def run(args) -> int:
@@ -46,8 +69,9 @@ def run(args) -> int:
     from ..io import read_points
 
     cloud = read_points(args.input)
-    return reconstruct_and_write(cloud.points, args, source=str(args.input),
-                                 n_dropped=cloud.n_dropped)
+    return reconstruct_and_write(
+        cloud.points, args, source=str(args.input), n_dropped=cloud.n_dropped
+    )
 
 
 def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> int:
@@ -58,9 +82,14 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
     if args.medial_axis is not None and args.method != "powercrust":
         raise ValueError("--medial-axis needs --method powercrust")
     start = time.perf_counter()
-    mesh = reconstruct(points, args.method, filter=None if args.raw else "umbrella",
-                       noise_threshold=args.noise_threshold, max_angle_deg=args.max_angle,
-                       backend=args.backend)
+    mesh = reconstruct(
+        points,
+        args.method,
+        filter=None if args.raw else "umbrella",
+        noise_threshold=args.noise_threshold,
+        max_angle_deg=args.max_angle,
+        backend=args.backend,
+    )
     write_mesh(args.output, mesh)
     medial_axis = getattr(mesh, "medial_axis", None)
     if args.medial_axis is not None:
@@ -68,8 +97,9 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
     if args.report is not None:
         from ..report import write_report
 
-        write_report(args.report, mesh, points=points, medial_axis=medial_axis,
-                     title=f"crustmesh: {source}")
+        write_report(
+            args.report, mesh, points=points, medial_axis=medial_axis, title=f"crustmesh: {source}"
+        )
     elapsed = time.perf_counter() - start
     d = mesh.diagnostics
     if args.json:
@@ -85,14 +115,20 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
             f"duplicates {d.n_duplicates} merged",
             f"method     {d.method} on {d.backend}",
             f"poles      {d.n_poles} ({d.n_bad_poles} bad left out)",
-            f"triangles  {d.n_faces}" + (f" (from {d.n_crust_triangles} crust triangles)"
-                                         if d.n_crust_triangles not in (None, d.n_faces) else ""),
+            f"triangles  {d.n_faces}"
+            + (
+                f" (from {d.n_crust_triangles} crust triangles)"
+                if d.n_crust_triangles not in (None, d.n_faces)
+                else ""
+            ),
         ]
         if d.is_watertight is not None:
-            lines.append(f"watertight {'yes' if d.is_watertight else 'no'}"
-                         f" (manifold {'yes' if d.is_manifold else 'no'}, "
-                         f"{d.n_boundary_edges} boundary edges, {d.n_components} component(s), "
-                         f"genus {d.genus})")
+            lines.append(
+                f"watertight {'yes' if d.is_watertight else 'no'}"
+                f" (manifold {'yes' if d.is_manifold else 'no'}, "
+                f"{d.n_boundary_edges} boundary edges, {d.n_components} component(s), "
+                f"genus {d.genus})"
+            )
         lines.append(f"time       {elapsed:.2f} s")
         lines.append(f"written    {args.output}")
         for extra in (args.medial_axis, args.report):

@@ -111,8 +111,9 @@ class Torus(Shape):
 
     def __init__(self, major_radius: float = 1.0, minor_radius: float = 0.35) -> None:
         self.major_radius = check_range(major_radius, "major_radius", 0.0, low_open=True)
-        self.minor_radius = check_range(minor_radius, "minor_radius", 0.0, self.major_radius,
-                                        low_open=True, high_open=True)
+        self.minor_radius = check_range(
+            minor_radius, "minor_radius", 0.0, self.major_radius, low_open=True, high_open=True
+        )
 
     def signed_distance(self, points):
         ring = np.hypot(points[:, 0], points[:, 1]) - self.major_radius
@@ -138,8 +139,9 @@ class Torus(Shape):
 
 
 class KnotTube(Shape):
-    """Tube of radius `tube_radius` around the trefoil knot
-    c(t) = (sin t + 2 sin 2t, cos t - 2 cos 2t, -sin 3t), t in [0, 2 pi).
+    """Tube of radius `tube_radius` around a trefoil knot.
+
+    The core curve is c(t) = (sin t + 2 sin 2t, cos t - 2 cos 2t, -sin 3t), t in [0, 2 pi).
     """
 
     name = "knot"
@@ -147,8 +149,9 @@ class KnotTube(Shape):
     _N_CURVE = 20000
 
     def __init__(self, tube_radius: float = 0.4) -> None:
-        self.tube_radius = check_range(tube_radius, "tube_radius", 0.0, 0.6,
-                                       low_open=True, high_open=True)
+        self.tube_radius = check_range(
+            tube_radius, "tube_radius", 0.0, 0.6, low_open=True, high_open=True
+        )
         t = np.linspace(0.0, 2 * np.pi, self._N_CURVE, endpoint=False)
         self._t = t
         self._curve = self.curve(t)
@@ -157,18 +160,23 @@ class KnotTube(Shape):
     @staticmethod
     def curve(t: np.ndarray) -> np.ndarray:
         """(len(t), 3) points of the trefoil core curve."""
-        return np.stack([np.sin(t) + 2 * np.sin(2 * t), np.cos(t) - 2 * np.cos(2 * t),
-                         -np.sin(3 * t)], axis=1)
+        return np.stack(
+            [np.sin(t) + 2 * np.sin(2 * t), np.cos(t) - 2 * np.cos(2 * t), -np.sin(3 * t)], axis=1
+        )
 
     @staticmethod
     def _tangent(t):
-        return np.stack([np.cos(t) + 4 * np.cos(2 * t), -np.sin(t) + 4 * np.sin(2 * t),
-                         -3 * np.cos(3 * t)], axis=1)
+        return np.stack(
+            [np.cos(t) + 4 * np.cos(2 * t), -np.sin(t) + 4 * np.sin(2 * t), -3 * np.cos(3 * t)],
+            axis=1,
+        )
 
     @staticmethod
     def _second(t):
-        return np.stack([-np.sin(t) - 8 * np.sin(2 * t), -np.cos(t) + 8 * np.cos(2 * t),
-                         9 * np.sin(3 * t)], axis=1)
+        return np.stack(
+            [-np.sin(t) - 8 * np.sin(2 * t), -np.cos(t) + 8 * np.cos(2 * t), 9 * np.sin(3 * t)],
+            axis=1,
+        )
 
     def distance_to_curve(self, points: np.ndarray) -> np.ndarray:
         """(N,) distance from points to the core curve (polyline seed + Newton refinement)."""
@@ -231,8 +239,14 @@ def sphere(n: int = 20000, *, radius: float = 1.0, noise: float = 0.0, rng=0) ->
     return Sphere(radius).sample(n, noise=noise, rng=rng)
 
 
-def torus(n: int = 20000, *, major_radius: float = 1.0, minor_radius: float = 0.35,
-          noise: float = 0.0, rng=0) -> Sample:
+def torus(
+    n: int = 20000,
+    *,
+    major_radius: float = 1.0,
+    minor_radius: float = 0.35,
+    noise: float = 0.0,
+    rng=0,
+) -> Sample:
     """Uniform random samples of a torus (genus 1). See `Shape.sample`."""
     return Torus(major_radius, minor_radius).sample(n, noise=noise, rng=rng)
 

@@ -3,5 +3,11 @@
 from ._backends import BACKENDS, delaunay_tetrahedra, native_module, resolve_backend, use_parallel
 from ._triangulation import Triangulation
 
-__all__ = ["BACKENDS", "Triangulation", "delaunay_tetrahedra", "native_module", "resolve_backend",
-           "use_parallel"]
+__all__ = [
+    "BACKENDS",
+    "Triangulation",
+    "delaunay_tetrahedra",
+    "native_module",
+    "resolve_backend",
+    "use_parallel",
+]

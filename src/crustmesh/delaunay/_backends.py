@@ -33,12 +33,15 @@ def native_module():
 
 
 def use_parallel() -> bool:
-    """Whether CGAL inserts points with TBB threads: on when built with TBB, unless the
-    environment sets ``CRUSTMESH_PARALLEL=0`` (parallel insertion slows down badly when the
-    cores are already busy)."""
+    """Whether CGAL inserts points with TBB threads.
+
+    On when built with TBB, unless the environment sets ``CRUSTMESH_PARALLEL=0`` (parallel insertion slows down badly when the
+    cores are already busy).
+    """
     native = native_module()
-    return bool(native is not None and native.parallel
-                and os.environ.get("CRUSTMESH_PARALLEL", "1") != "0")
+    return bool(
+        native is not None and native.parallel and os.environ.get("CRUSTMESH_PARALLEL", "1") != "0"
+    )
 
 
 def resolve_backend(backend: str) -> str:
@@ -110,7 +113,7 @@ def delaunay_tetrahedra(points: ArrayLike, *, backend: Backend = "auto") -> Tria
 
 
 def _first_copies(pts: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
-    """(N,) bool marking the first copy of each distinct row, and the map to it (None if no copies)."""
+    """(N,) bool marking each distinct row's first copy, and the map to it (None: no copies)."""
     order = np.lexsort(pts.T[::-1])
     sorted_pts = pts[order]
     new_group = np.ones(len(pts), dtype=bool)
@@ -146,7 +149,7 @@ def _scipy(pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         ) from None
     tets = tri.simplices.astype(np.int64)
     nbrs = tri.neighbors.astype(np.int64)
-    # Qhull can emit flat simplices on degenerate input; orientation makes them positive or drops them.
+    # Qhull may list simplices with either orientation; make them all positive.
     a, b, c, d = (pts[tets[:, k]] for k in range(4))
     det = np.einsum("ij,ij->i", np.cross(b - a, c - a), d - a)
     flip = det < 0

@@ -96,7 +96,7 @@ def compute_poles(triangulation: Triangulation) -> Poles:
     vectors = np.full((n, 3), np.nan)
     vectors[on_hull] = _hull_normals(pts, triangulation.hull_facets)[on_hull]
     positive = _Farthest(n)
-    for sample, tet, offset, dist2 in _incidences(pts, tets, centres):
+    for sample, tet, _, dist2 in _incidences(pts, tets, centres):
         positive.update(sample, tet, dist2, ~on_hull[sample])
     positive_index = positive.tet
     inner = positive_index >= 0
@@ -139,8 +139,9 @@ class _Farthest:
         self.dist2 = np.full(n, -np.inf)
         self.tet = np.full(n, -1, dtype=np.int64)
 
-    def update(self, sample: np.ndarray, tet: np.ndarray, dist2: np.ndarray,
-               mask: np.ndarray) -> None:
+    def update(
+        self, sample: np.ndarray, tet: np.ndarray, dist2: np.ndarray, mask: np.ndarray
+    ) -> None:
         s, t, d = sample[mask], tet[mask], dist2[mask]
         local = np.full_like(self.dist2, -np.inf)
         np.maximum.at(local, s, d)

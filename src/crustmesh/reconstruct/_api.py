@@ -65,8 +65,8 @@ def reconstruct(
         ``faces`` (K, 3), counter-clockwise seen from outside when filtered; ``vertex_data``
         holds, per input point, "pole_vector" (N, 3), "polar_radius" (N, 2), "pole_positive" and
         "pole_negative" (N, 3, NaN where a pole is at infinity or absent), "on_hull" (N,),
-        "bad_pole" (N,), "lfs_bound" (N,) and, when filtered, "no_umbrella" (N,); ``diagnostics`` holds the counts,
-        the topology of the result and the timings per stage.
+        "bad_pole" (N,), "lfs_bound" (N,) and, when filtered, "no_umbrella" (N,);
+        ``diagnostics`` holds the counts, the topology of the result and the timings per stage.
 
     Raises
     ------
@@ -99,8 +99,9 @@ def reconstruct(
     if method == "powercrust":
         from ._power_crust import reconstruct_power_crust
 
-        return reconstruct_power_crust(pts, noise_threshold=threshold, policy=bad_pole_policy,
-                                       backend=backend)
+        return reconstruct_power_crust(
+            pts, noise_threshold=threshold, policy=bad_pole_policy, backend=backend
+        )
 
     from ._crust import crust_triangles
 
@@ -130,8 +131,10 @@ def reconstruct(
             result = filter_crust(pts, faces, poles.vectors, max_angle_deg=max_angle_deg)
         faces = result.faces
         vertex_data["no_umbrella"] = result.no_umbrella
-        filtered = {"removed": {k: v for k, v in result.removed.items() if v},
-                    "n_holes_filled": result.n_holes_filled}
+        filtered = {
+            "removed": {k: v for k, v in result.removed.items() if v},
+            "n_holes_filled": result.n_holes_filled,
+        }
     with timer.stage("topology"):
         topology_fields = _topology_fields(faces, len(pts), tri.n_duplicates)
 

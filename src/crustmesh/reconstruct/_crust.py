@@ -7,8 +7,9 @@ import numpy as np
 from ..delaunay import Triangulation, native_module, use_parallel
 
 
-def crust_triangles(triangulation: Triangulation, pole_tetrahedra: np.ndarray,
-                    centres: np.ndarray) -> np.ndarray:
+def crust_triangles(
+    triangulation: Triangulation, pole_tetrahedra: np.ndarray, centres: np.ndarray
+) -> np.ndarray:
     """Triangles of Delaunay(samples ∪ poles) whose three vertices are samples.
 
     Parameters
@@ -30,8 +31,9 @@ def crust_triangles(triangulation: Triangulation, pole_tetrahedra: np.ndarray,
     Poles farther than two bounding-box diagonals from the box's centre (circumcentres of
     nearly flat hull tetrahedra) are moved toward a vertex of their tetrahedron until they are
     that far: the shrunken ball lies inside the original empty ball, so it is still empty of
-    samples, and the second triangulation keeps a sane numerical range. With CGAL the second triangulation (up to 3N points) lives only in native code; only the
-    kept triangles cross into Python. Merged duplicates are left out.
+    samples, and the second triangulation keeps a sane numerical range. With CGAL the second
+    triangulation (up to 3N points) lives only in native code; only the kept triangles cross
+    into Python. Merged duplicates are left out.
     """
     vm = triangulation.vertex_map
     samples = np.flatnonzero(vm == np.arange(len(vm)))
@@ -44,8 +46,9 @@ def crust_triangles(triangulation: Triangulation, pole_tetrahedra: np.ndarray,
     return np.sort(samples[local], axis=1)
 
 
-def _bounded_poles(triangulation: Triangulation, pole_tetrahedra: np.ndarray,
-                   centres: np.ndarray) -> np.ndarray:
+def _bounded_poles(
+    triangulation: Triangulation, pole_tetrahedra: np.ndarray, centres: np.ndarray
+) -> np.ndarray:
     pts = triangulation.points
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     middle, limit = (lo + hi) / 2, 2.0 * np.linalg.norm(hi - lo)
@@ -68,7 +71,13 @@ def _scipy_sample_triangles(points: np.ndarray, n_samples: int) -> np.ndarray:
     from scipy.spatial import Delaunay
 
     simplices = Delaunay(points).simplices
-    faces = np.concatenate([simplices[:, [1, 2, 3]], simplices[:, [0, 2, 3]],
-                            simplices[:, [0, 1, 3]], simplices[:, [0, 1, 2]]])
+    faces = np.concatenate(
+        [
+            simplices[:, [1, 2, 3]],
+            simplices[:, [0, 2, 3]],
+            simplices[:, [0, 1, 3]],
+            simplices[:, [0, 1, 2]],
+        ]
+    )
     faces = faces[(faces < n_samples).all(axis=1)]
     return np.unique(np.sort(faces, axis=1), axis=0).astype(np.int64)
