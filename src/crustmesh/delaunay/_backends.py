@@ -35,8 +35,8 @@ def native_module():
 def use_parallel() -> bool:
     """Whether CGAL inserts points with TBB threads.
 
-    On when built with TBB, unless the environment sets ``CRUSTMESH_PARALLEL=0`` (parallel insertion slows down badly when the
-    cores are already busy).
+    On when built with TBB, unless the environment sets ``CRUSTMESH_PARALLEL=0``: parallel
+    insertion slows down badly when the cores are already busy.
     """
     native = native_module()
     return bool(
