@@ -11,6 +11,7 @@ import numpy as np
 from .._validation import check_choice, check_range
 from ..delaunay import Triangulation
 from ._poles import Poles
+from ._voronoi import voronoi_incidences
 
 logger = logging.getLogger(__name__)
 
@@ -118,9 +119,9 @@ def flag_bad_poles(
 
     Notes
     -----
-    Vectorised over the 4M (sample, tetrahedron) incidences, like `compute_poles`: O(M) time
-    and memory. Samples on the convex hull use their pole vector (the average outer hull
-    normal); their p+ at infinity is never a kept pole. The bound is non-increasing in r (the
+    Vectorised over the 4M (sample, tetrahedron) incidences in chunks, like `compute_poles`:
+    O(M) time, O(N) memory beyond the triangulation. Samples on the convex hull use their
+    pole vector (the average outer hull normal); their p+ at infinity is never a kept pole. The bound is non-increasing in r (the
     band of near-tangent vertices narrows and ``(sin phi - r) / r`` falls), so the number of
     bad samples never grows with the threshold. For r > pi/4 the band is empty and nothing
     is bad.
@@ -145,7 +146,16 @@ def flag_bad_poles(
     """
     r = check_threshold(threshold)
     check_choice(policy, "policy", POLICIES)
-    return flag_from_incidences(pole_incidences(triangulation, poles), poles, r, policy)
+    _check_matching(triangulation, poles)
+    pts, n = triangulation.points, len(poles.vectors)
+    lfs = np.zeros(n)
+    if r < 1.0:
+        for sample, _, offset, dist2 in voronoi_incidences(
+            pts, triangulation.tetrahedra, poles.voronoi_vertices
+        ):
+            chunk = _sample_dist_cos(sample, offset, dist2, poles.vectors)
+            np.maximum(lfs, lfs_lower_bound(*chunk, n, r), out=lfs)
+    return _flags_from_bound(lfs, poles, r, policy)
 
 
 def pole_incidences(
@@ -162,21 +172,30 @@ def pole_incidences(
     cos : (K,) ndarray of float64
         Cosine of the angle between s->v and the pole vector of s.
     """
-    pts = triangulation.points
-    tets = triangulation.tetrahedra
-    centres = poles.voronoi_vertices
+    _check_matching(triangulation, poles)
+    pts, tets, centres = triangulation.points, triangulation.tetrahedra, poles.voronoi_vertices
+    parts = [
+        _sample_dist_cos(sample, offset, dist2, poles.vectors)
+        for sample, _, offset, dist2 in voronoi_incidences(pts, tets, centres)
+    ]
+    return tuple(np.concatenate(column) for column in zip(*parts, strict=True))
+
+
+def _check_matching(triangulation: Triangulation, poles: Poles) -> None:
+    pts, tets, centres = triangulation.points, triangulation.tetrahedra, poles.voronoi_vertices
     if len(centres) != len(tets) or len(poles.vectors) != len(pts):
         raise ValueError(
             f"poles must come from this triangulation ({len(pts)} points, {len(tets)} "
             f"tetrahedra); got poles for {len(poles.vectors)} points and {len(centres)} "
             "tetrahedra"
         )
-    sample = tets.ravel()
-    tet = np.repeat(np.arange(len(tets), dtype=np.int64), 4)
-    offset = centres[tet] - pts[sample]
-    dist = np.sqrt(np.einsum("ij,ij->i", offset, offset))
+
+
+def _sample_dist_cos(sample, offset, dist2, vectors):
+    """(sample, |sv|, cos(s->v, pole vector)) of the incidences with a finite cosine."""
+    dist = np.sqrt(dist2)
     with np.errstate(invalid="ignore", divide="ignore"):
-        cos = np.einsum("ij,ij->i", offset, poles.vectors[sample]) / dist
+        cos = np.einsum("ij,ij->i", offset, vectors[sample]) / dist
     ok = np.isfinite(cos)
     return sample[ok], dist[ok], cos[ok]
 
@@ -186,8 +205,13 @@ def flag_from_incidences(
     policy: str,
 ) -> BadPoles:
     """`flag_bad_poles` on incidences from `pole_incidences` (validated arguments)."""
+    lfs = lfs_lower_bound(*incidences, len(poles.vectors), threshold)
+    return _flags_from_bound(lfs, poles, threshold, policy)
+
+
+def _flags_from_bound(lfs: np.ndarray, poles: Poles, threshold: float, policy: str) -> BadPoles:
+    """BadPoles from the per-sample lfs bound: p- closer than the bound is bad."""
     n = len(poles.vectors)
-    lfs = lfs_lower_bound(*incidences, n, threshold)
     with np.errstate(invalid="ignore"):
         bad = (poles.negative_index >= 0) & (poles.radii[:, 1] < lfs)
     kept, dropped = _kept_and_dropped(poles.positive_index, poles.negative_index, bad, policy)

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..delaunay import Triangulation
-from ._voronoi import circumcentres
+from ._voronoi import circumcentres, voronoi_incidences
 
 
 @dataclass(frozen=True, eq=False)
@@ -96,7 +96,7 @@ def compute_poles(triangulation: Triangulation) -> Poles:
     vectors = np.full((n, 3), np.nan)
     vectors[on_hull] = _hull_normals(pts, triangulation.hull_facets)[on_hull]
     positive = _Farthest(n)
-    for sample, tet, _, dist2 in _incidences(pts, tets, centres):
+    for sample, tet, _, dist2 in voronoi_incidences(pts, tets, centres):
         positive.update(sample, tet, dist2, ~on_hull[sample])
     positive_index = positive.tet
     inner = positive_index >= 0
@@ -104,7 +104,7 @@ def compute_poles(triangulation: Triangulation) -> Poles:
     vectors /= np.linalg.norm(vectors, axis=1, keepdims=True)
 
     negative = _Farthest(n)
-    for sample, tet, offset, dist2 in _incidences(pts, tets, centres):
+    for sample, tet, offset, dist2 in voronoi_incidences(pts, tets, centres):
         side = np.einsum("ij,ij->i", offset, vectors[sample])
         negative.update(sample, tet, dist2, side < 0)
     negative_index = negative.tet
@@ -115,21 +115,6 @@ def compute_poles(triangulation: Triangulation) -> Poles:
         ok = index >= 0
         radii[ok, k] = np.linalg.norm(centres[index[ok]] - pts[ok], axis=1)
     return Poles(centres, positive_index, negative_index, vectors, radii, on_hull)
-
-
-_CHUNK = 1 << 20  # tetrahedra per chunk: bounds the (sample, tetrahedron) temporaries
-
-
-def _incidences(pts: np.ndarray, tets: np.ndarray, centres: np.ndarray):
-    """Yield (sample, tet, offset (K, 3), dist2) for the finite circumcentres, chunk by chunk."""
-    for start in range(0, len(tets), _CHUNK):
-        stop = min(start + _CHUNK, len(tets))
-        sample = tets[start:stop].ravel()
-        tet = np.repeat(np.arange(start, stop, dtype=np.int64), 4)
-        offset = centres[tet] - pts[sample]
-        dist2 = np.einsum("ij,ij->i", offset, offset)
-        ok = np.isfinite(dist2)
-        yield sample[ok], tet[ok], offset[ok], dist2[ok]
 
 
 class _Farthest:

@@ -39,3 +39,39 @@ def circumcentres(points: np.ndarray, tetrahedra: np.ndarray) -> np.ndarray:
         centres = a + numerator / (2.0 * det[:, None])
     centres[flat] = np.nan
     return centres
+
+
+_CHUNK = 1 << 20  # tetrahedra per chunk: bounds the (sample, tetrahedron) temporaries
+
+
+def voronoi_incidences(points: np.ndarray, tetrahedra: np.ndarray, centres: np.ndarray):
+    """Yield the (sample, Voronoi vertex) incidences chunk by chunk.
+
+    Parameters
+    ----------
+    points : (N, 3) ndarray of float64
+    tetrahedra : (M, 4) ndarray of int64
+    centres : (M, 3) ndarray of float64
+        Their circumcentres (NaN rows are skipped).
+
+    Yields
+    ------
+    sample, tet : (K,) ndarray of int64
+        The sample and the tetrahedron (Voronoi vertex) of each incidence.
+    offset : (K, 3) ndarray of float64
+        Voronoi vertex minus sample.
+    dist2 : (K,) ndarray of float64
+        Squared length of `offset`.
+
+    Notes
+    -----
+    Chunks of about a million tetrahedra bound the temporaries whatever M is.
+    """
+    for start in range(0, len(tetrahedra), _CHUNK):
+        stop = min(start + _CHUNK, len(tetrahedra))
+        sample = tetrahedra[start:stop].ravel()
+        tet = np.repeat(np.arange(start, stop, dtype=np.int64), 4)
+        offset = centres[tet] - points[sample]
+        dist2 = np.einsum("ij,ij->i", offset, offset)
+        ok = np.isfinite(dist2)
+        yield sample[ok], tet[ok], offset[ok], dist2[ok]
