@@ -121,10 +121,10 @@ def flag_bad_poles(
     -----
     Vectorised over the 4M (sample, tetrahedron) incidences in chunks, like `compute_poles`:
     O(M) time, O(N) memory beyond the triangulation. Samples on the convex hull use their
-    pole vector (the average outer hull normal); their p+ at infinity is never a kept pole. The bound is non-increasing in r (the
-    band of near-tangent vertices narrows and ``(sin phi - r) / r`` falls), so the number of
-    bad samples never grows with the threshold. For r > pi/4 the band is empty and nothing
-    is bad.
+    pole vector (the average outer hull normal); their p+ at infinity is never a kept pole.
+    The bound is non-increasing in r (the band of near-tangent vertices narrows and
+    ``(sin phi - r) / r`` falls), so the number of bad samples never grows with the
+    threshold. For r > pi/4 the band is empty and nothing is bad.
 
     References
     ----------
