@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+_CHUNK = 1 << 20  # tetrahedra per chunk: bounds the temporaries
+
 
 def circumcentres(points: np.ndarray, tetrahedra: np.ndarray) -> np.ndarray:
     """Circumcentres of tetrahedra, the Voronoi vertices dual to them.
@@ -22,7 +24,16 @@ def circumcentres(points: np.ndarray, tetrahedra: np.ndarray) -> np.ndarray:
     -----
     Computed relative to the first vertex, which keeps the cancellation error of nearly flat
     (sliver) tetrahedra proportional to their size rather than to the coordinates' magnitude.
+    Works through chunks of about a million tetrahedra to bound the temporaries.
     """
+    centres = np.empty((len(tetrahedra), 3))
+    for start in range(0, len(tetrahedra), _CHUNK):
+        chunk = tetrahedra[start : start + _CHUNK]
+        centres[start : start + len(chunk)] = _circumcentres(points, chunk)
+    return centres
+
+
+def _circumcentres(points: np.ndarray, tetrahedra: np.ndarray) -> np.ndarray:
     a = points[tetrahedra[:, 0]]
     u = points[tetrahedra[:, 1]] - a
     v = points[tetrahedra[:, 2]] - a
@@ -34,14 +45,10 @@ def circumcentres(points: np.ndarray, tetrahedra: np.ndarray) -> np.ndarray:
         + np.einsum("ij,ij->i", v, v)[:, None] * wu
         + np.einsum("ij,ij->i", w, w)[:, None] * uv
     )
-    flat = det == 0
     with np.errstate(divide="ignore", invalid="ignore"):
         centres = a + numerator / (2.0 * det[:, None])
-    centres[flat] = np.nan
+    centres[det == 0] = np.nan
     return centres
-
-
-_CHUNK = 1 << 20  # tetrahedra per chunk: bounds the (sample, tetrahedron) temporaries
 
 
 def voronoi_incidences(points: np.ndarray, tetrahedra: np.ndarray, centres: np.ndarray):
