@@ -29,7 +29,7 @@ def main() -> None:
         crust_times, filter_times = [], []
         for _ in range(args.repeats):
             t0 = time.perf_counter()
-            mesh = crustmesh.reconstruct(points)
+            mesh = crustmesh.reconstruct(points, filter=None)
             crust_times.append(time.perf_counter() - t0)
             t0 = time.perf_counter()
             result = filter_crust(points, mesh.faces, mesh.vertex_data["pole_vector"])

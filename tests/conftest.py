@@ -10,6 +10,10 @@ import pytest
 # The real test files live beside the repository (``<repo>/../shared/data``) and are never copied
 # into it. ``CRUSTMESH_DATA`` points somewhere else when set.
 _REPO = Path(__file__).resolve().parents[1]
+
+# CGAL's parallel insertion may resolve degenerate (cospherical) point sets differently from run
+# to run; the tests want one answer per input. test_backends checks the parallel path itself.
+os.environ.setdefault("CRUSTMESH_PARALLEL", "0")
 _DEFAULT_DATA = _REPO / ".." / "shared" / "data"
 
 

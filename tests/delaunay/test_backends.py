@@ -113,3 +113,14 @@ def test_native_rejects_bad_buffers(native):
         native.delaunay_tetrahedra(np.zeros((5, 2)))
     with pytest.raises(ValueError, match="n_samples"):
         native.sample_triangles(np.random.default_rng(0).random((10, 3)), 11)
+
+
+def test_parallel_insertion_gives_the_same_tetrahedra(native, monkeypatch):
+    if not native.parallel:
+        pytest.skip("built without TBB")
+    points = np.random.default_rng(9).random((20000, 3))
+    monkeypatch.setenv("CRUSTMESH_PARALLEL", "1")
+    parallel = delaunay_tetrahedra(points)
+    monkeypatch.setenv("CRUSTMESH_PARALLEL", "0")
+    sequential = delaunay_tetrahedra(points)
+    assert tet_set(parallel) == tet_set(sequential)

@@ -19,7 +19,7 @@ pytest.importorskip("crustmesh._native")
 def run(points):
     """Raw crust then filter; returns (points actually used, FilterResult)."""
     points = np.asarray(points, dtype=float)
-    mesh = crustmesh.reconstruct(points)
+    mesh = crustmesh.reconstruct(points, filter=None)
     return mesh.vertices, filter_crust(mesh.vertices, mesh.faces, mesh.vertex_data["pole_vector"])
 
 

@@ -222,7 +222,7 @@ def filter_crust(
     --------
     >>> import crustmesh
     >>> sample = crustmesh.datasets.sphere(2000, rng=0)
-    >>> crust = crustmesh.reconstruct(sample.points)
+    >>> crust = crustmesh.reconstruct(sample.points, filter=None)
     >>> result = filter_crust(sample.points, crust.faces, crust.vertex_data["pole_vector"])
     >>> result.faces.shape[1]
     3
