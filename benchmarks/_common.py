@@ -19,19 +19,29 @@ def median_time(func, repeats: int) -> float:
     return statistics.median(times)
 
 
-def run_child(code: str) -> dict:
-    """Run Python `code` (which prints one JSON object last) in a fresh interpreter; return it
-    with the child's peak resident memory in GB (VmHWM) added as "peak_gb"."""
-    wrapper = code + (
-        "\nimport json as _j\n"
-        "_hwm = [l for l in open('/proc/self/status') if l.startswith('VmHWM')][0]\n"
-        "print(_j.dumps({'peak_gb': int(_hwm.split()[1]) / 1e6}))\n"
+def run_child(code: str, memory_limit_gb: float = 16.0) -> dict:
+    """Run Python `code` (which prints one JSON object last) in a fresh interpreter.
+
+    Returns that object with the child's peak resident memory in GB (VmHWM) as "peak_gb", or
+    {"error": reason} when the child fails, for example past `memory_limit_gb` of address space.
+    """
+    limit = int(memory_limit_gb * 1e9)
+    wrapper = (
+        (f"import resource\nresource.setrlimit(resource.RLIMIT_AS, ({limit}, {limit}))\n")
+        + code
+        + (
+            "\nimport json as _j\n"
+            "_hwm = [l for l in open('/proc/self/status') if l.startswith('VmHWM')][0]\n"
+            "print(_j.dumps({'peak_gb': int(_hwm.split()[1]) / 1e6}))\n"
+        )
     )
-    out = (
-        subprocess.run([sys.executable, "-c", wrapper], check=True, capture_output=True, text=True)
-        .stdout.strip()
-        .splitlines()
-    )
+    done = subprocess.run([sys.executable, "-c", wrapper], capture_output=True, text=True)
+    if done.returncode != 0:
+        last = (done.stderr.strip().splitlines() or [f"exit status {done.returncode}"])[-1]
+        if "MemoryError" in done.stderr or "bad_alloc" in done.stderr:
+            last = f"out of memory (limit {memory_limit_gb:g} GB of address space)"
+        return {"error": last}
+    out = done.stdout.strip().splitlines()
     result = json.loads(out[-2])
     result.update(json.loads(out[-1]))
     return result

@@ -1,11 +1,15 @@
-"""Delaunay (CGAL vs SciPy) and the crust on uniform torus samples.
+"""Delaunay (CGAL vs SciPy) and the crust on uniform torus (or sphere, knot) samples.
 
 Prints, per size: the median native and SciPy Delaunay times and their ratio, the crust's total
 time (raw crust: Delaunay, poles, second Delaunay, extraction) as a multiple of one native
 Delaunay of the same input, and the crust's peak resident memory. Each measurement runs in a
 fresh process so peak memory is its own.
 
-    python benchmarks/bench_crust.py --sizes 10k,100k,1M
+    python benchmarks/bench_crust.py --sizes 10k,100k,1M [--shape torus]
+
+"tets/pt" is the first triangulation's tetrahedra per point; the crust's second triangulation
+(samples and poles) grows faster than linearly on tubes (torus, knot), whose inner medial axis
+is a curve ringed by samples: the classic circle-and-axis configuration.
 """
 
 from __future__ import annotations
@@ -19,7 +23,7 @@ import json, numpy as np
 from _common import median_time
 from crustmesh import datasets, reconstruct
 from crustmesh.delaunay import delaunay_tetrahedra
-points = datasets.torus({n}, rng=0).points
+points = getattr(datasets, "{shape}")({n}, rng=0).points
 out = {{}}
 if "{what}" == "native":
     out["delaunay"] = median_time(lambda: delaunay_tetrahedra(points, backend="cgal"), {repeats})
@@ -38,6 +42,13 @@ def main() -> None:
     parser.add_argument("--sizes", default="10k,100k,1M")
     parser.add_argument("--repeats", type=int, default=3, help="repeats below 1M points")
     parser.add_argument("--scipy-max", default="1M", help="largest size timed with SciPy")
+    parser.add_argument(
+        "--memory-gb",
+        type=float,
+        default=16.0,
+        help="address-space limit per measurement (default: 16)",
+    )
+    parser.add_argument("--shape", choices=("torus", "sphere", "knot"), default="torus")
     args = parser.parse_args()
     scipy_max = parse_sizes(args.scipy_max)[0]
     header = (
@@ -48,10 +59,18 @@ def main() -> None:
     print("-" * len(header))
     for n in parse_sizes(args.sizes):
         repeats = args.repeats if n < 1_000_000 else 1
-        native = run_child(CHILD.format(n=n, what="native", repeats=repeats))
-        scipy = (
-            run_child(CHILD.format(n=n, what="scipy", repeats=repeats)) if n <= scipy_max else None
-        )
+        child = CHILD.format(n=n, shape=args.shape, what="native", repeats=repeats)
+        native = run_child(child, args.memory_gb)
+        if "error" in native:
+            print(f"{n:9d} crustmesh failed: {native['error']}", flush=True)
+            continue
+        scipy = None
+        if n <= scipy_max:
+            child = CHILD.format(n=n, shape=args.shape, what="scipy", repeats=repeats)
+            scipy = run_child(child, args.memory_gb)
+            if "error" in scipy:
+                print(f"{'':9} scipy failed: {scipy['error']}", flush=True)
+                scipy = None
         scipy_s = f"{scipy['delaunay']:8.2f}" if scipy else f"{'-':>8}"
         ratio = f"{scipy['delaunay'] / native['delaunay']:10.1f}" if scipy else f"{'-':>10}"
         print(
