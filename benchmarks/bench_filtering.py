@@ -1,4 +1,4 @@
-"""Crust time against filter time on uniform torus samples.
+"""Crust time against filter time on uniform torus (or sphere, knot) samples.
 
 Usage: python benchmarks/bench_filtering.py [--sizes 100000 1000000] [--repeats 3]
 
@@ -22,10 +22,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", type=int, nargs="+", default=[100_000, 1_000_000])
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--shape", choices=("torus", "sphere", "knot"), default="torus")
     args = parser.parse_args()
     print(f"{'points':>9} {'crust s':>9} {'filter s':>9} {'ratio':>6}  watertight genus  steps")
     for n in args.sizes:
-        points = datasets.torus(n, rng=0).points
+        points = getattr(datasets, args.shape)(n, rng=0).points
         crust_times, filter_times = [], []
         for _ in range(args.repeats):
             t0 = time.perf_counter()
