@@ -78,7 +78,11 @@ def voronoi_incidences(points: np.ndarray, tetrahedra: np.ndarray, centres: np.n
         stop = min(start + _CHUNK, len(tetrahedra))
         sample = tetrahedra[start:stop].ravel()
         tet = np.repeat(np.arange(start, stop, dtype=np.int64), 4)
-        offset = centres[tet] - points[sample]
+        offset = np.repeat(centres[start:stop], 4, axis=0)
+        offset -= points[sample]
         dist2 = np.einsum("ij,ij->i", offset, offset)
         ok = np.isfinite(dist2)
-        yield sample[ok], tet[ok], offset[ok], dist2[ok]
+        if ok.all():
+            yield sample, tet, offset, dist2
+        else:
+            yield sample[ok], tet[ok], offset[ok], dist2[ok]
