@@ -1,0 +1,95 @@
+#include <cmath>
+#include <initializer_list>
+
+#include "bindings.hpp"
+#include "power_crust.hpp"
+
+namespace nb = nanobind;
+using namespace crustmesh;
+
+namespace {
+
+using FlagsArray =
+    nb::ndarray<const bool, nb::shape<-1, 2>, nb::c_contig, nb::device::cpu>;
+
+// Moves a vector into a NumPy array of the given shape that owns it.
+template <typename T>
+nb::ndarray<nb::numpy, T> owned(std::vector<T>&& data, std::initializer_list<std::size_t> shape) {
+  auto* heap = new std::vector<T>(std::move(data));
+  nb::capsule owner(heap, [](void* p) noexcept { delete static_cast<std::vector<T>*>(p); });
+  return nb::ndarray<nb::numpy, T>(heap->data(), shape, owner);
+}
+
+nb::dict run(const PointsArray& points, const FlagsArray& exclude, double deep_cos,
+             double second_pass_deep_cos, double merge_tolerance) {
+  require_rows(points, 4);
+  const std::size_t n = points.shape(0);
+  if (exclude.shape(0) != n) {
+    throw std::invalid_argument("exclude must have shape (" + std::to_string(n) +
+                                ", 2); got (" + std::to_string(exclude.shape(0)) + ", 2)");
+  }
+  if (!std::isfinite(deep_cos) || !std::isfinite(second_pass_deep_cos)) {
+    throw std::invalid_argument("the deep-intersection thresholds must be finite");
+  }
+  if (!(merge_tolerance >= 0.0 && merge_tolerance <= 1.0)) {
+    throw std::invalid_argument("merge_tolerance must lie in [0, 1]; got " +
+                                std::to_string(merge_tolerance));
+  }
+  PowerCrustOptions options;
+  options.deep_cos = deep_cos;
+  options.second_pass_deep_cos = second_pass_deep_cos;
+  options.merge_tolerance = merge_tolerance;
+  PowerCrustResult r;
+  {
+    nb::gil_scoped_release release;
+    static_assert(sizeof(bool) == sizeof(std::uint8_t), "bool flags are read as bytes");
+    r = power_crust(points.data(), n, reinterpret_cast<const std::uint8_t*>(exclude.data()),
+                    options);
+  }
+  const std::size_t n_poles = r.pole_radii.size();
+  const std::size_t n_vertices = r.vertices.size() / 3;
+  const std::size_t n_faces = r.faces.size() / 3;
+  const std::size_t n_polygons = r.polygon_poles.size() / 2;
+  const std::size_t n_triangles = r.shape_triangles.size() / 3;
+  const std::size_t n_edges = r.shape_edges.size() / 2;
+  nb::dict out;
+  out["sample_poles"] = owned(std::move(r.sample_poles), {n, 2});
+  out["pole_points"] = owned(std::move(r.pole_points), {n_poles, 3});
+  out["pole_radii"] = owned(std::move(r.pole_radii), {n_poles});
+  out["pole_labels"] = owned(std::move(r.pole_labels), {n_poles});
+  out["pole_stage"] = owned(std::move(r.pole_stage), {n_poles});
+  out["pole_hidden"] = owned(std::move(r.pole_hidden), {n_poles});
+  out["vertices"] = owned(std::move(r.vertices), {n_vertices, 3});
+  out["faces"] = owned(std::move(r.faces), {n_faces, 3});
+  out["face_polygon"] = owned(std::move(r.face_polygon), {n_faces});
+  out["polygon_poles"] = owned(std::move(r.polygon_poles), {n_polygons, 2});
+  out["shape_triangles"] = owned(std::move(r.shape_triangles), {n_triangles, 3});
+  out["shape_edges"] = owned(std::move(r.shape_edges), {n_edges, 2});
+  out["n_delaunay_cells"] = r.n_delaunay_cells;
+  out["n_unreliable_centres"] = r.n_unreliable_centres;
+  out["n_excluded"] = r.n_excluded;
+  out["n_raw_poles"] = r.n_raw_poles;
+  out["n_regular_cells"] = r.n_regular_cells;
+  out["n_unbounded_faces"] = r.n_unbounded_faces;
+  out["n_exact_vertices"] = r.n_exact_vertices;
+  nb::dict timings;
+  for (const auto& [name, seconds] : r.timings) timings[name.c_str()] = seconds;
+  out["timings"] = timings;
+  return out;
+}
+
+void bind(nb::module_& m) {
+  m.def("power_crust", &run, nb::arg("points"), nb::arg("exclude"), nb::arg("deep_cos"),
+        nb::arg("second_pass_deep_cos"), nb::arg("merge_tolerance"),
+        "Power crust of (N, 3) distinct points; exclude is an (N, 2) bool array of (first,\n"
+        "second) poles to leave out; a pole of radius r is merged into a larger one\n"
+        "whose centre is nearer than merge_tolerance * r. Returns a dict of NumPy arrays: sample_poles (N, 2),\n"
+        "pole_points (P, 3), pole_radii, pole_labels (1 inner, 0 outer), pole_stage, pole_hidden\n"
+        "(P,), vertices (V, 3), faces (F, 3), face_polygon (F,), polygon_poles (Q, 2) (inner,\n"
+        "outer; -1 for a bounding site), shape_triangles (T, 3), shape_edges (E, 2), counts and\n"
+        "timings. Raises ValueError on bad input, ArithmeticError when the points span < 3D.");
+}
+
+const RegisterBindings registered(bind);
+
+}  // namespace

@@ -1,0 +1,711 @@
+// The Power Crust (Amenta, Choi, Kolluri 2001) on CGAL: Delaunay poles of the samples bounded by
+// eight box corners, the regular triangulation of the poles weighted by their squared polar
+// radii, the greedy inside/outside labelling of the poles, then the power crust (power-diagram
+// faces between inner and outer poles) and the power shape (simplices joining inner poles).
+#include "power_crust.hpp"
+
+#include <CGAL/Cartesian_converter.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Regular_triangulation_3.h>
+#include <CGAL/Regular_triangulation_cell_base_3.h>
+#include <CGAL/Regular_triangulation_vertex_base_3.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <queue>
+#include <stdexcept>
+#include <thread>
+#include <unordered_map>
+
+#include "triangulation.hpp"
+
+namespace crustmesh {
+namespace {
+
+using WeightedPoint = Kernel::Weighted_point_3;
+using RegularVb = CGAL::Triangulation_vertex_base_with_info_3<
+    std::int64_t, Kernel, CGAL::Regular_triangulation_vertex_base_3<Kernel>>;
+using RegularCb = CGAL::Triangulation_cell_base_with_info_3<
+    std::int64_t, Kernel,
+    CGAL::Regular_triangulation_cell_base_3<Kernel, CGAL::Triangulation_cell_base_3<Kernel>,
+                                            CGAL::Discard_hidden_points>>;
+using RegularTds = CGAL::Triangulation_data_structure_3<RegularVb, RegularCb, Concurrency>;
+using Regular = CGAL::Regular_triangulation_3<Kernel, RegularTds>;
+
+using Vec3 = std::array<double, 3>;
+using ExactKernel = CGAL::Exact_predicates_exact_constructions_kernel;
+
+// Cell info values of the Delaunay triangulation before poles get their ids.
+constexpr std::int64_t kNotPole = -1;
+constexpr std::int64_t kNoCentre = -2;
+
+class Stopwatch {
+ public:
+  explicit Stopwatch(std::vector<std::pair<std::string, double>>& out) : out_(out) {}
+  void lap(const char* name) {
+    const auto now = std::chrono::steady_clock::now();
+    out_.emplace_back(name, std::chrono::duration<double>(now - last_).count());
+    last_ = now;
+  }
+
+ private:
+  std::vector<std::pair<std::string, double>>& out_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+inline Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+inline Vec3 xyz_of(const Point& p) { return {p.x(), p.y(), p.z()}; }
+
+// Circumcentre of the tetrahedron (a, b, c, d), computed relative to a so that the cancellation
+// error of a sliver stays proportional to its size. False for a tetrahedron whose floating-point
+// determinant is zero (no Voronoi vertex) or whose centre is not finite.
+bool circumcentre(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, Vec3& out) {
+  const Vec3 u = sub(b, a), v = sub(c, a), w = sub(d, a);
+  const Vec3 vw = cross(v, w), wu = cross(w, u), uv = cross(u, v);
+  const double det = dot(u, vw);
+  if (det == 0.0) return false;
+  const double uu = dot(u, u), vv = dot(v, v), ww = dot(w, w);
+  const double scale = 0.5 / det;
+  for (int k = 0; k < 3; ++k) {
+    out[k] = a[k] + (uu * vw[k] + vv * wu[k] + ww * uv[k]) * scale;
+  }
+  return std::isfinite(out[0]) && std::isfinite(out[1]) && std::isfinite(out[2]);
+}
+
+// Throws std::domain_error unless the points span 3D (exact predicates).
+void require_three_dimensions(const IndexedPoints& pts) {
+  const std::size_t n = pts.size();
+  std::size_t i1 = 1;
+  while (i1 < n && pts[i1].first == pts[0].first) ++i1;
+  if (i1 == n) throw std::domain_error("the points span 0 dimensions: all points coincide");
+  std::size_t i2 = i1 + 1;
+  while (i2 < n && CGAL::collinear(pts[0].first, pts[i1].first, pts[i2].first)) ++i2;
+  if (i2 == n) throw std::domain_error("the points span only 1 dimension: all points are collinear");
+  std::size_t i3 = i2 + 1;
+  while (i3 < n &&
+         CGAL::orientation(pts[0].first, pts[i1].first, pts[i2].first, pts[i3].first) ==
+             CGAL::COPLANAR) {
+    ++i3;
+  }
+  if (i3 == n) throw std::domain_error("the points span only 2 dimensions: all points are coplanar");
+}
+
+// Parallel insertion (TBB) only pays off with enough cores and points: with two hardware threads
+// it was 2-30 times slower than sequential insertion here (lock contention and retries).
+inline bool use_parallel(std::size_t n_points) {
+  return kParallel && n_points >= 50000 && std::thread::hardware_concurrency() >= 4;
+}
+
+inline Vec3 pole_at(const std::vector<double>& points, std::int64_t i) {
+  return {points[3 * i], points[3 * i + 1], points[3 * i + 2]};
+}
+
+// For each ball (centre, squared radius d2, merge radius delta), the ball that replaces it: itself
+// or a larger ball whose centre is within its merge radius, so that the replaced ball lies inside
+// its replacement grown by the merge radius. Greedy cover in order of decreasing radius: a ball is
+// kept unless a kept ball of a neighbouring merge-radius class (delta in the same or an adjacent
+// power-of-two range) lies within its merge radius, found through hash grids of cell side >= delta.
+// A ball whose delta is not positive is kept.
+std::vector<std::int64_t> merge_poles(const std::vector<Vec3>& centre, const std::vector<double>& d2,
+                                      const std::vector<double>& delta) {
+  const std::size_t m = d2.size();
+  std::vector<std::int64_t> keeper(m);
+  for (std::size_t i = 0; i < m; ++i) keeper[i] = static_cast<std::int64_t>(i);
+  struct Key {
+    int level;
+    std::int64_t x, y, z;
+    bool operator==(const Key& o) const {
+      return level == o.level && x == o.x && y == o.y && z == o.z;
+    }
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      std::uint64_t h = static_cast<std::uint64_t>(k.level) * 0x9E3779B97F4A7C15ull;
+      for (std::int64_t v : {k.x, k.y, k.z}) {
+        h ^= static_cast<std::uint64_t>(v) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+      }
+      return static_cast<std::size_t>(h);
+    }
+  };
+  std::vector<std::int64_t> order(m);
+  for (std::size_t i = 0; i < m; ++i) order[i] = static_cast<std::int64_t>(i);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::int64_t a, std::int64_t b) { return d2[a] > d2[b]; });
+  struct Link {
+    std::int64_t ball, next;
+  };
+  std::unordered_map<Key, std::int64_t, KeyHash> head;  // kept balls of a cell: a linked list
+  std::vector<Link> link;
+  constexpr double kLimit = 4.0e18;
+  for (const std::int64_t i : order) {
+    if (!(delta[i] > 0.0) || !std::isfinite(delta[i])) continue;
+    int level = 0;
+    std::frexp(delta[i], &level);  // delta in [2^(level-1), 2^level)
+    bool representable = true;
+    for (int k = 0; k < 3; ++k) {
+      representable = representable && std::abs(centre[i][k]) < kLimit * std::ldexp(1.0, level);
+    }
+    if (!representable) continue;
+    const double reach2 = delta[i] * delta[i];
+    // Grid `level` holds the kept balls of classes level - 1 and level, grid level + 1 those of
+    // level and level + 1; both have cells at least as wide as delta[i].
+    bool merged = false;
+    for (int grid = level; grid <= level + 1 && !merged; ++grid) {
+      const double side = std::ldexp(1.0, grid);
+      std::int64_t cell[3];
+      for (int k = 0; k < 3; ++k) cell[k] = static_cast<std::int64_t>(std::floor(centre[i][k] / side));
+      for (int dx = -1; dx <= 1 && !merged; ++dx) {
+        for (int dy = -1; dy <= 1 && !merged; ++dy) {
+          for (int dz = -1; dz <= 1 && !merged; ++dz) {
+            const auto found = head.find(Key{grid, cell[0] + dx, cell[1] + dy, cell[2] + dz});
+            if (found == head.end()) continue;
+            for (std::int64_t e = found->second; e >= 0; e = link[e].next) {
+              const std::int64_t k = link[e].ball;
+              const Vec3 off = sub(centre[k], centre[i]);
+              if (dot(off, off) <= reach2) {
+                keeper[i] = k;
+                merged = true;
+                break;
+              }
+            }
+          }
+        }
+      }
+    }
+    if (merged) continue;
+    for (int grid = level; grid <= level + 1; ++grid) {
+      const double side = std::ldexp(1.0, grid);
+      Key key{grid, 0, 0, 0};
+      key.x = static_cast<std::int64_t>(std::floor(centre[i][0] / side));
+      key.y = static_cast<std::int64_t>(std::floor(centre[i][1] / side));
+      key.z = static_cast<std::int64_t>(std::floor(centre[i][2] / side));
+      const std::int64_t e = static_cast<std::int64_t>(link.size());
+      auto [slot, inserted] = head.try_emplace(key, e);
+      link.push_back(Link{i, inserted ? -1 : slot->second});
+      if (!inserted) slot->second = e;
+    }
+  }
+  return keeper;
+}
+
+// The power-diagram vertex dual to a regular-triangulation cell: the point of equal power with
+// respect to its four weighted points. Computed in floating point; when the four powers disagree
+// by more than a rounding-level tolerance (nearly degenerate cells, for example two almost
+// coincident balls), recomputed exactly and rounded.
+template <class Construct>
+Point power_vertex(const Regular::Cell_handle& cell, const Construct& construct,
+                   std::size_t& n_exact) {
+  const WeightedPoint* w[4];
+  for (int k = 0; k < 4; ++k) w[k] = &cell->vertex(k)->point();
+  const Point o = construct(*w[0], *w[1], *w[2], *w[3]);
+  double power[4], scale = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    const double d2 = CGAL::squared_distance(o, w[k]->point());
+    power[k] = d2 - w[k]->weight();
+    scale = std::max(scale, d2 + std::abs(w[k]->weight()));
+  }
+  double spread = 0.0;
+  for (int k = 1; k < 4; ++k) spread = std::max(spread, std::abs(power[k] - power[0]));
+  if (std::isfinite(spread) && spread <= 1e-9 * scale) return o;
+  ++n_exact;
+  const CGAL::Cartesian_converter<Kernel, ExactKernel> to_exact;
+  const ExactKernel::Point_3 e = ExactKernel().construct_weighted_circumcenter_3_object()(
+      to_exact(*w[0]), to_exact(*w[1]), to_exact(*w[2]), to_exact(*w[3]));
+  return Point(CGAL::to_double(e.x()), CGAL::to_double(e.y()), CGAL::to_double(e.z()));
+}
+
+struct Candidate {
+  double d2 = -1.0;  // squared distance from the sample
+  Delaunay::Cell_handle cell;
+  Vec3 centre{};
+};
+
+// Compressed adjacency lists (neighbour ids and a weight per entry).
+struct Adjacency {
+  std::vector<std::int64_t> offset;
+  std::vector<std::int32_t> target;
+  std::vector<float> weight;
+
+  Adjacency(std::size_t n_nodes, const std::vector<std::int32_t>& a,
+            const std::vector<std::int32_t>& b, const std::vector<float>& w)
+      : offset(n_nodes + 1, 0), target(2 * a.size()), weight(2 * a.size()) {
+    for (std::size_t e = 0; e < a.size(); ++e) {
+      ++offset[a[e] + 1];
+      ++offset[b[e] + 1];
+    }
+    for (std::size_t i = 0; i < n_nodes; ++i) offset[i + 1] += offset[i];
+    std::vector<std::int64_t> fill(offset.begin(), offset.end() - 1);
+    for (std::size_t e = 0; e < a.size(); ++e) {
+      target[fill[a[e]]] = b[e];
+      weight[fill[a[e]]++] = w[e];
+      target[fill[b[e]]] = a[e];
+      weight[fill[b[e]]++] = w[e];
+    }
+  }
+};
+
+// Cosine of the angle at which two spheres meet, (r1^2 + r2^2 - d^2) / (2 r1 r2): 1 for
+// coincident balls, -1 for balls touching from outside, below -1 for disjoint ones.
+inline float intersection_cos(double w1, double w2, double d2) {
+  const double value = (w1 + w2 - d2) / (2.0 * std::sqrt(w1) * std::sqrt(w2));
+  return static_cast<float>(std::max(-2.0, std::min(1.0, value)));
+}
+
+}  // namespace
+
+PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_t* exclude,
+                             const PowerCrustOptions& options) {
+  if (!(options.deep_cos >= 0.0 && options.deep_cos <= 1.0)) {
+    throw std::invalid_argument("deep_cos must lie in [0, 1]; got " +
+                                std::to_string(options.deep_cos));
+  }
+  if (!(options.second_pass_deep_cos >= -1.0 && options.second_pass_deep_cos <= 1.0)) {
+    throw std::invalid_argument("second_pass_deep_cos must lie in [-1, 1]; got " +
+                                std::to_string(options.second_pass_deep_cos));
+  }
+  if (n < 4) {
+    throw std::invalid_argument("points must have at least 4 rows; got " + std::to_string(n));
+  }
+  PowerCrustResult out;
+  Stopwatch watch(out.timings);
+
+  // --- Delaunay triangulation of the samples and eight far box corners -------------------------
+  IndexedPoints pts = indexed_points(xyz, n);
+  require_three_dimensions(pts);
+  Vec3 lo = xyz_of(pts[0].first), hi = lo;
+  for (const auto& p : pts) {
+    const Vec3 q = xyz_of(p.first);
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], q[k]);
+      hi[k] = std::max(hi[k], q[k]);
+    }
+  }
+  Vec3 middle{};
+  double extent = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    middle[k] = 0.5 * (lo[k] + hi[k]);
+    extent = std::max(extent, hi[k] - lo[k]);
+  }
+  const double half_width = 4.0 * extent;
+  for (int corner = 0; corner < 8; ++corner) {
+    pts.emplace_back(Point(middle[0] + ((corner & 1) ? half_width : -half_width),
+                           middle[1] + ((corner & 2) ? half_width : -half_width),
+                           middle[2] + ((corner & 4) ? half_width : -half_width)),
+                     static_cast<std::int64_t>(n + corner));
+  }
+  std::unique_ptr<Delaunay> dt;
+  if (use_parallel(n)) {
+    dt = build_delaunay(pts);
+  } else {
+    dt = std::make_unique<Delaunay>();
+    dt->insert(pts.begin(), pts.end());
+  }
+  IndexedPoints().swap(pts);
+  watch.lap("delaunay");
+
+  // --- Poles: farthest Voronoi vertex of each (bounded) cell, then the farthest on the other side
+  // A true Voronoi vertex of a sample's cell is the centre of a ball through the sample that holds
+  // no corner, so it lies within a few box widths; a centre much farther off comes from a sliver
+  // whose floating-point circumcentre cannot be trusted.
+  const double far2 = std::pow(16.0 * half_width, 2);
+  std::vector<Candidate> first(n), second(n);
+  for (auto c = dt->finite_cells_begin(); c != dt->finite_cells_end(); ++c) {
+    ++out.n_delaunay_cells;
+    Vec3 v[4];
+    for (int k = 0; k < 4; ++k) v[k] = xyz_of(c->vertex(k)->point());
+    Vec3 centre;
+    if (!circumcentre(v[0], v[1], v[2], v[3], centre)) {
+      c->info() = kNoCentre;
+      ++out.n_unreliable_centres;
+      continue;
+    }
+    const Vec3 off = sub(centre, middle);
+    if (dot(off, off) > far2) {
+      c->info() = kNoCentre;
+      ++out.n_unreliable_centres;
+      continue;
+    }
+    c->info() = kNotPole;
+    for (int k = 0; k < 4; ++k) {
+      const std::int64_t s = c->vertex(k)->info();
+      if (s >= static_cast<std::int64_t>(n)) continue;
+      const Vec3 d = sub(centre, v[k]);
+      const double d2 = dot(d, d);
+      if (d2 > first[s].d2) first[s] = Candidate{d2, c, centre};
+    }
+  }
+  for (auto c = dt->finite_cells_begin(); c != dt->finite_cells_end(); ++c) {
+    if (c->info() == kNoCentre) continue;
+    Vec3 v[4];
+    for (int k = 0; k < 4; ++k) v[k] = xyz_of(c->vertex(k)->point());
+    Vec3 centre;
+    circumcentre(v[0], v[1], v[2], v[3], centre);
+    for (int k = 0; k < 4; ++k) {
+      const std::int64_t s = c->vertex(k)->info();
+      if (s >= static_cast<std::int64_t>(n)) continue;
+      const Vec3 d = sub(centre, v[k]);
+      const double d2 = dot(d, d);
+      if (d2 > second[s].d2 && dot(d, sub(first[s].centre, v[k])) <= 0.0) {
+        second[s] = Candidate{d2, c, centre};
+      }
+    }
+  }
+
+  // Number the kept poles in sample order; a pole shared by several samples is kept once.
+  std::vector<double> raw_d2, raw_delta;
+  std::vector<Vec3> raw_centre;
+  std::vector<std::int64_t> raw_of(2 * n, -1);
+  for (std::size_t s = 0; s < n; ++s) {
+    for (int k = 0; k < 2; ++k) {
+      Candidate& cand = k == 0 ? first[s] : second[s];
+      if (cand.cell == Delaunay::Cell_handle()) continue;
+      if (exclude[2 * s + k]) {
+        ++out.n_excluded;
+        continue;
+      }
+      std::int64_t id = cand.cell->info();
+      if (id < 0) {
+        id = static_cast<std::int64_t>(raw_d2.size());
+        cand.cell->info() = id;
+        raw_d2.push_back(cand.d2);
+        raw_centre.push_back(cand.centre);
+        // Merge radius: merge_tolerance times the smaller polar radius of the claiming sample,
+        // an estimate of its local feature size.
+        const double other = (k == 0 ? second[s] : first[s]).d2;
+        const double lfs2 = other > 0.0 ? std::min(cand.d2, other) : cand.d2;
+        raw_delta.push_back(options.merge_tolerance * std::sqrt(lfs2));
+      }
+      raw_of[2 * s + k] = id;
+    }
+  }
+  dt.reset();
+  std::vector<Candidate>().swap(first);
+  std::vector<Candidate>().swap(second);
+  out.n_raw_poles = raw_d2.size();
+
+  // Merge nearly coincident balls (see PowerCrustOptions::merge_tolerance), then number the
+  // surviving poles in the same order.
+  const std::vector<std::int64_t> keeper = merge_poles(raw_centre, raw_d2, raw_delta);
+  std::vector<double>().swap(raw_delta);
+  std::vector<std::int64_t> final_id(raw_d2.size(), -1);
+  std::vector<double> weight;  // squared polar radius per pole
+  for (std::size_t i = 0; i < raw_d2.size(); ++i) {
+    if (keeper[i] != static_cast<std::int64_t>(i)) continue;
+    final_id[i] = static_cast<std::int64_t>(weight.size());
+    weight.push_back(raw_d2[i]);
+    out.pole_points.insert(out.pole_points.end(), raw_centre[i].begin(), raw_centre[i].end());
+  }
+  const std::size_t n_poles = weight.size();
+  if (n_poles > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()) - 8) {
+    throw std::invalid_argument("too many poles for the labelling graph: " +
+                                std::to_string(n_poles));
+  }
+  std::vector<Vec3>().swap(raw_centre);
+  std::vector<double>().swap(raw_d2);
+  out.pole_radii.resize(n_poles);
+  for (std::size_t i = 0; i < n_poles; ++i) out.pole_radii[i] = std::sqrt(weight[i]);
+
+  // Each sample's two poles should get opposite labels, the more surely the more opposite the
+  // pole vectors are: weight -cos of the angle between s->p1 and s->p2.
+  out.sample_poles.assign(2 * n, -1);
+  std::vector<std::int32_t> opp_a, opp_b;
+  std::vector<float> opp_w;
+  for (std::size_t s = 0; s < n; ++s) {
+    for (int k = 0; k < 2; ++k) {
+      const std::int64_t raw = raw_of[2 * s + k];
+      if (raw >= 0) out.sample_poles[2 * s + k] = final_id[keeper[raw]];
+    }
+    const std::int64_t p1 = out.sample_poles[2 * s], p2 = out.sample_poles[2 * s + 1];
+    if (p1 < 0 || p2 < 0 || p1 == p2) continue;
+    const Vec3 sample{xyz[3 * s], xyz[3 * s + 1], xyz[3 * s + 2]};
+    const Vec3 a = sub(pole_at(out.pole_points, p1), sample);
+    const Vec3 b = sub(pole_at(out.pole_points, p2), sample);
+    const double denominator = std::sqrt(dot(a, a) * dot(b, b));
+    opp_a.push_back(static_cast<std::int32_t>(p1));
+    opp_b.push_back(static_cast<std::int32_t>(p2));
+    opp_w.push_back(denominator > 0 ? static_cast<float>(-dot(a, b) / denominator) : 0.0f);
+  }
+  std::vector<std::int64_t>().swap(raw_of);
+  watch.lap("poles");
+
+  // --- Regular triangulation of the weighted poles ----------------------------------------------
+  // Eight zero-weight sites outside every polar ball and around all poles make every pole's power
+  // cell bounded; they count as outer and take no part in the labelling.
+  double reach = extent;
+  for (std::size_t i = 0; i < n_poles; ++i) {
+    const Vec3 p{out.pole_points[3 * i], out.pole_points[3 * i + 1], out.pole_points[3 * i + 2]};
+    const Vec3 off = sub(p, middle);
+    reach = std::max(reach, std::sqrt(dot(off, off)) + out.pole_radii[i]);
+  }
+  std::vector<std::pair<WeightedPoint, std::int64_t>> wpts;
+  wpts.reserve(n_poles + 8);
+  for (std::size_t i = 0; i < n_poles; ++i) {
+    wpts.emplace_back(WeightedPoint(Point(out.pole_points[3 * i], out.pole_points[3 * i + 1],
+                                          out.pole_points[3 * i + 2]),
+                                    weight[i]),
+                      static_cast<std::int64_t>(i));
+  }
+  for (int corner = 0; corner < 8; ++corner) {
+    const double h = 2.0 * reach;
+    wpts.emplace_back(WeightedPoint(Point(middle[0] + ((corner & 1) ? h : -h),
+                                          middle[1] + ((corner & 2) ? h : -h),
+                                          middle[2] + ((corner & 4) ? h : -h)),
+                                    0.0),
+                      static_cast<std::int64_t>(n_poles + corner));
+  }
+  Regular rt;
+#ifdef CRUSTMESH_WITH_TBB
+  if (use_parallel(n_poles)) {
+    CGAL::Bbox_3 box;
+    for (const auto& p : wpts) box += p.first.point().bbox();
+    Regular::Lock_data_structure lock(box, 50);
+    rt.set_lock_data_structure(&lock);
+    rt.insert(wpts.begin(), wpts.end());
+    rt.set_lock_data_structure(nullptr);
+  } else {
+    rt.insert(wpts.begin(), wpts.end());
+  }
+#else
+  rt.insert(wpts.begin(), wpts.end());
+#endif
+  decltype(wpts)().swap(wpts);
+  if (rt.dimension() < 3) {
+    throw std::domain_error("the regular triangulation of the poles is not 3-dimensional");
+  }
+  out.n_regular_cells = rt.number_of_finite_cells();
+  out.pole_hidden.assign(n_poles, 1);
+  for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v) {
+    if (v->info() < static_cast<std::int64_t>(n_poles)) out.pole_hidden[v->info()] = 0;
+  }
+  watch.lap("regular_triangulation");
+
+  // --- Labelling ---------------------------------------------------------------------------------
+  const auto is_pole = [n_poles](const Regular::Vertex_handle& v) {
+    return v->info() < static_cast<std::int64_t>(n_poles);
+  };
+  std::vector<std::int32_t> edge_a, edge_b;
+  std::vector<float> edge_w;
+  for (auto e = rt.finite_edges_begin(); e != rt.finite_edges_end(); ++e) {
+    const auto va = e->first->vertex(e->second), vb = e->first->vertex(e->third);
+    if (!is_pole(va) || !is_pole(vb)) continue;
+    const std::int64_t a = va->info(), b = vb->info();
+    const double d2 = CGAL::squared_distance(va->point().point(), vb->point().point());
+    edge_a.push_back(static_cast<std::int32_t>(a));
+    edge_b.push_back(static_cast<std::int32_t>(b));
+    edge_w.push_back(intersection_cos(weight[a], weight[b], d2));
+  }
+  const Adjacency balls(n_poles, edge_a, edge_b, edge_w);
+  const Adjacency opposite(n_poles, opp_a, opp_b, opp_w);
+  std::vector<std::int32_t>().swap(edge_a);
+  std::vector<std::int32_t>().swap(edge_b);
+  std::vector<float>().swap(edge_w);
+
+  std::vector<double> conf_in(n_poles, 0.0), conf_out(n_poles, 0.0);
+  std::vector<std::int8_t>& label = out.pole_labels;
+  std::vector<std::int8_t>& stage = out.pole_stage;
+  label.assign(n_poles, -1);
+  stage.assign(n_poles, kDefault);
+  std::vector<std::uint8_t> done(n_poles, 0);
+  // Priority of a pole: its confidence, pushed behind every uncontested pole when both labels
+  // have some support.
+  const auto priority = [&](std::size_t i) {
+    const double a = conf_in[i], b = conf_out[i];
+    return (a > 0.0 && b > 0.0) ? std::abs(a - b) - 1.0 : a + b;
+  };
+  std::priority_queue<std::pair<double, std::int32_t>> heap;
+  const auto support = [&](std::int32_t i, bool inner, double value) {
+    double& slot = inner ? conf_in[i] : conf_out[i];
+    if (value > slot) {
+      slot = value;
+      heap.emplace(priority(i), i);
+    }
+  };
+  for (std::size_t i = 0; i < n_poles; ++i) {
+    const double* p = &out.pole_points[3 * i];
+    bool outside = false;
+    for (int k = 0; k < 3; ++k) outside = outside || p[k] < lo[k] || p[k] > hi[k];
+    if (outside) {
+      label[i] = kOuter;
+      stage[i] = kSeed;
+      conf_out[i] = 1.0;
+      heap.emplace(1.0, static_cast<std::int32_t>(i));
+    }
+  }
+  while (!heap.empty()) {
+    const auto [pri, i] = heap.top();
+    heap.pop();
+    if (done[i] || pri != priority(i)) continue;
+    done[i] = 1;
+    if (label[i] < 0) {
+      label[i] = conf_in[i] > conf_out[i] ? kInner : kOuter;
+      stage[i] = kQueue;
+    }
+    const bool inner = label[i] == kInner;
+    const double confidence = inner ? conf_in[i] : conf_out[i];
+    for (std::int64_t k = opposite.offset[i]; k < opposite.offset[i + 1]; ++k) {
+      const std::int32_t q = opposite.target[k];
+      if (label[q] < 0) support(q, !inner, confidence * opposite.weight[k]);
+    }
+    for (std::int64_t k = balls.offset[i]; k < balls.offset[i + 1]; ++k) {
+      const std::int32_t q = balls.target[k];
+      if (label[q] < 0 && balls.weight[k] > options.deep_cos) {
+        support(q, inner, confidence * balls.weight[k]);
+      }
+    }
+  }
+  decltype(heap)().swap(heap);
+
+  // Second pass: an unlabelled pole takes the label of its most deeply intersecting labelled
+  // neighbour when that intersection is deeper than the looser threshold (the opposite pole's
+  // side decides a tie between deep inner and deep outer neighbours), else the side opposite its
+  // labelled opposite poles. Poles labelled here wake their unlabelled neighbours up.
+  const auto decide = [&](std::size_t i) -> std::int8_t {
+    std::int8_t opp = -1;
+    bool conflict = false;
+    for (std::int64_t k = opposite.offset[i]; k < opposite.offset[i + 1]; ++k) {
+      const std::int8_t l = label[opposite.target[k]];
+      if (l < 0) continue;
+      const std::int8_t implied = l == kInner ? kOuter : kInner;
+      if (opp >= 0 && opp != implied) conflict = true;
+      opp = implied;
+    }
+    if (conflict) opp = -1;
+    double best_in = -3.0, best_out = -3.0;
+    for (std::int64_t k = balls.offset[i]; k < balls.offset[i + 1]; ++k) {
+      const std::int8_t l = label[balls.target[k]];
+      if (l == kInner) best_in = std::max(best_in, static_cast<double>(balls.weight[k]));
+      if (l == kOuter) best_out = std::max(best_out, static_cast<double>(balls.weight[k]));
+    }
+    const double deep = options.second_pass_deep_cos;
+    if (best_in > deep && best_out > deep) {
+      if (opp >= 0) return opp;
+      return best_in > best_out ? kInner : kOuter;
+    }
+    if (best_in > deep) return kInner;
+    if (best_out > deep) return kOuter;
+    return opp;
+  };
+  std::deque<std::int32_t> work;
+  std::vector<std::uint8_t> queued(n_poles, 0);
+  for (std::size_t i = 0; i < n_poles; ++i) {
+    if (label[i] < 0) {
+      work.push_back(static_cast<std::int32_t>(i));
+      queued[i] = 1;
+    }
+  }
+  const auto wake = [&](const Adjacency& adj, std::size_t i) {
+    for (std::int64_t k = adj.offset[i]; k < adj.offset[i + 1]; ++k) {
+      const std::int32_t q = adj.target[k];
+      if (label[q] < 0 && !queued[q]) {
+        work.push_back(q);
+        queued[q] = 1;
+      }
+    }
+  };
+  while (!work.empty()) {
+    const std::int32_t i = work.front();
+    work.pop_front();
+    queued[i] = 0;
+    if (label[i] >= 0) continue;
+    const std::int8_t l = decide(i);
+    if (l < 0) continue;
+    label[i] = l;
+    stage[i] = kSecondPass;
+    wake(balls, i);
+    wake(opposite, i);
+  }
+  for (std::size_t i = 0; i < n_poles; ++i) {
+    if (label[i] < 0) label[i] = kOuter;  // stage stays kDefault
+  }
+  watch.lap("labelling");
+
+  // --- Power crust: the dual polygon of every inner/outer edge, fanned, oriented outward ---------
+  const auto label_of = [&](const Regular::Vertex_handle& v) {
+    return is_pole(v) ? label[v->info()] : kOuter;
+  };
+  for (auto c = rt.all_cells_begin(); c != rt.all_cells_end(); ++c) c->info() = -1;
+  const auto construct = rt.geom_traits().construct_weighted_circumcenter_3_object();
+  std::vector<Regular::Cell_handle> ring;
+  for (auto e = rt.finite_edges_begin(); e != rt.finite_edges_end(); ++e) {
+    const auto va = e->first->vertex(e->second), vb = e->first->vertex(e->third);
+    const std::int8_t la = label_of(va), lb = label_of(vb);
+    if (la == lb) continue;
+    // Around the oriented edge (inner, outer) CGAL visits the cells counterclockwise seen from
+    // the outer pole, so the dual polygon's normal points from the inner to the outer pole.
+    const Regular::Edge oriented =
+        la == kInner ? Regular::Edge(e->first, e->second, e->third)
+                     : Regular::Edge(e->first, e->third, e->second);
+    ring.clear();
+    bool bounded = true;
+    auto cell = rt.incident_cells(oriented), start = cell;
+    do {
+      if (rt.is_infinite(cell)) {
+        bounded = false;
+        break;
+      }
+      ring.push_back(cell);
+    } while (++cell != start);
+    if (!bounded) {
+      ++out.n_unbounded_faces;
+      continue;
+    }
+    const std::int64_t polygon = static_cast<std::int64_t>(out.polygon_poles.size() / 2);
+    const auto inner_v = la == kInner ? va : vb, outer_v = la == kInner ? vb : va;
+    out.polygon_poles.push_back(inner_v->info());
+    out.polygon_poles.push_back(is_pole(outer_v) ? outer_v->info() : -1);
+    for (const auto& rc : ring) {
+      if (rc->info() >= 0) continue;
+      rc->info() = static_cast<std::int64_t>(out.vertices.size() / 3);
+      const Point o = power_vertex(rc, construct, out.n_exact_vertices);
+      out.vertices.insert(out.vertices.end(), {o.x(), o.y(), o.z()});
+    }
+    for (std::size_t k = 1; k + 1 < ring.size(); ++k) {
+      out.faces.insert(out.faces.end(),
+                       {ring[0]->info(), ring[k]->info(), ring[k + 1]->info()});
+      out.face_polygon.push_back(polygon);
+    }
+  }
+  watch.lap("power_crust");
+
+  // --- Power shape: triangles and otherwise unused edges whose vertices are all inner poles ----
+  const auto inner_pole = [&](const Regular::Vertex_handle& v) {
+    return !rt.is_infinite(v) && is_pole(v) && label[v->info()] == kInner;
+  };
+  for (auto f = rt.finite_facets_begin(); f != rt.finite_facets_end(); ++f) {
+    std::int64_t tri[3];
+    int m = 0;
+    bool all_inner = true;
+    for (int k = 0; k < 4 && all_inner; ++k) {
+      if (k == f->second) continue;
+      const auto v = f->first->vertex(k);
+      all_inner = inner_pole(v);
+      if (all_inner) tri[m++] = v->info();
+    }
+    if (all_inner) out.shape_triangles.insert(out.shape_triangles.end(), tri, tri + 3);
+  }
+  for (auto e = rt.finite_edges_begin(); e != rt.finite_edges_end(); ++e) {
+    const auto va = e->first->vertex(e->second), vb = e->first->vertex(e->third);
+    if (!inner_pole(va) || !inner_pole(vb)) continue;
+    bool in_triangle = false;
+    auto cell = rt.incident_cells(*e), start = cell;
+    do {
+      for (int k = 0; k < 4 && !in_triangle; ++k) {
+        const auto v = cell->vertex(k);
+        in_triangle = v != va && v != vb && inner_pole(v);
+      }
+    } while (!in_triangle && ++cell != start);
+    if (!in_triangle) out.shape_edges.insert(out.shape_edges.end(), {va->info(), vb->info()});
+  }
+  watch.lap("power_shape");
+  return out;
+}
+
+}  // namespace crustmesh
