@@ -27,6 +27,9 @@ class Mesh:
         Per-face values.
     diagnostics : Diagnostics, optional
         What produced the mesh.
+    medial_axis : Mesh, optional
+        A medial-axis approximation, when the method makes one (the Power Crust's power shape:
+        inner poles as vertices with ``vertex_data["radius"]``, triangles joining them).
     """
 
     vertices: np.ndarray
@@ -34,6 +37,7 @@ class Mesh:
     vertex_data: dict[str, np.ndarray] = field(default_factory=dict)
     face_data: dict[str, np.ndarray] = field(default_factory=dict)
     diagnostics: Diagnostics | None = None
+    medial_axis: Mesh | None = None
 
     def __post_init__(self) -> None:
         self.vertices = as_points(self.vertices, "vertices", min_rows=0)
