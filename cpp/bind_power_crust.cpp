@@ -72,6 +72,7 @@ nb::dict run(const PointsArray& points, const FlagsArray& exclude, double deep_c
   out["n_regular_cells"] = r.n_regular_cells;
   out["n_unbounded_faces"] = r.n_unbounded_faces;
   out["n_exact_vertices"] = r.n_exact_vertices;
+  out["n_flat_vertices"] = r.n_flat_vertices;
   nb::dict timings;
   for (const auto& [name, seconds] : r.timings) timings[name.c_str()] = seconds;
   out["timings"] = timings;

@@ -198,28 +198,76 @@ std::vector<std::int64_t> merge_poles(const std::vector<Vec3>& centre, const std
 
 // The power-diagram vertex dual to a regular-triangulation cell: the point of equal power with
 // respect to its four weighted points. Computed in floating point; when the four powers disagree
-// by more than a rounding-level tolerance (nearly degenerate cells, for example two almost
-// coincident balls), recomputed exactly and rounded.
+// by more than a rounding-level tolerance, recomputed exactly and rounded. False for a cell so
+// flat (|det[p1-p0, p2-p0, p3-p0]| below kFlatCell times the product of the edge lengths) that
+// its vertex is hypersensitive to the last bits of the input and can land anywhere on a line
+// through the cell; the caller places such vertices itself.
+constexpr double kFlatCell = 1e-10;
+
 template <class Construct>
-Point power_vertex(const Regular::Cell_handle& cell, const Construct& construct,
-                   std::size_t& n_exact) {
+bool power_vertex(const Regular::Cell_handle& cell, const Construct& construct, Point& out,
+                  std::size_t& n_exact) {
   const WeightedPoint* w[4];
   for (int k = 0; k < 4; ++k) w[k] = &cell->vertex(k)->point();
-  const Point o = construct(*w[0], *w[1], *w[2], *w[3]);
+  const Vec3 p0 = xyz_of(w[0]->point());
+  Vec3 q[3];
+  for (int k = 0; k < 3; ++k) q[k] = sub(xyz_of(w[k + 1]->point()), p0);
+  const double det = dot(q[0], cross(q[1], q[2]));
+  const double lengths = std::sqrt(dot(q[0], q[0]) * dot(q[1], q[1]) * dot(q[2], q[2]));
+  if (!(std::abs(det) > kFlatCell * lengths)) return false;
+  out = construct(*w[0], *w[1], *w[2], *w[3]);
   double power[4], scale = 0.0;
   for (int k = 0; k < 4; ++k) {
-    const double d2 = CGAL::squared_distance(o, w[k]->point());
+    const double d2 = CGAL::squared_distance(out, w[k]->point());
     power[k] = d2 - w[k]->weight();
     scale = std::max(scale, d2 + std::abs(w[k]->weight()));
   }
   double spread = 0.0;
   for (int k = 1; k < 4; ++k) spread = std::max(spread, std::abs(power[k] - power[0]));
-  if (std::isfinite(spread) && spread <= 1e-9 * scale) return o;
+  if (std::isfinite(spread) && spread <= 1e-9 * scale) return true;
   ++n_exact;
   const CGAL::Cartesian_converter<Kernel, ExactKernel> to_exact;
   const ExactKernel::Point_3 e = ExactKernel().construct_weighted_circumcenter_3_object()(
       to_exact(*w[0]), to_exact(*w[1]), to_exact(*w[2]), to_exact(*w[3]));
-  return Point(CGAL::to_double(e.x()), CGAL::to_double(e.y()), CGAL::to_double(e.z()));
+  out = Point(CGAL::to_double(e.x()), CGAL::to_double(e.y()), CGAL::to_double(e.z()));
+  return std::isfinite(out.x()) && std::isfinite(out.y()) && std::isfinite(out.z());
+}
+
+// Places each flagged vertex at the mean of its unflagged neighbours in the mesh, repeating so
+// that clusters fill in from their rims. Vertices with no placed neighbour at all keep their
+// position. Returns the number placed.
+std::size_t place_flagged(std::vector<double>& xyz, const std::vector<std::int64_t>& faces,
+                          std::vector<std::uint8_t>& flagged) {
+  const std::size_t nv = flagged.size();
+  std::size_t placed = 0;
+  std::vector<double> sum(3 * nv);
+  std::vector<std::uint32_t> count(nv);
+  for (int round = 0; round < 64; ++round) {
+    std::fill(sum.begin(), sum.end(), 0.0);
+    std::fill(count.begin(), count.end(), 0u);
+    for (std::size_t f = 0; f < faces.size(); f += 3) {
+      for (int a = 0; a < 3; ++a) {
+        const std::int64_t u = faces[f + a];
+        if (!flagged[u]) continue;
+        for (int b = 0; b < 3; ++b) {
+          const std::int64_t v = faces[f + b];
+          if (flagged[v]) continue;
+          for (int k = 0; k < 3; ++k) sum[3 * u + k] += xyz[3 * v + k];
+          ++count[u];
+        }
+      }
+    }
+    std::size_t now = 0;
+    for (std::size_t u = 0; u < nv; ++u) {
+      if (!flagged[u] || count[u] == 0) continue;
+      for (int k = 0; k < 3; ++k) xyz[3 * u + k] = sum[3 * u + k] / count[u];
+      flagged[u] = 0;
+      ++now;
+    }
+    placed += now;
+    if (now == 0) break;
+  }
+  return placed;
 }
 
 struct Candidate {
@@ -634,6 +682,7 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
   for (auto c = rt.all_cells_begin(); c != rt.all_cells_end(); ++c) c->info() = -1;
   const auto construct = rt.geom_traits().construct_weighted_circumcenter_3_object();
   std::vector<Regular::Cell_handle> ring;
+  std::vector<std::uint8_t> flat;  // per crust vertex: from a cell too flat to place it
   for (auto e = rt.finite_edges_begin(); e != rt.finite_edges_end(); ++e) {
     const auto va = e->first->vertex(e->second), vb = e->first->vertex(e->third);
     const std::int8_t la = label_of(va), lb = label_of(vb);
@@ -664,8 +713,21 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
     for (const auto& rc : ring) {
       if (rc->info() >= 0) continue;
       rc->info() = static_cast<std::int64_t>(out.vertices.size() / 3);
-      const Point o = power_vertex(rc, construct, out.n_exact_vertices);
-      out.vertices.insert(out.vertices.end(), {o.x(), o.y(), o.z()});
+      Point o;
+      const bool good = power_vertex(rc, construct, o, out.n_exact_vertices);
+      if (good) {
+        out.vertices.insert(out.vertices.end(), {o.x(), o.y(), o.z()});
+      } else {
+        // Provisional: the centroid of the cell's poles, until place_flagged moves it.
+        Vec3 c{0.0, 0.0, 0.0};
+        for (int k = 0; k < 4; ++k) {
+          const Vec3 p = xyz_of(rc->vertex(k)->point().point());
+          for (int j = 0; j < 3; ++j) c[j] += 0.25 * p[j];
+        }
+        out.vertices.insert(out.vertices.end(), c.begin(), c.end());
+      }
+      flat.push_back(good ? 0 : 1);
+      out.n_flat_vertices += good ? 0 : 1;
     }
     for (std::size_t k = 1; k + 1 < ring.size(); ++k) {
       out.faces.insert(out.faces.end(),
@@ -673,6 +735,7 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
       out.face_polygon.push_back(polygon);
     }
   }
+  if (out.n_flat_vertices > 0) place_flagged(out.vertices, out.faces, flat);
   watch.lap("power_crust");
 
   // --- Power shape: triangles and otherwise unused edges whose vertices are all inner poles ----

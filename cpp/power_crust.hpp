@@ -55,6 +55,7 @@ struct PowerCrustResult {
   std::size_t n_regular_cells = 0;
   std::size_t n_unbounded_faces = 0;     // inner/outer faces skipped (never expected)
   std::size_t n_exact_vertices = 0;      // power vertices recomputed exactly (near-degenerate)
+  std::size_t n_flat_vertices = 0;       // vertices of flat cells, placed between neighbours
   std::vector<std::pair<std::string, double>> timings;  // seconds per native stage
 };
 

@@ -1,0 +1,374 @@
+"""The Power Crust: the boundary of the union of the inner power cells, and the power shape."""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .._diagnostics import Diagnostics
+from .._mesh import Mesh
+from .._stages import StageTimer
+from .._validation import as_points, check_choice, check_range
+from ..delaunay import native_module
+from ..delaunay._backends import _first_copies
+from ..errors import BackendUnavailableError, DegenerateInputError
+from ..quality import mesh_topology
+
+logger = logging.getLogger(__name__)
+
+__all__ = ["PowerCrustResult", "power_crust"]
+
+BACKENDS = ("auto", "cgal")
+
+_INSTALL_HINT = (
+    "the power crust needs the CGAL backend (a regular triangulation), which is not built; "
+    "install CGAL (Debian/Ubuntu: apt-get install libcgal-dev libtbb-dev) and reinstall "
+    "crustmesh with a C++ compiler"
+)
+
+# How a pole got its label (`PowerCrustResult.pole_stage`).
+STAGES = ("seed", "queue", "second_pass", "default")
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class PowerCrustResult:
+    """The power crust of a point set, its power shape and the labelled poles.
+
+    Attributes
+    ----------
+    surface : Mesh
+        The power crust: the power-diagram faces between inner and outer poles, fanned into
+        triangles and oriented outward (normals from the inner toward the outer pole). Its
+        vertices are power-diagram vertices (V, 3), **not** the input samples: the surface runs
+        through (or, after pole merging, close to) the samples. ``face_data`` holds
+        ``"inner_pole"`` and ``"outer_pole"`` (K,) rows of `poles` (-1 for an outer bounding
+        site, which good input never produces) and ``"power_face"`` (K,), the power-diagram
+        face each triangle was cut from. ``diagnostics`` reports the topology and timings.
+    medial_axis : Mesh
+        The power shape: vertices are the inner poles (M, 3) with ``vertex_data["radius"]``
+        (M,), their polar radii; faces are the regular-triangulation triangles joining three
+        inner poles, in no particular orientation (the power shape is a 2-complex, generally
+        not a manifold).
+    medial_edges : (E, 2) ndarray of int64
+        Regular-triangulation edges joining two inner poles that lie in no triangle of
+        `medial_axis`, as rows of ``medial_axis.vertices``.
+    poles : (P, 3) ndarray of float64
+        Centres of the polar balls kept (after merging), in the input's units.
+    pole_radii : (P,) ndarray of float64
+        Their radii (the square roots of the power-diagram weights).
+    pole_inner : (P,) ndarray of bool
+        The inside/outside label of each pole.
+    pole_stage : (P,) ndarray of int8
+        How each pole got its label: index into `STAGES` ("seed": outside the samples' bounding
+        box; "queue": the priority-queue propagation; "second_pass"; "default": not reached,
+        taken as outer).
+    pole_hidden : (P,) ndarray of bool
+        Poles whose power cell is empty (they are not vertices of the regular triangulation).
+    sample_poles : (N, 2) ndarray of int64
+        For every input row, its first and second pole as rows of `poles` (the pole that
+        replaced it when it was merged), -1 when it has none or it was left out.
+    timings : dict of str to float
+        Seconds per stage.
+    """
+
+    surface: Mesh
+    medial_axis: Mesh
+    medial_edges: np.ndarray
+    poles: np.ndarray
+    pole_radii: np.ndarray
+    pole_inner: np.ndarray
+    pole_stage: np.ndarray
+    pole_hidden: np.ndarray
+    sample_poles: np.ndarray
+    timings: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def n_inner(self) -> int:
+        """Number of poles labelled inner."""
+        return int(np.count_nonzero(self.pole_inner))
+
+    @property
+    def n_outer(self) -> int:
+        """Number of poles labelled outer."""
+        return int(len(self.pole_inner) - self.n_inner)
+
+    def __repr__(self) -> str:
+        d = self.surface.diagnostics
+        rows = [
+            ("surface", f"{self.surface.n_vertices} vertices, {self.surface.n_faces} faces"),
+            ("watertight", d.is_watertight if d is not None else None),
+            ("manifold", d.is_manifold if d is not None else None),
+            ("genus", d.genus if d is not None else None),
+            ("poles", f"{len(self.poles)} ({self.n_inner} inner, {self.n_outer} outer)"),
+            ("medial_axis", f"{self.medial_axis.n_vertices} vertices, {self.medial_axis.n_faces} "
+                            f"triangles, {len(self.medial_edges)} edges"),
+            ("timings", ", ".join(f"{k} {v:.3f} s" for k, v in self.timings.items())),
+        ]
+        width = max(len(k) for k, _ in rows)
+        return "PowerCrustResult(\n" + "\n".join(
+            f"  {k.rjust(width)}: {v}" for k, v in rows) + "\n)"
+
+
+def power_crust(
+    points: ArrayLike,
+    *,
+    exclude_poles: ArrayLike | None = None,
+    merge_tolerance: float = 0.25,
+    deep_cos: float = 0.0,
+    second_pass_deep_cos: float = -0.5,
+    backend: Literal["auto", "cgal"] = "auto",
+) -> PowerCrustResult:
+    """Reconstruct a watertight surface and a medial-axis approximation with the Power Crust.
+
+    1. Eight sites at the corners of a cube of half-width 4 times the largest extent of the
+       samples' bounding box (centred on it) are added, so that every sample's Voronoi cell is
+       bounded: each sample gets a finite first pole p1 (its farthest Voronoi vertex) and second
+       pole p2 (the farthest with (v - s) . (p1 - s) <= 0). The corner sites get no poles.
+    2. Poles the caller marks bad are left out, and nearly coincident polar balls are merged
+       (see `merge_tolerance`). Each pole is weighted by its squared polar radius r^2.
+    3. The regular triangulation of the weighted poles (CGAL ``Regular_triangulation_3``) is
+       built, and the poles are labelled inner or outer by a greedy priority-queue propagation:
+       poles outside the samples' bounding box start outer with confidence 1; a labelled pole
+       of confidence c gives the opposite label with confidence ``c * -cos(angle p1 s p2)`` to
+       the other pole of each of its samples, and its own label with confidence ``c * w`` to its
+       regular-triangulation neighbours whose balls intersect deeply,
+       ``w = (r1^2 + r2^2 - d^2) / (2 r1 r2) > deep_cos``; the most confident unlabelled pole is
+       labelled next. A second pass labels what the queue left (see `second_pass_deep_cos`);
+       anything still unreached is taken as outer.
+    4. The power crust is the set of power-diagram faces between an inner and an outer pole: the
+       dual polygon of each inner/outer regular-triangulation edge, fanned and oriented
+       outward. It is the boundary of the union of the inner power cells, so it is always
+       closed; indexed by regular-triangulation cell, every edge of it lies in exactly two faces
+       and every vertex has a single fan, so it is also combinatorially a closed 2-manifold
+       (geometrically, vertices of nearly degenerate cells can coincide). The power shape is
+       the set of regular-triangulation triangles and edges joining inner poles.
+
+    Parameters
+    ----------
+    points : (N, 3) array_like of float
+        Samples of a closed surface, in any units. Exact duplicates are merged and counted.
+    exclude_poles : (N,) or (N, 2) array_like of bool, optional
+        Poles to leave out, for example the bad poles of a noise test. (N,): the second pole of
+        each flagged sample (the Power Crust default for a bad pole); (N, 2): the first (column
+        0) and second (column 1) pole of each sample. A pole shared by several samples is kept
+        when one of them keeps it. Default: keep all.
+    merge_tolerance : float
+        A pole is merged into a larger pole whose centre lies within ``merge_tolerance * lfs``,
+        lfs being the smaller polar radius of the sample it belongs to (an estimate of the local
+        feature size). The merged ball lies inside the larger one grown by that distance, so the
+        union of balls, which the power crust approximates, moves by at most
+        ``merge_tolerance * lfs``. Merging removes the near-degenerate clusters of poles that
+        constant-radius tubes and spheres produce (thousands of almost equal balls along a medial
+        curve), whose power diagram is otherwise of super-linear size and whose vertices are
+        ill-conditioned. 0 keeps every pole (the original algorithm). Must lie in [0, 1].
+        Default: 0.25.
+    deep_cos : float
+        First-pass threshold on the cosine w of the angle at which two neighbouring polar balls
+        meet; a labelled pole propagates its label to neighbours with w > deep_cos. The
+        default 0 (the balls meet at more than 90 degrees, as in the Power Crust program's
+        ``-t``) separates the cases well: an inner and an outer ball of a well-sampled surface
+        meet at an angle near 180 degrees (w near -1), balls on one side overlap deeply (w near
+        1). Must lie in [0, 1]. Default: 0.
+    second_pass_deep_cos : float
+        Threshold of the second pass. An unlabelled pole takes the label of its most deeply
+        intersecting labelled neighbour when w exceeds this threshold, the side opposite its
+        labelled opposite poles deciding when both an inner and an outer neighbour qualify;
+        else the side opposite its labelled opposite poles. Looser than `deep_cos` because only
+        poles the confident propagation could not reach are left; -0.5 (balls meeting at up to
+        120 degrees) still rejects the shallow intersections of inner/outer pairs. Must lie in
+        [-1, 1]. Default: -0.5.
+    backend : {"auto", "cgal"}
+        The regular triangulation needs CGAL (the native module); "auto" uses it and raises
+        `BackendUnavailableError` when it is missing. Default: "auto".
+
+    Returns
+    -------
+    PowerCrustResult
+        ``.surface`` (the power crust `Mesh`), ``.medial_axis`` (the power shape `Mesh`),
+        ``.medial_edges``, the labelled poles, ``.n_inner``, ``.n_outer`` and ``.timings``.
+
+    Raises
+    ------
+    ValueError
+        If `points` is not (N, 3) and finite, `exclude_poles` has the wrong shape or type, or a
+        threshold is out of range.
+    DegenerateInputError
+        Fewer than 4 distinct points, or all points coplanar or collinear.
+    BackendUnavailableError
+        The native module is not built.
+
+    See Also
+    --------
+    crustmesh.poles.compute_poles : Poles of the unbounded Voronoi diagram.
+
+    Notes
+    -----
+    Cost: one Delaunay triangulation of N + 8 points and one regular triangulation of at most
+    2N weighted poles (usually far fewer after merging), O(N log N) expected for well-sampled
+    smooth surfaces; labelling and extraction are linear in the triangulation's size. All of it
+    runs in native code with the GIL released; only the result crosses into Python.
+
+    The guarantees of the paper (the power crust is within O(r) of the surface and its normals
+    converge) hold for an r-sample with small r; on undersampled or noisy input the crust stays
+    watertight but may pick up extra handles or pockets: pass the bad poles in `exclude_poles`.
+
+    References
+    ----------
+    N. Amenta, S. Choi, R. K. Kolluri, "The power crust", Proc. 6th ACM Symposium on Solid
+    Modeling and Applications, 2001, pp. 249-266.
+
+    N. Amenta, S. Choi, R. K. Kolluri, "The power crust, unions of balls, and the medial axis
+    transform", Computational Geometry 19 (2001), pp. 127-153.
+
+    Examples
+    --------
+    >>> from crustmesh import datasets
+    >>> result = power_crust(datasets.sphere(2000).points)
+    >>> result.surface.diagnostics.is_watertight, result.surface.diagnostics.genus
+    (True, 0)
+    """
+    timer = StageTimer()
+    with timer.stage("prepare"):
+        pts = as_points(points)
+        check_choice(backend, "backend", BACKENDS)
+        merge_tolerance = check_range(merge_tolerance, "merge_tolerance", 0.0, 1.0)
+        deep_cos = check_range(deep_cos, "deep_cos", 0.0, 1.0)
+        second_pass_deep_cos = check_range(second_pass_deep_cos, "second_pass_deep_cos", -1.0, 1.0)
+        exclude = _as_exclude(exclude_poles, len(pts))
+        native = native_module()
+        if native is None:
+            raise BackendUnavailableError(_INSTALL_HINT)
+        first, vertex_map = _first_copies(pts)
+        unique_rows = np.flatnonzero(first)
+        if len(unique_rows) < 4:
+            raise DegenerateInputError(
+                f"points must contain at least 4 distinct points; got {len(unique_rows)}"
+            )
+        if vertex_map is None:
+            row_to_unique = np.arange(len(pts), dtype=np.int64)
+            unique_exclude = exclude
+        else:
+            row_to_unique = np.searchsorted(unique_rows, vertex_map)
+            unique_exclude = np.zeros((len(unique_rows), 2), dtype=bool)
+            np.logical_or.at(unique_exclude, row_to_unique, exclude)
+        unique_pts = np.ascontiguousarray(pts[unique_rows])
+    try:
+        raw = native.power_crust(unique_pts, unique_exclude, deep_cos, second_pass_deep_cos,
+                                 merge_tolerance)
+    except ArithmeticError as exc:
+        raise DegenerateInputError(f"points cannot be triangulated in 3D: {exc}") from None
+    timings = dict(timer.timings)
+    timings.update(raw["timings"])
+
+    timer = StageTimer()
+    with timer.stage("topology"):
+        surface, medial_axis, medial_edges, inner, warnings = _assemble(raw)
+        topology = mesh_topology(surface.faces, surface.n_vertices)
+    timings.update(timer.timings)
+
+    if not topology.is_watertight:
+        warnings.append("the power crust is not watertight (degenerate power faces)")
+    n_duplicates = len(pts) - len(unique_rows)
+    surface.diagnostics = Diagnostics(
+        method="powercrust",
+        backend="cgal",
+        n_points=len(pts),
+        n_duplicates=n_duplicates,
+        n_tetrahedra=int(raw["n_delaunay_cells"]),
+        n_poles=len(inner),
+        n_bad_poles=int(raw["n_excluded"]),
+        n_faces=surface.n_faces,
+        is_manifold=topology.is_manifold,
+        is_watertight=topology.is_watertight,
+        is_oriented=topology.is_oriented,
+        n_boundary_edges=topology.n_boundary_edges,
+        n_boundary_loops=topology.n_boundary_loops,
+        n_components=topology.n_components,
+        euler_characteristic=topology.euler_characteristic,
+        genus=topology.genus,
+        timings=timings,
+        warnings=tuple(warnings),
+    )
+    logger.info(
+        "power crust: %d points (%d duplicates), %d poles (%d before merging, %d inner), "
+        "%d faces, watertight %s, genus %s",
+        len(pts), n_duplicates, len(inner), raw["n_raw_poles"], int(inner.sum()),
+        surface.n_faces, topology.is_watertight, topology.genus,
+    )
+    for message in warnings:
+        logger.warning("power crust: %s", message)
+    return PowerCrustResult(
+        surface=surface,
+        medial_axis=medial_axis,
+        medial_edges=medial_edges,
+        poles=raw["pole_points"],
+        pole_radii=raw["pole_radii"],
+        pole_inner=inner,
+        pole_stage=raw["pole_stage"],
+        pole_hidden=raw["pole_hidden"].astype(bool),
+        sample_poles=raw["sample_poles"][row_to_unique],
+        timings=timings,
+    )
+
+
+def _as_exclude(exclude_poles: ArrayLike | None, n: int) -> np.ndarray:
+    """(n, 2) C-contiguous bool array of (first, second) poles to leave out."""
+    if exclude_poles is None:
+        return np.zeros((n, 2), dtype=bool)
+    arr = np.asarray(exclude_poles)
+    if arr.dtype != np.bool_:
+        raise TypeError(f"exclude_poles must be a bool array; got dtype {arr.dtype}")
+    if arr.shape == (n,):
+        out = np.zeros((n, 2), dtype=bool)
+        out[:, 1] = arr
+        return out
+    if arr.shape != (n, 2):
+        raise ValueError(
+            f"exclude_poles must have shape ({n},) or ({n}, 2) to match points; got {arr.shape}"
+        )
+    return np.ascontiguousarray(arr)
+
+
+def _assemble(raw: dict) -> tuple[Mesh, Mesh, np.ndarray, np.ndarray, list[str]]:
+    """Build the surface and medial-axis meshes from the native result."""
+    polygon_poles = raw["polygon_poles"]
+    face_polygon = raw["face_polygon"]
+    surface = Mesh(
+        raw["vertices"],
+        raw["faces"],
+        face_data={
+            "inner_pole": polygon_poles[face_polygon, 0],
+            "outer_pole": polygon_poles[face_polygon, 1],
+            "power_face": face_polygon,
+        },
+    )
+    inner = raw["pole_labels"] == 1
+    inner_ids = np.flatnonzero(inner)
+    remap = np.full(len(inner), -1, dtype=np.int64)
+    remap[inner_ids] = np.arange(len(inner_ids), dtype=np.int64)
+    medial_axis = Mesh(
+        raw["pole_points"][inner_ids],
+        remap[raw["shape_triangles"]],
+        vertex_data={"radius": raw["pole_radii"][inner_ids]},
+    )
+    medial_edges = remap[raw["shape_edges"]]
+
+    warnings = []
+    n_default = int(np.count_nonzero(raw["pole_stage"] == STAGES.index("default")))
+    if n_default:
+        warnings.append(f"{n_default} poles were reached by no label and taken as outer")
+    n_site_faces = int(np.count_nonzero(polygon_poles[:, 1] < 0))
+    if n_site_faces:
+        warnings.append(f"{n_site_faces} power faces border a bounding site (inner poles far out)")
+    if raw["n_unbounded_faces"]:
+        warnings.append(f"{raw['n_unbounded_faces']} unbounded power faces were skipped")
+    if raw["n_unreliable_centres"]:
+        logger.debug("power crust: %d Voronoi vertices skipped (flat or far-off cells)",
+                     raw["n_unreliable_centres"])
+    if raw["n_exact_vertices"]:
+        logger.debug("power crust: %d power vertices recomputed exactly", raw["n_exact_vertices"])
+    return surface, medial_axis, medial_edges, inner, warnings
