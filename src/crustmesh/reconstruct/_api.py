@@ -62,11 +62,15 @@ def reconstruct(
     Returns
     -------
     Mesh
-        ``faces`` (K, 3), counter-clockwise seen from outside when filtered; ``vertex_data``
-        holds, per input point, "pole_vector" (N, 3), "polar_radius" (N, 2), "pole_positive" and
-        "pole_negative" (N, 3, NaN where a pole is at infinity or absent), "on_hull" (N,),
-        "bad_pole" (N,), "lfs_bound" (N,) and, when filtered, "no_umbrella" (N,);
-        ``diagnostics`` holds the counts, the topology of the result and the timings per stage.
+        For the power crust: its surface (power-diagram vertices, outward faces) with the power
+        shape in ``mesh.medial_axis``; the bad poles are flagged on the samples' Delaunay
+        triangulation (without the bounding-box sites) and their second poles (both with
+        "both") left out. For the crust: ``faces`` (K, 3), counter-clockwise seen from outside
+        when filtered; ``vertex_data`` holds, per input point, "pole_vector" (N, 3),
+        "polar_radius" (N, 2), "pole_positive" and "pole_negative" (N, 3, NaN where a pole is
+        at infinity or absent), "on_hull" (N,), "bad_pole" (N,), "lfs_bound" (N,) and, when
+        filtered, "no_umbrella" (N,); ``diagnostics`` holds the counts, the topology of the
+        result and the timings per stage.
 
     Raises
     ------
@@ -97,11 +101,7 @@ def reconstruct(
     check_choice(bad_pole_policy, "bad_pole_policy", POLICIES)
     check_range(max_angle_deg, "max_angle_deg", 0.0, 90.0, low_open=True)
     if method == "powercrust":
-        from ._power_crust import reconstruct_power_crust
-
-        return reconstruct_power_crust(
-            pts, noise_threshold=threshold, policy=bad_pole_policy, backend=backend
-        )
+        return _power_crust_mesh(pts, threshold, bad_pole_policy, backend)
 
     from ._crust import crust_triangles
 
@@ -153,6 +153,29 @@ def reconstruct(
         timings=dict(timer.timings),
     )
     return Mesh(pts, faces, vertex_data=vertex_data, diagnostics=diagnostics)
+
+
+def _power_crust_mesh(pts: np.ndarray, threshold: float, policy: str, backend: str) -> Mesh:
+    """Return the power crust as a Mesh (with its power shape), leaving out the bad poles."""
+    from ._power_crust import power_crust
+
+    timer = StageTimer()
+    exclude = None
+    n_bad = 0
+    if threshold < 1.0:
+        with timer.stage("bad poles"):
+            tri = delaunay_tetrahedra(pts, backend=backend)
+            bad = flag_bad_poles(tri, compute_poles(tri), threshold, policy=policy)
+            exclude = np.stack([bad.bad & (policy == "both"), bad.bad], axis=1)
+            n_bad = bad.n_bad
+    result = power_crust(pts, exclude_poles=exclude)
+    surface = result.surface
+    surface.medial_axis = result.medial_axis
+    surface.diagnostics = surface.diagnostics.replace(
+        timings={**timer.timings, **surface.diagnostics.timings}
+    )
+    logger.debug("power crust: %d samples flagged bad at r=%g", n_bad, threshold)
+    return surface
 
 
 def _topology_fields(faces: np.ndarray, n_vertices: int, n_duplicates: int) -> dict:

@@ -1,0 +1,63 @@
+"""`reconstruct` dispatches to each method and returns a Mesh that says what it is."""
+
+import numpy as np
+import pytest
+
+import crustmesh
+from crustmesh import datasets, read_mesh
+from crustmesh.cli import main
+from crustmesh.io import write_points
+
+
+def test_powercrust_method_is_watertight_with_its_medial_axis(native):
+    sample = datasets.torus(5000, rng=4)
+    mesh = crustmesh.reconstruct(sample.points, "powercrust")
+    d = mesh.diagnostics
+    assert d.method == "powercrust" and d.is_watertight and d.genus == 1
+    assert "bad poles" in d.timings
+    axis = mesh.medial_axis
+    assert axis is not None and axis.n_vertices > 0
+    core = np.hypot(np.hypot(axis.vertices[:, 0], axis.vertices[:, 1]) - 1.0, axis.vertices[:, 2])
+    assert np.median(core) < 0.05
+
+
+def test_noise_threshold_leaves_bad_poles_out():
+    points = datasets.torus(3000, noise=0.005, rng=1).points
+    strict = crustmesh.reconstruct(points, noise_threshold=0.5, filter=None)
+    off = crustmesh.reconstruct(points, noise_threshold=1.0, filter=None)
+    assert strict.diagnostics.n_bad_poles > 0 and off.diagnostics.n_bad_poles == 0
+    assert strict.vertex_data["bad_pole"].sum() > 0 and not off.vertex_data["bad_pole"].any()
+    assert strict.diagnostics.n_poles < off.diagnostics.n_poles
+
+
+def test_cli_writes_the_medial_axis(native, tmp_path, capsys):
+    src = tmp_path / "s.xyz"
+    write_points(src, datasets.sphere(2000, rng=0).points)
+    out, axis = tmp_path / "s.ply", tmp_path / "axis.ply"
+    code = main(
+        [
+            "reconstruct",
+            str(src),
+            "-o",
+            str(out),
+            "--method",
+            "powercrust",
+            "--medial-axis",
+            str(axis),
+        ]
+    )
+    assert code == 0 and "powercrust" in capsys.readouterr().out
+    assert read_mesh(out).n_faces > 0 and axis.exists()
+    assert main(["reconstruct", str(src), "-o", str(out), "--medial-axis", str(axis)]) == 2
+
+
+def test_invalid_options():
+    pts = datasets.sphere(100).points
+    with pytest.raises(ValueError, match="noise_threshold must lie in"):
+        crustmesh.reconstruct(pts, noise_threshold=0)
+    with pytest.raises(ValueError, match="filter must be one of"):
+        crustmesh.reconstruct(pts, filter="cocone")
+    with pytest.raises(ValueError, match="bad_pole_policy must be one of"):
+        crustmesh.reconstruct(pts, bad_pole_policy="all")
+    with pytest.raises(ValueError, match="max_angle_deg must lie in"):
+        crustmesh.reconstruct(pts, max_angle_deg=120)
