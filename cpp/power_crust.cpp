@@ -233,6 +233,28 @@ bool power_vertex(const Regular::Cell_handle& cell, const Construct& construct, 
   return std::isfinite(out.x()) && std::isfinite(out.y()) && std::isfinite(out.z());
 }
 
+// The pole ids of a regular-triangulation cell, sorted: a name for the cell that does not depend
+// on memory addresses.
+inline std::array<std::int64_t, 4> cell_key(const Regular::Cell_handle& c) {
+  std::array<std::int64_t, 4> key{c->vertex(0)->info(), c->vertex(1)->info(),
+                                  c->vertex(2)->info(), c->vertex(3)->info()};
+  std::sort(key.begin(), key.end());
+  return key;
+}
+
+// Sorts a row-major (m, Cols) array's rows lexicographically.
+template <std::size_t Cols>
+void sort_rows(std::vector<std::int64_t>& rows) {
+  std::vector<std::array<std::int64_t, Cols>> tmp(rows.size() / Cols);
+  for (std::size_t i = 0; i < tmp.size(); ++i) {
+    std::copy(rows.begin() + Cols * i, rows.begin() + Cols * (i + 1), tmp[i].begin());
+  }
+  std::sort(tmp.begin(), tmp.end());
+  for (std::size_t i = 0; i < tmp.size(); ++i) {
+    std::copy(tmp[i].begin(), tmp[i].end(), rows.begin() + Cols * i);
+  }
+}
+
 // Places each flagged vertex at the mean of its unflagged neighbours in the mesh, repeating so
 // that clusters fill in from their rims. Vertices with no placed neighbour at all keep their
 // position. Returns the number placed.
@@ -270,6 +292,15 @@ std::size_t place_flagged(std::vector<double>& xyz, const std::vector<std::int64
   return placed;
 }
 
+// The vertex rows of a Delaunay cell, sorted: breaks ties between equally far Voronoi vertices
+// independently of memory addresses.
+inline std::array<std::int64_t, 4> dt_key(const Delaunay::Cell_handle& c) {
+  std::array<std::int64_t, 4> key{c->vertex(0)->info(), c->vertex(1)->info(),
+                                  c->vertex(2)->info(), c->vertex(3)->info()};
+  std::sort(key.begin(), key.end());
+  return key;
+}
+
 struct Candidate {
   double d2 = -1.0;  // squared distance from the sample
   Delaunay::Cell_handle cell;
@@ -296,6 +327,17 @@ struct Adjacency {
       weight[fill[a[e]]++] = w[e];
       target[fill[b[e]]] = a[e];
       weight[fill[b[e]]++] = w[e];
+    }
+    // Rows sorted by neighbour id, so that the labelling does not depend on CGAL's order.
+    std::vector<std::pair<std::int32_t, float>> row;
+    for (std::size_t i = 0; i < n_nodes; ++i) {
+      row.clear();
+      for (std::int64_t k = offset[i]; k < offset[i + 1]; ++k) row.emplace_back(target[k], weight[k]);
+      std::sort(row.begin(), row.end());
+      for (std::size_t k = 0; k < row.size(); ++k) {
+        target[offset[i] + k] = row[k].first;
+        weight[offset[i] + k] = row[k].second;
+      }
     }
   }
 };
@@ -387,7 +429,9 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
       if (s >= static_cast<std::int64_t>(n)) continue;
       const Vec3 d = sub(centre, v[k]);
       const double d2 = dot(d, d);
-      if (d2 > first[s].d2) first[s] = Candidate{d2, c, centre};
+      if (d2 > first[s].d2 || (d2 == first[s].d2 && dt_key(c) < dt_key(first[s].cell))) {
+        first[s] = Candidate{d2, c, centre};
+      }
     }
   }
   for (auto c = dt->finite_cells_begin(); c != dt->finite_cells_end(); ++c) {
@@ -401,7 +445,8 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
       if (s >= static_cast<std::int64_t>(n)) continue;
       const Vec3 d = sub(centre, v[k]);
       const double d2 = dot(d, d);
-      if (d2 > second[s].d2 && dot(d, sub(first[s].centre, v[k])) <= 0.0) {
+      if (dot(d, sub(first[s].centre, v[k])) > 0.0) continue;
+      if (d2 > second[s].d2 || (d2 == second[s].d2 && dt_key(c) < dt_key(second[s].cell))) {
         second[s] = Candidate{d2, c, centre};
       }
     }
@@ -681,8 +726,15 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
   };
   for (auto c = rt.all_cells_begin(); c != rt.all_cells_end(); ++c) c->info() = -1;
   const auto construct = rt.geom_traits().construct_weighted_circumcenter_3_object();
-  std::vector<Regular::Cell_handle> ring;
-  std::vector<std::uint8_t> flat;  // per crust vertex: from a cell too flat to place it
+  // CGAL's iteration order depends on memory addresses, so the faces are first collected, then
+  // emitted in the order of their (inner, outer) pole ids, each ring starting at its cell of
+  // smallest pole ids: the output is the same on every run.
+  struct Face {
+    std::int64_t inner, outer;
+    std::size_t begin, end;  // range in `rings`
+  };
+  std::vector<Face> power_faces;
+  std::vector<Regular::Cell_handle> rings;
   for (auto e = rt.finite_edges_begin(); e != rt.finite_edges_end(); ++e) {
     const auto va = e->first->vertex(e->second), vb = e->first->vertex(e->third);
     const std::int8_t la = label_of(va), lb = label_of(vb);
@@ -692,7 +744,7 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
     const Regular::Edge oriented =
         la == kInner ? Regular::Edge(e->first, e->second, e->third)
                      : Regular::Edge(e->first, e->third, e->second);
-    ring.clear();
+    const std::size_t begin = rings.size();
     bool bounded = true;
     auto cell = rt.incident_cells(oriented), start = cell;
     do {
@@ -700,16 +752,32 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
         bounded = false;
         break;
       }
-      ring.push_back(cell);
+      rings.push_back(cell);
     } while (++cell != start);
     if (!bounded) {
+      rings.resize(begin);
       ++out.n_unbounded_faces;
       continue;
     }
-    const std::int64_t polygon = static_cast<std::int64_t>(out.polygon_poles.size() / 2);
     const auto inner_v = la == kInner ? va : vb, outer_v = la == kInner ? vb : va;
-    out.polygon_poles.push_back(inner_v->info());
-    out.polygon_poles.push_back(is_pole(outer_v) ? outer_v->info() : -1);
+    // A bounding site sorts after every pole.
+    power_faces.push_back(Face{inner_v->info(), outer_v->info(), begin, rings.size()});
+  }
+  std::sort(power_faces.begin(), power_faces.end(), [](const Face& a, const Face& b) {
+    return a.inner != b.inner ? a.inner < b.inner : a.outer < b.outer;
+  });
+  std::vector<std::uint8_t> flat;  // per crust vertex: from a cell too flat to place it
+  std::vector<Regular::Cell_handle> ring;
+  for (const Face& face : power_faces) {
+    const std::int64_t polygon = static_cast<std::int64_t>(out.polygon_poles.size() / 2);
+    out.polygon_poles.push_back(face.inner);
+    out.polygon_poles.push_back(face.outer < static_cast<std::int64_t>(n_poles) ? face.outer : -1);
+    ring.assign(rings.begin() + face.begin, rings.begin() + face.end);
+    std::size_t first_cell = 0;
+    for (std::size_t k = 1; k < ring.size(); ++k) {
+      if (cell_key(ring[k]) < cell_key(ring[first_cell])) first_cell = k;
+    }
+    std::rotate(ring.begin(), ring.begin() + first_cell, ring.end());
     for (const auto& rc : ring) {
       if (rc->info() >= 0) continue;
       rc->info() = static_cast<std::int64_t>(out.vertices.size() / 3);
@@ -735,6 +803,8 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
       out.face_polygon.push_back(polygon);
     }
   }
+  std::vector<Face>().swap(power_faces);
+  std::vector<Regular::Cell_handle>().swap(rings);
   if (out.n_flat_vertices > 0) place_flagged(out.vertices, out.faces, flat);
   watch.lap("power_crust");
 
@@ -752,8 +822,12 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
       all_inner = inner_pole(v);
       if (all_inner) tri[m++] = v->info();
     }
-    if (all_inner) out.shape_triangles.insert(out.shape_triangles.end(), tri, tri + 3);
+    if (all_inner) {
+      std::sort(tri, tri + 3);
+      out.shape_triangles.insert(out.shape_triangles.end(), tri, tri + 3);
+    }
   }
+  sort_rows<3>(out.shape_triangles);
   for (auto e = rt.finite_edges_begin(); e != rt.finite_edges_end(); ++e) {
     const auto va = e->first->vertex(e->second), vb = e->first->vertex(e->third);
     if (!inner_pole(va) || !inner_pole(vb)) continue;
@@ -765,8 +839,12 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
         in_triangle = v != va && v != vb && inner_pole(v);
       }
     } while (!in_triangle && ++cell != start);
-    if (!in_triangle) out.shape_edges.insert(out.shape_edges.end(), {va->info(), vb->info()});
+    if (!in_triangle) {
+      out.shape_edges.insert(out.shape_edges.end(), {std::min(va->info(), vb->info()),
+                                                     std::max(va->info(), vb->info())});
+    }
   }
+  sort_rows<2>(out.shape_edges);
   watch.lap("power_shape");
   return out;
 }
