@@ -17,7 +17,7 @@ def run(args) -> int:
     import scipy
 
     import crustmesh
-    from crustmesh.delaunay import native_module, resolve_backend
+    from crustmesh.delaunay import native_module, resolve_backend, use_parallel
 
     native = native_module()
     rows = [
@@ -27,7 +27,11 @@ def run(args) -> int:
         ("scipy", scipy.__version__),
         ("backend (auto)", resolve_backend("auto")),
         ("CGAL", native.cgal_version if native else "not built"),
-        ("TBB parallel", ("on" if native.parallel else "off") if native else "n/a"),
+        ("TBB", ("built" if native.parallel else "not built") if native else "n/a"),
+        (
+            "parallel insertion",
+            "on" if use_parallel() else "off (CRUSTMESH_PARALLEL=1 turns it on)",
+        ),
     ]
     for optional in ("matplotlib", "laspy", "dask"):
         try:

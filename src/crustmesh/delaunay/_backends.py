@@ -35,13 +35,17 @@ def native_module():
 def use_parallel() -> bool:
     """Whether CGAL inserts points with TBB threads.
 
-    On when built with TBB, unless the environment sets ``CRUSTMESH_PARALLEL=0``: parallel
-    insertion slows down badly when the cores are already busy.
+    ``CRUSTMESH_PARALLEL=1`` or ``0`` decides when set. Otherwise parallel insertion is used
+    with TBB and at least 4 usable cores: measured on 2 cores it was 3-8 times slower than
+    sequential insertion (lock contention, worse when the cores are busy).
     """
     native = native_module()
-    return bool(
-        native is not None and native.parallel and os.environ.get("CRUSTMESH_PARALLEL", "1") != "0"
-    )
+    if native is None or not native.parallel:
+        return False
+    setting = os.environ.get("CRUSTMESH_PARALLEL")
+    if setting is not None:
+        return setting != "0"
+    return len(os.sched_getaffinity(0)) >= 4
 
 
 def resolve_backend(backend: str) -> str:
