@@ -9,6 +9,9 @@
 #include <CGAL/Regular_triangulation_3.h>
 #include <CGAL/Regular_triangulation_cell_base_3.h>
 #include <CGAL/Regular_triangulation_vertex_base_3.h>
+#include <CGAL/Spatial_sort_traits_adapter_3.h>
+#include <CGAL/property_map.h>
+#include <CGAL/spatial_sort.h>
 
 #include <algorithm>
 #include <array>
@@ -370,6 +373,20 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
   // --- Delaunay triangulation of the samples and eight far box corners -------------------------
   IndexedPoints pts = indexed_points(xyz, n);
   require_three_dimensions(pts);
+  // Samples are numbered along a space-filling curve (rank), so that the per-sample arrays are
+  // read in roughly the order the cells are visited: the pole passes are memory-bound.
+  std::vector<std::int64_t> rank(n);
+  {
+    std::vector<Point> bare(n);
+    for (std::size_t i = 0; i < n; ++i) bare[i] = pts[i].first;
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = i;
+    using Map = CGAL::Pointer_property_map<Point>::type;
+    CGAL::spatial_sort(order.begin(), order.end(),
+                       CGAL::Spatial_sort_traits_adapter_3<Kernel, Map>(CGAL::make_property_map(bare)));
+    for (std::size_t r = 0; r < n; ++r) rank[order[r]] = static_cast<std::int64_t>(r);
+    for (std::size_t i = 0; i < n; ++i) pts[i].second = rank[i];
+  }
   Vec3 lo = xyz_of(pts[0].first), hi = lo;
   for (const auto& p : pts) {
     const Vec3 q = xyz_of(p.first);
@@ -457,8 +474,9 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
   std::vector<Vec3> raw_centre;
   std::vector<std::int64_t> raw_of(2 * n, -1);
   for (std::size_t s = 0; s < n; ++s) {
+    const std::int64_t r = rank[s];
     for (int k = 0; k < 2; ++k) {
-      Candidate& cand = k == 0 ? first[s] : second[s];
+      Candidate& cand = k == 0 ? first[r] : second[r];
       if (cand.cell == Delaunay::Cell_handle()) continue;
       if (exclude[2 * s + k]) {
         ++out.n_excluded;
@@ -472,7 +490,7 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
         raw_centre.push_back(cand.centre);
         // Merge radius: merge_tolerance times the smaller polar radius of the claiming sample,
         // an estimate of its local feature size.
-        const double other = (k == 0 ? second[s] : first[s]).d2;
+        const double other = (k == 0 ? second[r] : first[r]).d2;
         const double lfs2 = other > 0.0 ? std::min(cand.d2, other) : cand.d2;
         raw_delta.push_back(options.merge_tolerance * std::sqrt(lfs2));
       }
