@@ -197,6 +197,20 @@ def test_without_opposite_poles_nothing_is_inner_and_it_says_so(native):
     assert not d.is_watertight and d.warnings
 
 
+def test_second_pass_labels_what_the_queue_cannot_reach(native):
+    # Without deep-intersection propagation (deep_cos=1) and with most first poles left out, the
+    # queue reaches only poles linked to a seed through opposite poles; the second pass labels
+    # the rest from their labelled neighbours, and the crust keeps the knot's topology.
+    sample = datasets.knot(N, rng=0)
+    exclude = np.zeros((N, 2), bool)
+    exclude[:, 0] = np.random.default_rng(0).random(N) < 0.9
+    result = power_crust(sample.points, exclude_poles=exclude, deep_cos=1.0)
+    stages = np.bincount(result.pole_stage, minlength=len(STAGES))
+    assert stages[STAGES.index("second_pass")] > 0 and stages[STAGES.index("default")] == 0
+    d = result.surface.diagnostics
+    assert d.is_watertight and d.genus == 1 and d.n_components == 1
+
+
 def test_noisy_samples_still_give_a_closed_surface(native):
     sample = datasets.torus(N, noise=0.001, rng=0)
     d = power_crust(sample.points).surface.diagnostics
@@ -226,6 +240,28 @@ def test_invariant_under_translation_and_scaling(native):
     back = (moved.surface.vertices - shift) / 1000.0
     assert sample.shape.distance(back).max() <= 0.01 * sample.shape.bbox_diagonal()
     assert len(moved.poles) == pytest.approx(len(base.poles), rel=0.02)
+
+
+def test_real_genus_four_scan_points(native, shared_file):
+    from crustmesh.io import read_mesh
+
+    points = read_mesh(shared_file("fertility.off")).vertices
+    d = power_crust(points).surface.diagnostics
+    assert d.is_watertight and d.is_manifold and d.genus == 4 and d.n_components == 1
+
+
+@pytest.mark.parametrize(("name", "n_poles"), [("knot.pts", 2194), ("hotdogs.pts", 3119)])
+def test_pole_count_matches_the_power_crust_program(native, shared_file, name, n_poles):
+    # Without merging and without bad poles, one pole per distinct Voronoi vertex that is a first
+    # or second pole of a sample of the corner-bounded diagram: the Power Crust program's
+    # "num_poles" (knot.pts: 2194 without its integer rounding, see DESIGN.md; hotdogs: 3119).
+    from crustmesh.io import read_points
+
+    points = read_points(shared_file(name))
+    points = getattr(points, "points", points)
+    result = power_crust(points, merge_tolerance=0.0)
+    assert len(result.poles) == n_poles
+    assert result.surface.diagnostics.is_watertight
 
 
 def test_result_reports_itself(crusts):
