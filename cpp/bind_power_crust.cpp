@@ -83,12 +83,13 @@ void bind(nb::module_& m) {
   m.def("power_crust", &run, nb::arg("points"), nb::arg("exclude"), nb::arg("deep_cos"),
         nb::arg("second_pass_deep_cos"), nb::arg("merge_tolerance"),
         "Power crust of (N, 3) distinct points; exclude is an (N, 2) bool array of (first,\n"
-        "second) poles to leave out; a pole of radius r is merged into a larger one\n"
-        "whose centre is nearer than merge_tolerance * r. Returns a dict of NumPy arrays: sample_poles (N, 2),\n"
-        "pole_points (P, 3), pole_radii, pole_labels (1 inner, 0 outer), pole_stage, pole_hidden\n"
-        "(P,), vertices (V, 3), faces (F, 3), face_polygon (F,), polygon_poles (Q, 2) (inner,\n"
-        "outer; -1 for a bounding site), shape_triangles (T, 3), shape_edges (E, 2), counts and\n"
-        "timings. Raises ValueError on bad input, ArithmeticError when the points span < 3D.");
+        "second) poles to leave out; a pole is merged into a larger one whose centre is nearer\n"
+        "than merge_tolerance times its sample's smaller polar radius. Returns a dict of NumPy\n"
+        "arrays: sample_poles (N, 2), pole_points (P, 3), pole_radii, pole_labels (1 inner,\n"
+        "0 outer), pole_stage, pole_hidden (P,), vertices (V, 3), faces (F, 3), face_polygon\n"
+        "(F,), polygon_poles (Q, 2) (inner, outer; -1 for a bounding site), shape_triangles\n"
+        "(T, 3), shape_edges (E, 2), counts and timings. Raises ValueError on bad input,\n"
+        "ArithmeticError when the points span less than 3D.");
 }
 
 const RegisterBindings registered(bind);

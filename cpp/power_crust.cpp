@@ -91,14 +91,18 @@ void require_three_dimensions(const IndexedPoints& pts) {
   if (i1 == n) throw std::domain_error("the points span 0 dimensions: all points coincide");
   std::size_t i2 = i1 + 1;
   while (i2 < n && CGAL::collinear(pts[0].first, pts[i1].first, pts[i2].first)) ++i2;
-  if (i2 == n) throw std::domain_error("the points span only 1 dimension: all points are collinear");
+  if (i2 == n) {
+    throw std::domain_error("the points span only 1 dimension: all points are collinear");
+  }
   std::size_t i3 = i2 + 1;
   while (i3 < n &&
          CGAL::orientation(pts[0].first, pts[i1].first, pts[i2].first, pts[i3].first) ==
              CGAL::COPLANAR) {
     ++i3;
   }
-  if (i3 == n) throw std::domain_error("the points span only 2 dimensions: all points are coplanar");
+  if (i3 == n) {
+    throw std::domain_error("the points span only 2 dimensions: all points are coplanar");
+  }
 }
 
 // Parallel insertion (TBB) only pays off with enough cores and points: with two hardware threads
@@ -117,7 +121,8 @@ inline Vec3 pole_at(const std::vector<double>& points, std::int64_t i) {
 // kept unless a kept ball of a neighbouring merge-radius class (delta in the same or an adjacent
 // power-of-two range) lies within its merge radius, found through hash grids of cell side >= delta.
 // A ball whose delta is not positive is kept.
-std::vector<std::int64_t> merge_poles(const std::vector<Vec3>& centre, const std::vector<double>& d2,
+std::vector<std::int64_t> merge_poles(const std::vector<Vec3>& centre,
+                                      const std::vector<double>& d2,
                                       const std::vector<double>& delta) {
   const std::size_t m = d2.size();
   std::vector<std::int64_t> keeper(m);
@@ -164,7 +169,9 @@ std::vector<std::int64_t> merge_poles(const std::vector<Vec3>& centre, const std
     for (int grid = level; grid <= level + 1 && !merged; ++grid) {
       const double side = std::ldexp(1.0, grid);
       std::int64_t cell[3];
-      for (int k = 0; k < 3; ++k) cell[k] = static_cast<std::int64_t>(std::floor(centre[i][k] / side));
+      for (int k = 0; k < 3; ++k) {
+        cell[k] = static_cast<std::int64_t>(std::floor(centre[i][k] / side));
+      }
       for (int dx = -1; dx <= 1 && !merged; ++dx) {
         for (int dy = -1; dy <= 1 && !merged; ++dy) {
           for (int dz = -1; dz <= 1 && !merged; ++dz) {
@@ -335,7 +342,9 @@ struct Adjacency {
     std::vector<std::pair<std::int32_t, float>> row;
     for (std::size_t i = 0; i < n_nodes; ++i) {
       row.clear();
-      for (std::int64_t k = offset[i]; k < offset[i + 1]; ++k) row.emplace_back(target[k], weight[k]);
+      for (std::int64_t k = offset[i]; k < offset[i + 1]; ++k) {
+        row.emplace_back(target[k], weight[k]);
+      }
       std::sort(row.begin(), row.end());
       for (std::size_t k = 0; k < row.size(); ++k) {
         target[offset[i] + k] = row[k].first;
@@ -349,6 +358,7 @@ struct Adjacency {
 // coincident balls, -1 for balls touching from outside, below -1 for disjoint ones.
 inline float intersection_cos(double w1, double w2, double d2) {
   const double value = (w1 + w2 - d2) / (2.0 * std::sqrt(w1) * std::sqrt(w2));
+  if (!(value == value)) return -2.0f;  // NaN (a zero-radius ball): no intersection
   return static_cast<float>(std::max(-2.0, std::min(1.0, value)));
 }
 
@@ -382,8 +392,8 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
     std::vector<std::size_t> order(n);
     for (std::size_t i = 0; i < n; ++i) order[i] = i;
     using Map = CGAL::Pointer_property_map<Point>::type;
-    CGAL::spatial_sort(order.begin(), order.end(),
-                       CGAL::Spatial_sort_traits_adapter_3<Kernel, Map>(CGAL::make_property_map(bare)));
+    const CGAL::Spatial_sort_traits_adapter_3<Kernel, Map> traits(CGAL::make_property_map(bare));
+    CGAL::spatial_sort(order.begin(), order.end(), traits);
     for (std::size_t r = 0; r < n; ++r) rank[order[r]] = static_cast<std::int64_t>(r);
     for (std::size_t i = 0; i < n; ++i) pts[i].second = rank[i];
   }
