@@ -12,6 +12,17 @@
 namespace crustmesh {
 namespace filtering {
 
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTwoPi = 2.0 * kPi;
+
+// Wraps an angle into [0, 2 pi).
+inline double wrap_positive(double a) {
+  a = std::fmod(a, kTwoPi);
+  if (a < 0) a += kTwoPi;
+  if (a >= kTwoPi) a = 0.0;
+  return a;
+}
+
 using Index = std::int64_t;
 
 // Why each input face left (or stayed): the codes of FilterOutput::state.

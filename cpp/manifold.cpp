@@ -13,16 +13,6 @@ namespace filtering {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kTwoPi = 2.0 * kPi;
-
-inline double wrap_positive(double a) {
-  a = std::fmod(a, kTwoPi);
-  if (a < 0) a += kTwoPi;
-  if (a >= kTwoPi) a = 0.0;
-  return a;
-}
-
 struct Vec {
   double x, y, z;
 };

@@ -16,17 +16,6 @@ namespace filtering {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kTwoPi = 2.0 * kPi;
-
-// Wraps an angle into [0, 2 pi).
-inline double wrap_positive(double a) {
-  a = std::fmod(a, kTwoPi);
-  if (a < 0) a += kTwoPi;
-  if (a >= kTwoPi) a = 0.0;
-  return a;
-}
-
 template <class Body>
 void for_each_index(std::size_t n, const Body& body) {
 #ifdef CRUSTMESH_WITH_TBB
