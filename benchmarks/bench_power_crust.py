@@ -10,9 +10,8 @@ fresh process so its peak memory is its own (tracemalloc would miss the native a
 
     python benchmarks/bench_power_crust.py --sizes 100k,1M [--shape torus] [--repeats 3]
 
-On a machine with few cores under load, TBB's parallel insertion can be far slower than
-sequential insertion; the power crust then inserts sequentially (it goes parallel only with at
-least 4 hardware threads), so "pc/dt" flatters it there: read "pc/own dt" too.
+Both insert sequentially or both in parallel (crustmesh's policy: TBB with 4+ cores, or
+CRUSTMESH_PARALLEL=1/0), so "pc/dt" compares like with like.
 """
 
 from __future__ import annotations

@@ -21,7 +21,7 @@ nb::ndarray<nb::numpy, T> owned(std::vector<T>&& data, std::initializer_list<std
 }
 
 nb::dict run(const PointsArray& points, const FlagsArray& exclude, double deep_cos,
-             double second_pass_deep_cos, double merge_tolerance) {
+             double second_pass_deep_cos, double merge_tolerance, bool parallel) {
   require_rows(points, 4);
   const std::size_t n = points.shape(0);
   if (exclude.shape(0) != n) {
@@ -39,6 +39,7 @@ nb::dict run(const PointsArray& points, const FlagsArray& exclude, double deep_c
   options.deep_cos = deep_cos;
   options.second_pass_deep_cos = second_pass_deep_cos;
   options.merge_tolerance = merge_tolerance;
+  options.parallel = parallel;
   PowerCrustResult r;
   {
     nb::gil_scoped_release release;
@@ -82,10 +83,12 @@ nb::dict run(const PointsArray& points, const FlagsArray& exclude, double deep_c
 void bind(nb::module_& m) {
   m.def("power_crust", &run, nb::arg("points"), nb::arg("exclude"), nb::arg("deep_cos"),
         nb::arg("second_pass_deep_cos"), nb::arg("merge_tolerance"),
+        nb::arg("parallel") = false,
         "Power crust of (N, 3) distinct points; exclude is an (N, 2) bool array of (first,\n"
         "second) poles to leave out; a pole is merged into a larger one whose centre is nearer\n"
-        "than merge_tolerance times its sample's smaller polar radius. Returns a dict of NumPy\n"
-        "arrays: sample_poles (N, 2), pole_points (P, 3), pole_radii, pole_labels (1 inner,\n"
+        "than merge_tolerance times its sample's smaller polar radius; parallel inserts with TBB.\n"
+        "Returns a dict of NumPy"
+        " arrays: sample_poles (N, 2), pole_points (P, 3), pole_radii, pole_labels (1 inner,\n"
         "0 outer), pole_stage, pole_hidden (P,), vertices (V, 3), faces (F, 3), face_polygon\n"
         "(F,), polygon_poles (Q, 2) (inner, outer; -1 for a bounding site), shape_triangles\n"
         "(T, 3), shape_edges (E, 2), counts and timings. Raises ValueError on bad input,\n"

@@ -21,7 +21,6 @@
 #include <limits>
 #include <queue>
 #include <stdexcept>
-#include <thread>
 #include <unordered_map>
 
 #include "triangulation.hpp"
@@ -103,12 +102,6 @@ void require_three_dimensions(const IndexedPoints& pts) {
   if (i3 == n) {
     throw std::domain_error("the points span only 2 dimensions: all points are coplanar");
   }
-}
-
-// Parallel insertion (TBB) only pays off with enough cores and points: with two hardware threads
-// it was 2-30 times slower than sequential insertion here (lock contention and retries).
-inline bool use_parallel(std::size_t n_points) {
-  return kParallel && n_points >= 50000 && std::thread::hardware_concurrency() >= 4;
 }
 
 inline Vec3 pole_at(const std::vector<double>& points, std::int64_t i) {
@@ -217,8 +210,12 @@ constexpr double kFlatCell = 1e-10;
 template <class Construct>
 bool power_vertex(const Regular::Cell_handle& cell, const Construct& construct, Point& out,
                   std::size_t& n_exact) {
+  // In the order of the pole ids, so that rounding does not depend on CGAL's vertex order.
+  int order[4] = {0, 1, 2, 3};
+  std::sort(order, order + 4,
+            [&](int a, int b) { return cell->vertex(a)->info() < cell->vertex(b)->info(); });
   const WeightedPoint* w[4];
-  for (int k = 0; k < 4; ++k) w[k] = &cell->vertex(k)->point();
+  for (int k = 0; k < 4; ++k) w[k] = &cell->vertex(order[k])->point();
   const Vec3 p0 = xyz_of(w[0]->point());
   Vec3 q[3];
   for (int k = 0; k < 3; ++k) q[k] = sub(xyz_of(w[k + 1]->point()), p0);
@@ -309,6 +306,21 @@ inline std::array<std::int64_t, 4> dt_key(const Delaunay::Cell_handle& c) {
                                   c->vertex(2)->info(), c->vertex(3)->info()};
   std::sort(key.begin(), key.end());
   return key;
+}
+
+// The vertices of a Delaunay cell (coordinates and rows) sorted by row, so that the computed
+// circumcentre does not depend on which vertex CGAL stores first (rounding would).
+inline void canonical_vertices(const Delaunay::Cell_handle& c, Vec3 (&v)[4],
+                               std::int64_t (&id)[4]) {
+  int order[4] = {0, 1, 2, 3};
+  for (int k = 0; k < 4; ++k) id[k] = c->vertex(k)->info();
+  std::sort(order, order + 4, [&](int a, int b) { return id[a] < id[b]; });
+  std::int64_t sorted[4];
+  for (int k = 0; k < 4; ++k) {
+    v[k] = xyz_of(c->vertex(order[k])->point());
+    sorted[k] = id[order[k]];
+  }
+  std::copy(sorted, sorted + 4, id);
 }
 
 struct Candidate {
@@ -419,7 +431,7 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
                      static_cast<std::int64_t>(n + corner));
   }
   std::unique_ptr<Delaunay> dt;
-  if (use_parallel(n)) {
+  if (kParallel && options.parallel) {
     dt = build_delaunay(pts);
   } else {
     dt = std::make_unique<Delaunay>();
@@ -437,7 +449,8 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
   for (auto c = dt->finite_cells_begin(); c != dt->finite_cells_end(); ++c) {
     ++out.n_delaunay_cells;
     Vec3 v[4];
-    for (int k = 0; k < 4; ++k) v[k] = xyz_of(c->vertex(k)->point());
+    std::int64_t id[4];
+    canonical_vertices(c, v, id);
     Vec3 centre;
     if (!circumcentre(v[0], v[1], v[2], v[3], centre)) {
       c->info() = kNoCentre;
@@ -452,7 +465,7 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
     }
     c->info() = kNotPole;
     for (int k = 0; k < 4; ++k) {
-      const std::int64_t s = c->vertex(k)->info();
+      const std::int64_t s = id[k];
       if (s >= static_cast<std::int64_t>(n)) continue;
       const Vec3 d = sub(centre, v[k]);
       const double d2 = dot(d, d);
@@ -464,11 +477,12 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
   for (auto c = dt->finite_cells_begin(); c != dt->finite_cells_end(); ++c) {
     if (c->info() == kNoCentre) continue;
     Vec3 v[4];
-    for (int k = 0; k < 4; ++k) v[k] = xyz_of(c->vertex(k)->point());
+    std::int64_t id[4];
+    canonical_vertices(c, v, id);
     Vec3 centre;
     circumcentre(v[0], v[1], v[2], v[3], centre);
     for (int k = 0; k < 4; ++k) {
-      const std::int64_t s = c->vertex(k)->info();
+      const std::int64_t s = id[k];
       if (s >= static_cast<std::int64_t>(n)) continue;
       const Vec3 d = sub(centre, v[k]);
       const double d2 = dot(d, d);
@@ -584,7 +598,7 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
   }
   Regular rt;
 #ifdef CRUSTMESH_WITH_TBB
-  if (use_parallel(n_poles)) {
+  if (options.parallel) {
     CGAL::Bbox_3 box;
     for (const auto& p : wpts) box += p.first.point().bbox();
     Regular::Lock_data_structure lock(box, 50);

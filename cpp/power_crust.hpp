@@ -29,6 +29,9 @@ struct PowerCrustOptions {
   // A pole is merged into a larger pole whose centre is nearer than merge_tolerance * lfs, lfs
   // the smaller polar radius of the sample that claims the pole (see merge_poles); 0 keeps all.
   double merge_tolerance = 0.25;
+  // Insert points with TBB threads (when built with TBB). Parallel insertion only pays off with
+  // enough idle cores: on two cores it was several times slower than sequential insertion.
+  bool parallel = false;
 };
 
 struct PowerCrustResult {

@@ -14,7 +14,7 @@ from .._mesh import Mesh
 from .._stages import StageTimer
 from .._validation import as_points, check_choice, check_range
 from ..delaunay import native_module
-from ..delaunay._backends import _first_copies
+from ..delaunay._backends import _first_copies, use_parallel
 from ..errors import BackendUnavailableError, DegenerateInputError
 from ..quality import mesh_topology
 
@@ -210,7 +210,10 @@ def power_crust(
     Cost: one Delaunay triangulation of N + 8 points and one regular triangulation of at most
     2N weighted poles (usually far fewer after merging), O(N log N) expected for well-sampled
     smooth surfaces; labelling and extraction are linear in the triangulation's size. All of it
-    runs in native code with the GIL released; only the result crosses into Python.
+    runs in native code with the GIL released; only the result crosses into Python. Both
+    triangulations insert in parallel exactly when `crustmesh.delaunay` does (TBB, 4+ cores or
+    ``CRUSTMESH_PARALLEL=1``). The output does not depend on CGAL's memory layout: the same input
+    gives the same arrays on every run.
 
     The guarantees of the paper (the power crust is within O(r) of the surface and its normals
     converge) hold for an r-sample with small r; on undersampled or noisy input the crust stays
@@ -258,7 +261,7 @@ def power_crust(
         unique_pts = np.ascontiguousarray(pts[unique_rows])
     try:
         raw = native.power_crust(unique_pts, unique_exclude, deep_cos, second_pass_deep_cos,
-                                 merge_tolerance)
+                                 merge_tolerance, use_parallel())
     except ArithmeticError as exc:
         raise DegenerateInputError(f"points cannot be triangulated in 3D: {exc}") from None
     timings = dict(timer.timings)
