@@ -1,5 +1,4 @@
 #include <cmath>
-#include <initializer_list>
 
 #include "bindings.hpp"
 #include "power_crust.hpp"
@@ -11,14 +10,6 @@ namespace {
 
 using FlagsArray =
     nb::ndarray<const bool, nb::shape<-1, 2>, nb::c_contig, nb::device::cpu>;
-
-// Moves a vector into a NumPy array of the given shape that owns it.
-template <typename T>
-nb::ndarray<nb::numpy, T> owned(std::vector<T>&& data, std::initializer_list<std::size_t> shape) {
-  auto* heap = new std::vector<T>(std::move(data));
-  nb::capsule owner(heap, [](void* p) noexcept { delete static_cast<std::vector<T>*>(p); });
-  return nb::ndarray<nb::numpy, T>(heap->data(), shape, owner);
-}
 
 nb::dict run(const PointsArray& points, const FlagsArray& exclude, double deep_cos,
              double second_pass_deep_cos, double merge_tolerance, bool parallel) {

@@ -6,6 +6,7 @@
 #include <nanobind/ndarray.h>
 
 #include <cstdint>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -31,6 +32,15 @@ IndexArray<Cols> to_numpy(std::vector<std::int64_t>&& data) {
   nanobind::capsule owner(
       heap, [](void* p) noexcept { delete static_cast<std::vector<std::int64_t>*>(p); });
   return IndexArray<Cols>(heap->data(), {heap->size() / Cols, Cols}, owner);
+}
+
+// Moves a vector into a NumPy array of the given shape that owns it.
+template <typename T>
+nanobind::ndarray<nanobind::numpy, T> owned(std::vector<T>&& data,
+                                            std::initializer_list<std::size_t> shape) {
+  auto* heap = new std::vector<T>(std::move(data));
+  nanobind::capsule owner(heap, [](void* p) noexcept { delete static_cast<std::vector<T>*>(p); });
+  return nanobind::ndarray<nanobind::numpy, T>(heap->data(), shape, owner);
 }
 
 inline void require_rows(const PointsArray& points, std::size_t minimum) {

@@ -13,7 +13,8 @@ class Diagnostics:
 
     Counts are plain integers; `timings` maps stage names to seconds (wall clock);
     `removed` maps a filtering rule to the number of triangles it removed. Fields that do not
-    apply to a method are None.
+    apply to a method are None. `n_poles` counts the distinct finite poles kept after the
+    bad-pole test; `n_merged_poles` those of them that merging left out.
     """
 
     method: str
@@ -22,6 +23,7 @@ class Diagnostics:
     n_duplicates: int = 0
     n_tetrahedra: int | None = None
     n_poles: int | None = None
+    n_merged_poles: int | None = None
     n_bad_poles: int | None = None
     n_crust_triangles: int | None = None
     n_faces: int | None = None

@@ -17,10 +17,11 @@ def triangle_points(vertices, faces):
     return np.concatenate([(a + b + c) / 3, (a + b) / 2, (b + c) / 2, (c + a) / 2])
 
 
+@pytest.mark.parametrize("merge_tolerance", [None, 0.0], ids=["merged poles", "every pole"])
 @pytest.mark.parametrize("make", [datasets.sphere, datasets.torus, datasets.knot])
-def test_raw_crust_uses_the_samples_and_hugs_the_surface(make):
+def test_raw_crust_uses_the_samples_and_hugs_the_surface(make, merge_tolerance):
     sample = make(20000, rng=11)
-    mesh = crustmesh.reconstruct(sample.points, filter=None)
+    mesh = crustmesh.reconstruct(sample.points, filter=None, merge_tolerance=merge_tolerance)
     used = np.unique(mesh.faces)
     assert len(used) >= 0.99 * len(sample.points)
     far = sample.shape.distance(triangle_points(mesh.vertices, mesh.faces))
@@ -40,6 +41,20 @@ def test_backends_give_the_same_crust(native):
     # samples); Qhull's inexact predicates may resolve a few near-cospherical sets differently.
     fa, fb = set(map(tuple, a.faces)), set(map(tuple, b.faces))
     assert len(fa ^ fb) <= 0.001 * len(fa)
+
+
+@pytest.mark.parametrize("make", [datasets.torus, datasets.knot])
+def test_merging_poles_only_adds_candidate_triangles(native, make):
+    # Every empty ball of the full crust stays empty when poles are left out; on a tube the
+    # merge leaves out most of the poles, which crowd along the medial curve.
+    points = make(8000, rng=5).points
+    exact = crustmesh.reconstruct(points, filter=None, merge_tolerance=0.0)
+    merged = crustmesh.reconstruct(points, filter=None)
+    assert exact.diagnostics.n_merged_poles == 0
+    assert merged.diagnostics.n_merged_poles > 0.3 * merged.diagnostics.n_poles
+    fe, fm = set(map(tuple, exact.faces)), set(map(tuple, merged.faces))
+    assert fe <= fm
+    assert len(fm - fe) <= 0.01 * len(fe)
 
 
 def test_duplicates_are_reported_and_never_faces():
@@ -63,6 +78,8 @@ def test_mesh_carries_pole_data():
 def test_invalid_input():
     with pytest.raises(ValueError, match="method must be one of"):
         crustmesh.reconstruct(np.eye(4, 3), "alpha")
+    with pytest.raises(ValueError, match="merge_tolerance"):
+        crustmesh.reconstruct(datasets.sphere(100, rng=0).points, merge_tolerance=1.5)
     with pytest.raises(DegenerateInputError, match="coplanar"):
         crustmesh.reconstruct(np.c_[np.random.default_rng(0).random((50, 2)), np.ones(50)])
     with pytest.raises(DegenerateInputError, match="at least 4 distinct points; got 3"):

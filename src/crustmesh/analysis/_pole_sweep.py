@@ -18,6 +18,7 @@ from numpy.typing import ArrayLike
 
 from .._validation import as_points, check_choice
 from ..delaunay import BACKENDS
+from ..io._atomic import write_text_atomic
 from ..poles._bad_poles import check_threshold
 from ..poles._compat import COMPAT, pole_counter
 
@@ -184,7 +185,7 @@ class PoleSweep:
         WriteError
             If the file cannot be written; an existing file is left as it was.
         """
-        return _write_atomic(path, self.csv_text())
+        return write_text_atomic(path, self.csv_text())
 
     def to_json(self, path: str | os.PathLike) -> Path:
         """Write `as_dict` as JSON, atomically.
@@ -199,7 +200,7 @@ class PoleSweep:
         WriteError
             If the file cannot be written; an existing file is left as it was.
         """
-        return _write_atomic(path, json.dumps(self.as_dict(), indent=2) + "\n")
+        return write_text_atomic(path, json.dumps(self.as_dict(), indent=2) + "\n")
 
     def to_table(self) -> str:
         """Return an aligned plain-text table, one row per threshold."""
@@ -422,10 +423,3 @@ def _csv_value(value: Any) -> Any:
     return value
 
 
-def _write_atomic(path: str | os.PathLike, text: str) -> Path:
-    from ..io._atomic import atomic_output
-
-    target = Path(os.fspath(path))
-    with atomic_output(target) as handle:
-        handle.write(text.encode("utf-8"))
-    return target

@@ -7,6 +7,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from ..io._atomic import write_text_atomic
+
 _MESH_EXTENSIONS = (".ply", ".obj", ".off", ".stl")
 _SHAPES = ("sphere", "torus", "knot")
 
@@ -113,5 +115,5 @@ def run(args) -> int:
         if to_stdout:
             sys.stdout.write(text + "\n")
         else:
-            Path(args.json).write_text(text + "\n", encoding="utf-8")
+            write_text_atomic(args.json, text + "\n")
     return 0

@@ -7,6 +7,7 @@ import time
 from pathlib import Path
 
 from ..delaunay import BACKENDS
+from ..io._atomic import write_text_atomic
 from ..reconstruct import METHODS
 
 
@@ -46,6 +47,14 @@ def add_reconstruction_options(parser) -> None:
         default=60.0,
         metavar="DEG",
         help="umbrella filter's normal angle in degrees (default: 60)",
+    )
+    parser.add_argument(
+        "--merge-tolerance",
+        type=float,
+        default=None,
+        metavar="T",
+        help="merge poles within T times the local feature size; 0 keeps every pole "
+        "(default: 0.1 for the crust, 0.25 for the power crust)",
     )
     parser.add_argument(
         "--medial-axis",
@@ -88,6 +97,7 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
         filter=None if args.raw else "umbrella",
         noise_threshold=args.noise_threshold,
         max_angle_deg=args.max_angle,
+        merge_tolerance=args.merge_tolerance,
         backend=args.backend,
     )
     write_mesh(args.output, mesh)
@@ -107,14 +117,15 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
         if args.json == "-":
             print(text)
         else:
-            Path(args.json).write_text(text + "\n")
+            write_text_atomic(args.json, text + "\n")
     if not args.quiet:
         lines = [
             f"input      {source}: {d.n_points} points"
             + (f" ({n_dropped} non-finite dropped)" if n_dropped else ""),
             f"duplicates {d.n_duplicates} merged",
             f"method     {d.method} on {d.backend}",
-            f"poles      {d.n_poles} ({d.n_bad_poles} bad left out)",
+            f"poles      {d.n_poles} ({d.n_bad_poles} bad left out, "
+            f"{d.n_merged_poles} merged into nearby larger ones)",
             f"triangles  {d.n_faces}"
             + (
                 f" (from {d.n_crust_triangles} crust triangles)"

@@ -12,7 +12,7 @@ from typing import BinaryIO
 
 from ..errors import WriteError
 
-__all__ = ["atomic_output"]
+__all__ = ["atomic_output", "write_text_atomic"]
 
 logger = logging.getLogger(__name__)
 
@@ -74,3 +74,11 @@ def atomic_output(path: Path) -> Iterator[BinaryIO]:
             raise
         raise WriteError(f"{path}: write failed, nothing written: {exc}") from exc
     logger.debug("wrote %s", path)
+
+
+def write_text_atomic(path: str | os.PathLike, text: str) -> Path:
+    """Write `text` as UTF-8 to `path` through `atomic_output`; return the path."""
+    target = Path(os.fspath(path))
+    with atomic_output(target) as handle:
+        handle.write(text.encode("utf-8"))
+    return target

@@ -6,6 +6,7 @@ from ._voronoi import circumcentres
 __all__ = ["Poles", "circumcentres", "compute_poles"]
 from ._bad_poles import POLICIES, BadPoles, flag_bad_poles, kept_pole_indices
 from ._compat import COMPAT, PoleCount, count_poles
+from ._merge import merge_poles, pole_feature_sizes
 
 __all__ += ["BadPoles", "COMPAT", "POLICIES", "PoleCount", "count_poles", "flag_bad_poles",
-            "kept_pole_indices"]
+            "kept_pole_indices", "merge_poles", "pole_feature_sizes"]

@@ -29,6 +29,7 @@ def reconstruct(
     noise_threshold: float = 0.6,
     bad_pole_policy: Literal["second", "both"] = "second",
     max_angle_deg: float = 60.0,
+    merge_tolerance: float | None = None,
     backend: Literal["auto", "cgal", "scipy"] = "auto",
 ) -> Mesh:
     """Reconstruct a triangle mesh from surface samples.
@@ -55,6 +56,14 @@ def reconstruct(
         Poles left out at a bad sample. Default: "second".
     max_angle_deg : float
         The umbrella filter's normal test angle, degrees in (0, 90]. Default: 60.
+    merge_tolerance : float or None
+        Poles whose centre lies within ``merge_tolerance * lfs`` of a larger kept pole are
+        merged into it, lfs being the smallest polar radius of the samples claiming the pole.
+        Uniform tubes otherwise put thousands of almost equal poles along their medial curve,
+        and the crust's second triangulation (or the power diagram) grows faster than linearly.
+        For the crust, merging can only add candidate triangles (every empty ball stays empty).
+        0 keeps every pole, as the original algorithms do; must lie in [0, 1]. Default: None,
+        0.1 for the crust and 0.25 for the power crust.
     backend : {"auto", "cgal", "scipy"}
         Delaunay backend. Default: "auto" (CGAL when built). Filtering and the power crust
         always need the native module.
@@ -100,10 +109,15 @@ def reconstruct(
     threshold = check_range(noise_threshold, "noise_threshold", 0.0, low_open=True)
     check_choice(bad_pole_policy, "bad_pole_policy", POLICIES)
     check_range(max_angle_deg, "max_angle_deg", 0.0, 90.0, low_open=True)
+    if merge_tolerance is not None:
+        merge_tolerance = check_range(merge_tolerance, "merge_tolerance", 0.0, 1.0)
     if method == "powercrust":
-        return _power_crust_mesh(pts, threshold, bad_pole_policy, backend)
+        return _power_crust_mesh(pts, threshold, bad_pole_policy, backend, merge_tolerance)
 
-    from ._crust import crust_triangles
+    from ._crust import CRUST_MERGE_TOLERANCE, crust_triangles
+
+    if merge_tolerance is None:
+        merge_tolerance = CRUST_MERGE_TOLERANCE
 
     timer = StageTimer()
     with timer.stage("delaunay"):
@@ -112,7 +126,7 @@ def reconstruct(
         poles = compute_poles(tri)
         bad = flag_bad_poles(tri, poles, threshold, policy=bad_pole_policy)
     with timer.stage("crust"):
-        faces = crust_triangles(tri, bad.kept_pole_indices, poles.voronoi_vertices)
+        faces, n_inserted = crust_triangles(tri, poles, bad.kept_pole_indices, merge_tolerance)
     n_crust = len(faces)
     vertex_data = {
         "pole_vector": poles.vectors,
@@ -145,6 +159,7 @@ def reconstruct(
         n_duplicates=tri.n_duplicates,
         n_tetrahedra=len(tri.tetrahedra),
         n_poles=bad.n_poles,
+        n_merged_poles=bad.n_poles - n_inserted,
         n_bad_poles=bad.n_dropped,
         n_crust_triangles=n_crust,
         n_faces=len(faces),
@@ -155,7 +170,9 @@ def reconstruct(
     return Mesh(pts, faces, vertex_data=vertex_data, diagnostics=diagnostics)
 
 
-def _power_crust_mesh(pts: np.ndarray, threshold: float, policy: str, backend: str) -> Mesh:
+def _power_crust_mesh(
+    pts: np.ndarray, threshold: float, policy: str, backend: str, merge_tolerance: float | None
+) -> Mesh:
     """Return the power crust as a Mesh (with its power shape), leaving out the bad poles."""
     from ._power_crust import power_crust
 
@@ -168,7 +185,8 @@ def _power_crust_mesh(pts: np.ndarray, threshold: float, policy: str, backend: s
             bad = flag_bad_poles(tri, compute_poles(tri), threshold, policy=policy)
             exclude = np.stack([bad.bad & (policy == "both"), bad.bad], axis=1)
             n_bad = bad.n_bad
-    result = power_crust(pts, exclude_poles=exclude)
+    options = {} if merge_tolerance is None else {"merge_tolerance": merge_tolerance}
+    result = power_crust(pts, exclude_poles=exclude, **options)
     surface = result.surface
     surface.medial_axis = result.medial_axis
     surface.diagnostics = surface.diagnostics.replace(

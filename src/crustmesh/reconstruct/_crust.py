@@ -5,26 +5,42 @@ from __future__ import annotations
 import numpy as np
 
 from ..delaunay import Triangulation, native_module, use_parallel
+from ..poles import Poles
+from ..poles._merge import merge_poles, pole_feature_sizes
+
+#: Default `merge_tolerance` of the crust: on the analytic shapes and the shared data it adds
+#: about 0.1% candidate triangles and removes none, and the filtered meshes keep their topology.
+CRUST_MERGE_TOLERANCE = 0.1
 
 
 def crust_triangles(
-    triangulation: Triangulation, pole_tetrahedra: np.ndarray, centres: np.ndarray
-) -> np.ndarray:
+    triangulation: Triangulation,
+    poles: Poles,
+    pole_tetrahedra: np.ndarray,
+    merge_tolerance: float = CRUST_MERGE_TOLERANCE,
+) -> tuple[np.ndarray, int]:
     """Triangles of Delaunay(samples ∪ poles) whose three vertices are samples.
 
     Parameters
     ----------
     triangulation : Triangulation
         Delaunay triangulation of the samples (its backend is used again here).
+    poles : Poles
+        The samples' poles; ``poles.voronoi_vertices`` holds every tetrahedron's circumcentre.
     pole_tetrahedra : (P,) ndarray of int64
-        Tetrahedra whose circumcentres are the finite poles to add.
-    centres : (M, 3) ndarray of float64
-        Circumcentres of all tetrahedra.
+        Sorted distinct tetrahedra whose circumcentres are the finite poles to add.
+    merge_tolerance : float
+        Poles within ``merge_tolerance * lfs`` of a larger kept pole are left out, lfs being
+        the smallest polar radius of the samples claiming the pole (`merge_poles`). Leaving
+        poles out can only add candidate triangles: every empty ball of the full crust stays
+        empty. 0 keeps every pole (the original algorithm).
 
     Returns
     -------
-    (K, 3) ndarray of int64
+    faces : (K, 3) ndarray of int64
         Triangles as rows of the input points, each listed once, vertices ascending.
+    n_poles : int
+        Poles inserted into the second triangulation, after merging.
 
     Notes
     -----
@@ -37,13 +53,20 @@ def crust_triangles(
     """
     vm = triangulation.vertex_map
     samples = np.flatnonzero(vm == np.arange(len(vm)))
-    poles = _bounded_poles(triangulation, pole_tetrahedra, centres)
-    combined = np.concatenate([triangulation.points[samples], poles])
+    centres = _bounded_poles(triangulation, pole_tetrahedra, poles.voronoi_vertices)
+    if merge_tolerance > 0 and len(centres):
+        radii = np.linalg.norm(
+            centres - triangulation.points[triangulation.tetrahedra[pole_tetrahedra, 0]], axis=1
+        )
+        merge_radii = merge_tolerance * pole_feature_sizes(poles, pole_tetrahedra)
+        keeper = merge_poles(centres, radii, merge_radii)
+        centres = centres[keeper == np.arange(len(keeper))]
+    combined = np.concatenate([triangulation.points[samples], centres])
     if triangulation.backend == "cgal":
         local = native_module().sample_triangles(combined, len(samples), use_parallel())
     else:
         local = _scipy_sample_triangles(combined, len(samples))
-    return np.sort(samples[local], axis=1)
+    return np.sort(samples[local], axis=1), len(centres)
 
 
 def _bounded_poles(

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from .._validation import as_faces, as_points
+from ..io._atomic import write_text_atomic
 from ..quality import QualityReport, mesh_quality
 from ._decimate import cluster_vertices, subsample_points
 from ._plots import figure_to_data_uri, histogram_svg
@@ -574,8 +575,6 @@ shift-drag: pan &middot; double-click: reset. Blue: front faces, orange: back fa
 """
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(out.name + ".tmp")
-    tmp.write_text(page, encoding="utf-8")
-    tmp.replace(out)
+    write_text_atomic(out, page)
     logger.info("wrote report %s (%d bytes)", out, len(page))
     return out
