@@ -109,7 +109,7 @@ def _real_mesh_case(shared_file, name):
             "fandisk.off",
             marks=pytest.mark.xfail(
                 strict=True,
-                reason="measured: 6 boundary loops (212 edges) left along the sharp creases, where "
+                reason="measured: 6 boundary loops (205 edges) left along the sharp creases, where "
                 "the pole vectors miss the faces' normals and no candidate fan closes",
             ),
         ),
@@ -135,7 +135,7 @@ def test_real_mesh_watertight_and_close(shared_file, name):
             "hippo.mat",
             marks=[pytest.mark.slow, pytest.mark.xfail(
                 strict=True,
-                reason="measured: 24 boundary loops (1,033 edges) and 25 components: thin parts "
+                reason="measured: 19 boundary loops (723 edges) and 17 components: thin parts "
                 "(ears, legs) are sampled below the crust's density needs",
             )],
         ),
@@ -143,7 +143,7 @@ def test_real_mesh_watertight_and_close(shared_file, name):
             "block.mat",
             marks=pytest.mark.xfail(
                 strict=True,
-                reason="measured: 10 boundary loops (396 edges) along the block's sharp edges, "
+                reason="measured: 6 boundary loops (306 edges) along the block's sharp edges, "
                 "genus 3 instead of 0",
             ),
         ),
