@@ -7,6 +7,9 @@ import statistics
 import subprocess
 import sys
 import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
 
 
 def median_time(func, repeats: int) -> float:
@@ -22,7 +25,8 @@ def median_time(func, repeats: int) -> float:
 def run_child(code: str, memory_limit_gb: float = 16.0) -> dict:
     """Run Python `code` (which prints one JSON object last) in a fresh interpreter.
 
-    Returns that object with the child's peak resident memory in GB (VmHWM) as "peak_gb", or
+    The child runs in this folder, so it can import `_common` whatever the caller's working
+    directory. Returns that object with the child's peak resident memory in GB (VmHWM) as "peak_gb", or
     {"error": reason} when the child fails, for example past `memory_limit_gb` of address space.
     """
     limit = int(memory_limit_gb * 1e9)
@@ -35,7 +39,9 @@ def run_child(code: str, memory_limit_gb: float = 16.0) -> dict:
             "print(_j.dumps({'peak_gb': int(_hwm.split()[1]) / 1e6}))\n"
         )
     )
-    done = subprocess.run([sys.executable, "-c", wrapper], capture_output=True, text=True)
+    done = subprocess.run(
+        [sys.executable, "-c", wrapper], capture_output=True, text=True, cwd=HERE
+    )
     if done.returncode != 0:
         last = (done.stderr.strip().splitlines() or [f"exit status {done.returncode}"])[-1]
         if "MemoryError" in done.stderr or "bad_alloc" in done.stderr:

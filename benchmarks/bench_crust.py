@@ -29,7 +29,8 @@ out = {{}}
 if "{what}" == "native":
     out["delaunay"] = median_time(lambda: delaunay_tetrahedra(points, backend="cgal"), {repeats})
     mesh = []
-    out["crust"] = median_time(lambda: mesh.append(reconstruct(points, filter=None, merge_tolerance={tol})), {repeats})
+    run = lambda: mesh.append(reconstruct(points, filter=None, merge_tolerance={tol}))
+    out["crust"] = median_time(run, {repeats})
     out["stages"] = mesh[-1].diagnostics.timings
     out["tetrahedra"] = mesh[-1].diagnostics.n_tetrahedra
     out["poles_in"] = mesh[-1].diagnostics.n_poles - mesh[-1].diagnostics.n_merged_poles
@@ -57,8 +58,8 @@ def main() -> None:
     args = parser.parse_args()
     scipy_max = parse_sizes(args.scipy_max)[0]
     header = (
-        f"{'points':>9} {'tets/pt':>7} {'poles in/pt':>11} {'cgal s':>8} {'scipy s':>8} {'scipy/cgal':>10} "
-        f"{'crust s':>8} {'crust/cgal':>10} {'crust peak GB':>13}"
+        f"{'points':>9} {'tets/pt':>7} {'poles in/pt':>11} {'cgal s':>8} {'scipy s':>8} "
+        f"{'scipy/cgal':>10} {'crust s':>8} {'crust/cgal':>10} {'crust peak GB':>13}"
     )
     print(header)
     print("-" * len(header))

@@ -5,8 +5,11 @@ Prints, per size: the median time of one native Delaunay of the input
 power crust time (``power_crust``: everything from the points to the two meshes and their
 topology) as a multiple of it, the power crust's own first stage (its sequential Delaunay of the
 samples and 8 box corners) for a second, machine-independent reference, the surface size and
-topology, and the peak resident memory (VmHWM) of each measurement. Every measurement runs in a
-fresh process so its peak memory is its own (tracemalloc would miss the native allocations).
+topology, the full ``reconstruct(points, "powercrust")`` ("rec": it adds the pole tests, a
+Delaunay of the samples for the bad poles and the noise estimate for the small poles) as a
+multiple of the Delaunay, and the peak resident memory (VmHWM) of each measurement. Every
+measurement runs in a fresh process so its peak memory is its own (tracemalloc would miss the
+native allocations).
 
     python benchmarks/bench_power_crust.py --sizes 100k,1M [--shape torus] [--repeats 3]
 
@@ -17,16 +20,10 @@ CRUSTMESH_PARALLEL=1/0), so "pc/dt" compares like with like.
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
-
 from _common import parse_sizes, run_child
 
-HERE = Path(__file__).resolve().parent
-
-# The child runs with `python -c` from any working directory: it finds _common next to this file.
 CHILD = """
-import json, sys
-sys.path.insert(0, {here!r})
+import json
 from _common import median_time
 from crustmesh import datasets
 from crustmesh.delaunay import delaunay_tetrahedra
@@ -35,6 +32,11 @@ points = getattr(datasets, "{shape}")({n}, rng=0).points
 out = {{}}
 if "{what}" == "delaunay":
     out["seconds"] = median_time(lambda: delaunay_tetrahedra(points, backend="cgal"), {repeats})
+elif "{what}" == "reconstruct":
+    from crustmesh import reconstruct
+    runs = []
+    out["seconds"] = median_time(lambda: runs.append(reconstruct(points, "powercrust")), {repeats})
+    out["stages"] = runs[-1].diagnostics.timings
 else:
     runs = []
     out["seconds"] = median_time(lambda: runs.append(power_crust(points)), {repeats})
@@ -63,28 +65,34 @@ def main() -> None:
     args = parser.parse_args()
     header = (
         f"{'points':>9} {'dt s':>7} {'dt GB':>6} {'pc s':>7} {'pc/dt':>6} {'own dt s':>8} "
-        f"{'pc/own dt':>9} {'pc GB':>6} {'poles':>8} {'faces':>9} {'closed':>6} {'genus':>5}"
+        f"{'pc/own dt':>9} {'pc GB':>6} {'rec/dt':>6} {'rec GB':>6} {'poles':>8} {'faces':>9} "
+        f"{'closed':>6} {'genus':>5}"
     )
     print(header)
     print("-" * len(header))
     for n in parse_sizes(args.sizes):
-        kw = dict(n=n, shape=args.shape, repeats=args.repeats, here=str(HERE))
+        kw = dict(n=n, shape=args.shape, repeats=args.repeats)
         dt = run_child(CHILD.format(what="delaunay", **kw), args.memory_gb)
         pc = run_child(CHILD.format(what="powercrust", **kw), args.memory_gb)
-        if "error" in dt or "error" in pc:
-            print(f"{n:9d} failed: {dt.get('error') or pc.get('error')}", flush=True)
+        rec = run_child(CHILD.format(what="reconstruct", **kw), args.memory_gb)
+        if "error" in dt or "error" in pc or "error" in rec:
+            print(f"{n:9d} failed: {dt.get('error') or pc.get('error') or rec.get('error')}",
+                  flush=True)
             continue
         own = pc["stages"]["delaunay"]
         closed = "yes" if pc["watertight"] and pc["manifold"] else "no"
         print(
             f"{n:9d} {dt['seconds']:7.2f} {dt['peak_gb']:6.2f} {pc['seconds']:7.2f} "
             f"{pc['seconds'] / dt['seconds']:6.2f} {own:8.2f} {pc['seconds'] / own:9.2f} "
-            f"{pc['peak_gb']:6.2f} {pc['poles']:8d} {pc['faces']:9d} {closed:>6} "
+            f"{pc['peak_gb']:6.2f} {rec['seconds'] / dt['seconds']:6.2f} {rec['peak_gb']:6.2f} "
+            f"{pc['poles']:8d} {pc['faces']:9d} {closed:>6} "
             f"{pc['genus']!s:>5}",
             flush=True,
         )
         stages = ", ".join(f"{k} {v:.2f}" for k, v in pc["stages"].items())
         print(f"{'':9} power crust stages (s, last run): {stages}", flush=True)
+        stages = ", ".join(f"{k} {v:.2f}" for k, v in rec["stages"].items())
+        print(f"{'':9} reconstruct stages (s, last run): {stages}", flush=True)
 
 
 if __name__ == "__main__":

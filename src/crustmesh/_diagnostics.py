@@ -14,7 +14,9 @@ class Diagnostics:
     Counts are plain integers; `timings` maps stage names to seconds (wall clock);
     `removed` maps a filtering rule to the number of triangles it removed. Fields that do not
     apply to a method are None. `n_poles` counts the distinct finite poles kept after the
-    bad-pole test; `n_merged_poles` those of them that merging left out.
+    bad-pole test; `n_merged_poles` those of them that merging left out; `n_small_poles` the
+    poles the power crust left out as smaller than the noise. `noise_level` is the estimated
+    noise over the sample spacing (`crustmesh.analysis.estimate_noise`), when it was computed.
     """
 
     method: str
@@ -25,6 +27,8 @@ class Diagnostics:
     n_poles: int | None = None
     n_merged_poles: int | None = None
     n_bad_poles: int | None = None
+    n_small_poles: int | None = None
+    noise_level: float | None = None
     n_crust_triangles: int | None = None
     n_faces: int | None = None
     removed: dict[str, int] = field(default_factory=dict)

@@ -42,6 +42,22 @@ def test_demo_writes_to_the_current_folder(tmp_path, monkeypatch):
     assert mesh.n_vertices == 2000
 
 
+def test_noisy_input_gets_a_noise_line_and_a_warning(tmp_path, capsys):
+    path = tmp_path / "noisy.xyz"
+    write_points(path, datasets.torus(5000, noise=0.002, rng=2).points)
+    assert main(["reconstruct", str(path), "-o", str(tmp_path / "crust.ply")]) == 0
+    summary = capsys.readouterr().out
+    assert "noise      about" in summary
+    assert "warning    the samples look noisy" in summary and "powercrust" in summary
+    out = tmp_path / "power.ply"
+    args = ["reconstruct", str(path), "-o", str(out), "--method", "powercrust"]
+    assert main([*args, "--small-pole-ratio", "4"]) == 0
+    summary = capsys.readouterr().out
+    assert "below the noise" in summary and "watertight yes" in summary
+    assert main([*args, "--small-pole-ratio", "-1"]) == 2
+    assert "small_pole_ratio" in capsys.readouterr().err
+
+
 def test_info(capsys):
     assert main(["info"]) == 0
     out = capsys.readouterr().out

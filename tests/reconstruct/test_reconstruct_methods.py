@@ -14,7 +14,7 @@ def test_powercrust_method_is_watertight_with_its_medial_axis(native):
     mesh = crustmesh.reconstruct(sample.points, "powercrust")
     d = mesh.diagnostics
     assert d.method == "powercrust" and d.is_watertight and d.genus == 1
-    assert "bad poles" in d.timings
+    assert "pole tests" in d.timings
     axis = mesh.medial_axis
     assert axis is not None and axis.n_vertices > 0
     core = np.hypot(np.hypot(axis.vertices[:, 0], axis.vertices[:, 1]) - 1.0, axis.vertices[:, 2])
@@ -61,3 +61,35 @@ def test_invalid_options():
         crustmesh.reconstruct(pts, bad_pole_policy="all")
     with pytest.raises(ValueError, match="max_angle_deg must lie in"):
         crustmesh.reconstruct(pts, max_angle_deg=120)
+
+
+@pytest.mark.parametrize(
+    ("make", "noise", "genus"),
+    [(datasets.sphere, 0.005, 0), (datasets.torus, 0.0025, 1), (datasets.knot, 0.0025, 1)],
+)
+def test_power_crust_leaves_out_poles_smaller_than_the_noise(native, make, noise, genus):
+    # Noise of 0.25-0.5% of the diagonal (0.5-0.8 x the spacing of these 20k samples): with
+    # every pole kept the power crust measured genus 4-49 and up to 3 components.
+    points = make(20000, noise=noise, rng=1).points
+    d = crustmesh.reconstruct(points, "powercrust").diagnostics
+    assert d.is_watertight and d.n_components == 1 and d.genus == genus
+    assert d.n_small_poles > 0.1 * len(points)
+    assert d.noise_level > 0.4
+
+
+def test_power_crust_keeps_every_pole_of_clean_samples(native):
+    d = crustmesh.reconstruct(datasets.torus(5000, rng=2).points, "powercrust").diagnostics
+    assert d.n_small_poles == 0 and d.noise_level < 0.02
+    off = crustmesh.reconstruct(
+        datasets.torus(5000, noise=0.005, rng=2).points, "powercrust", small_pole_ratio=0
+    ).diagnostics
+    assert off.n_small_poles == 0 and off.noise_level is None
+
+
+def test_open_crust_of_noisy_samples_points_to_the_power_crust():
+    noisy = crustmesh.reconstruct(datasets.torus(5000, noise=0.002, rng=2).points).diagnostics
+    assert not noisy.is_watertight
+    assert noisy.noise_level > 0.2
+    assert any("powercrust" in w for w in noisy.warnings)
+    clean = crustmesh.reconstruct(datasets.torus(5000, rng=2).points).diagnostics
+    assert clean.is_watertight and clean.warnings == () and clean.noise_level is None

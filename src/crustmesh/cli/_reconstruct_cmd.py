@@ -57,6 +57,14 @@ def add_reconstruction_options(parser) -> None:
         "(default: 0.1 for the crust, 0.25 for the power crust)",
     )
     parser.add_argument(
+        "--small-pole-ratio",
+        type=float,
+        default=4.0,
+        metavar="C",
+        help="power crust: leave out poles smaller than C times the estimated noise; 0 keeps "
+        "them (default: 4)",
+    )
+    parser.add_argument(
         "--medial-axis",
         type=Path,
         metavar="FILE.ply",
@@ -98,6 +106,7 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
         noise_threshold=args.noise_threshold,
         max_angle_deg=args.max_angle,
         merge_tolerance=args.merge_tolerance,
+        small_pole_ratio=args.small_pole_ratio,
         backend=args.backend,
     )
     write_mesh(args.output, mesh)
@@ -124,8 +133,9 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
             + (f" ({n_dropped} non-finite dropped)" if n_dropped else ""),
             f"duplicates {d.n_duplicates} merged",
             f"method     {d.method} on {d.backend}",
-            f"poles      {d.n_poles} ({d.n_bad_poles} bad left out, "
-            f"{d.n_merged_poles} merged into nearby larger ones)",
+            f"poles      {d.n_poles} ({d.n_bad_poles} bad"
+            + (f", {d.n_small_poles} below the noise" if d.n_small_poles else "")
+            + f" left out, {d.n_merged_poles} merged into nearby larger ones)",
             f"triangles  {d.n_faces}"
             + (
                 f" (from {d.n_crust_triangles} crust triangles)"
@@ -140,6 +150,9 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
                 f"{d.n_boundary_edges} boundary edges, {d.n_components} component(s), "
                 f"genus {d.genus})"
             )
+        if d.noise_level is not None:
+            lines.append(f"noise      about {d.noise_level:.2f} x the sample spacing")
+        lines.extend(f"warning    {message}" for message in d.warnings)
         lines.append(f"time       {elapsed:.2f} s")
         lines.append(f"written    {args.output}")
         for extra in (args.medial_axis, args.report):

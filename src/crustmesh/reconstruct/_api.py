@@ -12,12 +12,16 @@ from .._diagnostics import Diagnostics
 from .._mesh import Mesh
 from .._stages import StageTimer
 from .._validation import as_points, check_choice, check_range
+from ..analysis._noise import estimate_noise
 from ..delaunay import delaunay_tetrahedra
 from ..poles import POLICIES, compute_poles, flag_bad_poles
 
 logger = logging.getLogger(__name__)
 
 METHODS = ("crust", "powercrust")
+#: Relative noise (`NoiseEstimate.relative`) above which an open crust gets a warning: the
+#: clean shared data measure at most 0.08 except at sharp edges and on the sparse knot.pts.
+NOISY = 0.2
 FILTERS = ("umbrella", "none")
 
 
@@ -30,6 +34,7 @@ def reconstruct(
     bad_pole_policy: Literal["second", "both"] = "second",
     max_angle_deg: float = 60.0,
     merge_tolerance: float | None = None,
+    small_pole_ratio: float = 4.0,
     backend: Literal["auto", "cgal", "scipy"] = "auto",
 ) -> Mesh:
     """Reconstruct a triangle mesh from surface samples.
@@ -64,6 +69,13 @@ def reconstruct(
         For the crust, merging can only add candidate triangles (every empty ball stays empty).
         0 keeps every pole, as the original algorithms do; must lie in [0, 1]. Default: None,
         0.1 for the crust and 0.25 for the power crust.
+    small_pole_ratio : float
+        For the power crust: a pole whose polar radius is below ``small_pole_ratio * sigma`` is
+        left out, sigma being the noise estimated at its sample (`estimate_noise`, the residual
+        of a local quadric fit). Noise puts small Voronoi balls between the samples that the
+        power crust would otherwise turn into tunnels and bubbles (the "big balls" rule of
+        Dey & Goswami's Robust Cocone, with the measured noise as the scale). On clean samples
+        sigma is about 0 and nothing is left out. 0 turns it off. Default: 4.
     backend : {"auto", "cgal", "scipy"}
         Delaunay backend. Default: "auto" (CGAL when built). Filtering and the power crust
         always need the native module.
@@ -95,6 +107,8 @@ def reconstruct(
     U. Adamy, J. Giesen, M. John, "Surface reconstruction using umbrella filters",
     Computational Geometry 21 (2002).
     N. Amenta, S. Choi, R. K. Kolluri, "The power crust", Solid Modeling 2001.
+    T. K. Dey, S. Goswami, "Provable surface reconstruction from noisy samples",
+    Computational Geometry 35 (2006).
 
     Examples
     --------
@@ -111,8 +125,11 @@ def reconstruct(
     check_range(max_angle_deg, "max_angle_deg", 0.0, 90.0, low_open=True)
     if merge_tolerance is not None:
         merge_tolerance = check_range(merge_tolerance, "merge_tolerance", 0.0, 1.0)
+    small_pole_ratio = check_range(small_pole_ratio, "small_pole_ratio", 0.0)
     if method == "powercrust":
-        return _power_crust_mesh(pts, threshold, bad_pole_policy, backend, merge_tolerance)
+        return _power_crust_mesh(
+            pts, threshold, bad_pole_policy, backend, merge_tolerance, small_pole_ratio
+        )
 
     from ._crust import CRUST_MERGE_TOLERANCE, crust_triangles
 
@@ -151,6 +168,17 @@ def reconstruct(
         }
     with timer.stage("topology"):
         topology_fields = _topology_fields(faces, len(pts), tri.n_duplicates)
+    warnings, noise_level = [], None
+    if filter_name == "umbrella" and not topology_fields["is_watertight"] and len(pts) > 16:
+        with timer.stage("noise"):
+            noise_level = estimate_noise(pts).relative
+        if noise_level > NOISY:
+            warnings.append(
+                f"the samples look noisy (noise about {noise_level:.2f} x the sample spacing) "
+                f"and the crust has {topology_fields['n_boundary_edges']} boundary edges: the "
+                "crust needs noise-free samples; method='powercrust' tolerates noise"
+            )
+            logger.warning("crust: %s", warnings[-1])
 
     diagnostics = Diagnostics(
         method=method,
@@ -165,34 +193,55 @@ def reconstruct(
         n_faces=len(faces),
         **filtered,
         **topology_fields,
+        noise_level=noise_level,
         timings=dict(timer.timings),
+        warnings=tuple(warnings),
     )
     return Mesh(pts, faces, vertex_data=vertex_data, diagnostics=diagnostics)
 
 
 def _power_crust_mesh(
-    pts: np.ndarray, threshold: float, policy: str, backend: str, merge_tolerance: float | None
+    pts: np.ndarray,
+    threshold: float,
+    policy: str,
+    backend: str,
+    merge_tolerance: float | None,
+    small_pole_ratio: float,
 ) -> Mesh:
-    """Return the power crust as a Mesh (with its power shape), leaving out the bad poles."""
+    """Return the power crust as a Mesh (with its power shape), leaving out bad and small poles."""
     from ._power_crust import power_crust
 
     timer = StageTimer()
     exclude = None
-    n_bad = 0
-    if threshold < 1.0:
-        with timer.stage("bad poles"):
+    n_bad = n_small = 0
+    noise_level = None
+    if threshold < 1.0 or (small_pole_ratio > 0 and len(pts) > 16):
+        with timer.stage("pole tests"):
             tri = delaunay_tetrahedra(pts, backend=backend)
-            bad = flag_bad_poles(tri, compute_poles(tri), threshold, policy=policy)
+            poles = compute_poles(tri)
+            bad = flag_bad_poles(tri, poles, threshold, policy=policy)
             exclude = np.stack([bad.bad & (policy == "both"), bad.bad], axis=1)
-            n_bad = bad.n_bad
+            n_bad = int(exclude.sum())
+            if small_pole_ratio > 0 and len(pts) > 16:
+                noise = estimate_noise(pts)
+                noise_level = noise.relative
+                small = poles.radii < small_pole_ratio * noise.sigma[:, None]
+                n_small = int((small & ~exclude).sum())
+                exclude |= small
     options = {} if merge_tolerance is None else {"merge_tolerance": merge_tolerance}
     result = power_crust(pts, exclude_poles=exclude, **options)
     surface = result.surface
     surface.medial_axis = result.medial_axis
     surface.diagnostics = surface.diagnostics.replace(
-        timings={**timer.timings, **surface.diagnostics.timings}
+        n_bad_poles=n_bad,
+        n_small_poles=n_small,
+        noise_level=noise_level,
+        timings={**timer.timings, **surface.diagnostics.timings},
     )
-    logger.debug("power crust: %d samples flagged bad at r=%g", n_bad, threshold)
+    logger.debug(
+        "power crust: %d poles bad at r=%g, %d more below %g x the noise", n_bad, threshold,
+        n_small, small_pole_ratio,
+    )
     return surface
 
 

@@ -1,0 +1,98 @@
+"""Noise estimate per sample: the residual of a local quadric fit to its nearest neighbours."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .._validation import as_points
+
+_CHUNK = 1 << 16  # samples per chunk: bounds the (chunk, k, 6) temporaries
+
+
+@dataclass(frozen=True, eq=False)
+class NoiseEstimate:
+    """Estimated noise of a point sample.
+
+    Attributes
+    ----------
+    sigma : (N,) ndarray of float64
+        Per sample, the RMS residual of a least-squares quadric height field z = q(x, y) fitted
+        to its `k` nearest neighbours in their principal frame: the standard deviation of the
+        noise normal to the surface, in the points' units. The quadric absorbs the curvature,
+        so a smooth, well-sampled surface gives about 0.
+    spacing : (N,) ndarray of float64
+        Distance to the nearest other sample (0 for a duplicate).
+    """
+
+    sigma: np.ndarray
+    spacing: np.ndarray
+
+    @property
+    def relative(self) -> float:
+        """Median noise over median spacing, a unitless noise level.
+
+        Measured: 0.003-0.08 on the clean meshes and scans of the shared data (0.3 at the
+        block's sharp edges, 0.65 on the sparse knot.pts, where the fit misses the surface),
+        about 0.14, 0.28 and 0.55 with Gaussian noise of 0.05%, 0.1% and 0.25% of the diagonal
+        on 20k samples of a sphere, torus or knot.
+        """
+        spacing = float(np.median(self.spacing))
+        return float(np.median(self.sigma)) / spacing if spacing > 0 else 0.0
+
+
+def estimate_noise(points: ArrayLike, k: int = 16) -> NoiseEstimate:
+    """Estimate the noise normal to the surface at every sample.
+
+    Parameters
+    ----------
+    points : (N, 3) array_like of float
+        Surface samples, N > k.
+    k : int
+        Neighbours per fit, including the sample itself; at least 10 (the quadric has six
+        coefficients). Default: 16.
+
+    Returns
+    -------
+    NoiseEstimate
+
+    Notes
+    -----
+    Where the neighbourhood is not a height field over its principal plane (samples so sparse
+    that k neighbours wrap around a thin tube, or a sharp edge), the residual also measures
+    that misfit: the estimate is an upper bound on the noise there. Vectorised in chunks of
+    65,536 samples: O(N k) memory and time after the k-d tree query.
+    """
+    from scipy.spatial import cKDTree
+
+    pts = as_points(points)
+    if int(k) != k or k < 10:
+        raise ValueError(f"k must be an integer >= 10; got {k!r}")
+    k = int(k)
+    if len(pts) <= k:
+        raise ValueError(f"estimating noise with k={k} needs more than {k} points; got {len(pts)}")
+    dist, index = cKDTree(pts).query(pts, k=k, workers=-1)
+    sigma = np.empty(len(pts))
+    for start in range(0, len(pts), _CHUNK):
+        stop = min(start + _CHUNK, len(pts))
+        sigma[start:stop] = _quadric_residuals(pts, index[start:stop], dist[start:stop, -1])
+    return NoiseEstimate(sigma=sigma, spacing=dist[:, 1].copy())
+
+
+def _quadric_residuals(pts: np.ndarray, index: np.ndarray, reach: np.ndarray) -> np.ndarray:
+    """RMS residual of the quadric fits for one chunk; `reach` is each k-th neighbour distance."""
+    k = index.shape[1]
+    scale = np.where(reach > 0, reach, 1.0)
+    local = (pts[index] - pts[index[:, :1]]) / scale[:, None, None]  # unit-sized neighbourhoods
+    centred = local - local.mean(axis=1, keepdims=True)
+    _, frame = np.linalg.eigh(np.einsum("nki,nkj->nij", centred, centred))
+    uvw = np.einsum("nki,nij->nkj", local, frame)  # column 0: along the smallest axis
+    h, x, y = uvw[..., 0], uvw[..., 1], uvw[..., 2]
+    design = np.stack([x * x, x * y, y * y, x, y, np.ones_like(x)], axis=2)
+    normal = np.einsum("nki,nkj->nij", design, design) + 1e-9 * np.eye(6)
+    coef = np.linalg.solve(normal, np.einsum("nki,nk->ni", design, h)[..., None])[..., 0]
+    residual = h - np.einsum("nki,ni->nk", design, coef)
+    rms = np.sqrt(np.einsum("nk,nk->n", residual, residual) / (k - 6))
+    return np.where(reach > 0, rms * scale, 0.0)

@@ -1,0 +1,45 @@
+import numpy as np
+import pytest
+
+from crustmesh import datasets
+from crustmesh.analysis import estimate_noise
+
+
+@pytest.mark.parametrize("make", [datasets.sphere, datasets.torus, datasets.knot])
+def test_clean_samples_measure_almost_no_noise(make):
+    # The quadric absorbs the curvature: what is left is far below the spacing.
+    estimate = estimate_noise(make(10000, rng=0).points)
+    assert estimate.relative < 0.02
+    assert estimate.sigma.shape == estimate.spacing.shape == (10000,)
+
+
+@pytest.mark.parametrize("fraction", [0.0005, 0.001, 0.0025])
+def test_gaussian_noise_is_measured_within_ten_percent(fraction):
+    sample = datasets.torus(20000, noise=fraction, rng=3)
+    # Isotropic noise of standard deviation s per coordinate moves a point by s along the
+    # normal, which is what the fit measures.
+    truth = fraction * sample.shape.bbox_diagonal()
+    estimate = estimate_noise(sample.points)
+    assert np.median(estimate.sigma) == pytest.approx(truth, rel=0.1)
+
+
+def test_more_noise_measures_more():
+    levels = [estimate_noise(datasets.sphere(5000, noise=f, rng=1).points).relative
+              for f in (0.0, 0.0005, 0.001, 0.002)]
+    assert levels == sorted(levels) and levels[0] < 0.02 < levels[1]
+
+
+def test_duplicates_and_flat_neighbourhoods_stay_finite():
+    rng = np.random.default_rng(0)
+    plane = np.c_[rng.random((300, 2)), np.zeros(300)]
+    points = np.concatenate([plane, np.repeat(plane[:1], 20, axis=0)])
+    estimate = estimate_noise(points)
+    assert np.isfinite(estimate.sigma).all()
+    assert np.median(estimate.sigma) < 1e-9
+
+
+def test_bad_arguments_are_named():
+    with pytest.raises(ValueError, match="k must be an integer >= 10; got 5"):
+        estimate_noise(np.random.default_rng(0).random((50, 3)), k=5)
+    with pytest.raises(ValueError, match="needs more than 16 points; got 12"):
+        estimate_noise(np.random.default_rng(0).random((12, 3)))
