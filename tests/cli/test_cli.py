@@ -35,6 +35,12 @@ def test_json_diagnostics(torus_file, tmp_path, capsys):
     assert data["n_points"] == 3000 and data["backend"] in {"cgal", "scipy"}
 
 
+def test_quiet_works_after_the_subcommand_too(torus_file, tmp_path, capsys):
+    assert main(["reconstruct", str(torus_file), "-o", str(tmp_path / "t.ply"), "-q"]) == 0
+    assert main(["-q", "quality", str(tmp_path / "t.ply")]) == 0
+    assert capsys.readouterr().out == ""
+
+
 def test_demo_writes_to_the_current_folder(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     assert main(["-q", "demo", "--points", "2000"]) == 0

@@ -37,6 +37,12 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name in _SUBCOMMANDS:
         importlib.import_module(f"{__package__}.{name}").register(sub)
+    # -q and -v also after the subcommand; SUPPRESS keeps a subcommand from resetting them.
+    for subparser in sub.choices.values():
+        subparser.add_argument("-q", "--quiet", action="store_true", default=argparse.SUPPRESS,
+                               help="no progress or summary output")
+        subparser.add_argument("-v", "--verbose", action="store_true",
+                               default=argparse.SUPPRESS, help="log every stage")
     return parser
 
 
