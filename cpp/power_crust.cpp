@@ -217,13 +217,17 @@ inline std::array<std::int64_t, 4> dt_key(const Delaunay::Cell_handle& c) {
   return key;
 }
 
-// The vertices of a Delaunay cell (coordinates and rows) sorted by row, so that the computed
-// circumcentre does not depend on which vertex CGAL stores first (rounding would).
+// The vertices of a Delaunay cell (coordinates and rows) in decreasing row order, so that the
+// computed circumcentre does not depend on which vertex CGAL stores first (rounding would).
+// Decreasing, not increasing: measured, centres computed from the lowest-ranked vertex made the
+// regular triangulation of the poles 1.3 to 8 times slower (far more exact-arithmetic fallbacks
+// in its power tests) on the torus, knot, sphere and armadillo; from the highest it is as fast
+// as CGAL's own vertex order.
 inline void canonical_vertices(const Delaunay::Cell_handle& c, Vec3 (&v)[4],
                                std::int64_t (&id)[4]) {
   int order[4] = {0, 1, 2, 3};
   for (int k = 0; k < 4; ++k) id[k] = c->vertex(k)->info();
-  std::sort(order, order + 4, [&](int a, int b) { return id[a] < id[b]; });
+  std::sort(order, order + 4, [&](int a, int b) { return id[a] > id[b]; });
   std::int64_t sorted[4];
   for (int k = 0; k < 4; ++k) {
     v[k] = xyz_of(c->vertex(order[k])->point());
