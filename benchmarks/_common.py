@@ -26,8 +26,9 @@ def run_child(code: str, memory_limit_gb: float = 16.0) -> dict:
     """Run Python `code` (which prints one JSON object last) in a fresh interpreter.
 
     The child runs in this folder, so it can import `_common` whatever the caller's working
-    directory. Returns that object with the child's peak resident memory in GB (VmHWM) as "peak_gb", or
-    {"error": reason} when the child fails, for example past `memory_limit_gb` of address space.
+    directory. Returns that object with the child's peak resident memory in GB (VmHWM) as
+    "peak_gb", or {"error": reason} when the child fails, for example past `memory_limit_gb` of
+    address space.
     """
     limit = int(memory_limit_gb * 1e9)
     wrapper = (

@@ -20,6 +20,7 @@ CRUSTMESH_PARALLEL=1/0), so "pc/dt" compares like with like.
 from __future__ import annotations
 
 import argparse
+
 from _common import parse_sizes, run_child
 
 CHILD = """

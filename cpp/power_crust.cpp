@@ -290,7 +290,7 @@ inline float intersection_cos(double w1, double w2, double d2) {
 }  // namespace
 
 PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_t* exclude,
-                             const PowerCrustOptions& options) {
+                             const double* min_radius, const PowerCrustOptions& options) {
   if (!(options.deep_cos >= 0.0 && options.deep_cos <= 1.0)) {
     throw std::invalid_argument("deep_cos must lie in [0, 1]; got " +
                                 std::to_string(options.deep_cos));
@@ -298,6 +298,10 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
   if (!(options.second_pass_deep_cos >= -1.0 && options.second_pass_deep_cos <= 1.0)) {
     throw std::invalid_argument("second_pass_deep_cos must lie in [-1, 1]; got " +
                                 std::to_string(options.second_pass_deep_cos));
+  }
+  if (!(options.bad_pole_threshold > 0.0) || !std::isfinite(options.bad_pole_threshold)) {
+    throw std::invalid_argument("bad_pole_threshold must be a finite number > 0; got " +
+                                std::to_string(options.bad_pole_threshold));
   }
   if (n < 4) {
     throw std::invalid_argument("points must have at least 4 rows; got " + std::to_string(n));
@@ -387,6 +391,12 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
       }
     }
   }
+  // The second pass also takes the bad-pole test's lfs lower bound over the near-tangent
+  // Voronoi vertices (angle phi to the first pole vector with |cos phi| < cos 2r, strictly).
+  const double threshold = options.bad_pole_threshold;
+  const bool test_bad = threshold < 1.0;
+  const double band = std::cos(2.0 * threshold);
+  std::vector<double> lfs_bound(test_bad ? n : 0, 0.0);
   for (auto c = dt->finite_cells_begin(); c != dt->finite_cells_end(); ++c) {
     if (c->info() == kNoCentre) continue;
     Vec3 v[4];
@@ -399,7 +409,18 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
       if (s >= static_cast<std::int64_t>(n)) continue;
       const Vec3 d = sub(centre, v[k]);
       const double d2 = dot(d, d);
-      if (dot(d, sub(first[s].centre, v[k])) > 0.0) continue;
+      const Vec3 axis = sub(first[s].centre, v[k]);
+      const double along = dot(d, axis);
+      if (test_bad && d2 > 0.0) {
+        const double cos_phi = along / std::sqrt(d2 * dot(axis, axis));
+        if (std::abs(cos_phi) < band) {
+          const double bound =
+              std::sqrt(d2) / threshold *
+              (std::sqrt(std::max(0.0, 1.0 - cos_phi * cos_phi)) - threshold);
+          lfs_bound[s] = std::max(lfs_bound[s], bound);
+        }
+      }
+      if (along > 0.0) continue;
       if (d2 > second[s].d2 || (d2 == second[s].d2 && dt_key(c) < dt_key(second[s].cell))) {
         second[s] = Candidate{d2, c, centre};
       }
@@ -410,13 +431,25 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
   std::vector<double> raw_d2, raw_delta;
   std::vector<Vec3> raw_centre;
   std::vector<std::int64_t> raw_of(2 * n, -1);
+  out.bad_samples.assign(n, 0);
   for (std::size_t s = 0; s < n; ++s) {
     const std::int64_t r = rank[s];
+    const bool bad = test_bad && second[r].cell != Delaunay::Cell_handle() &&
+                     second[r].d2 < lfs_bound[r] * lfs_bound[r];
+    out.bad_samples[s] = bad ? 1 : 0;
     for (int k = 0; k < 2; ++k) {
       Candidate& cand = k == 0 ? first[r] : second[r];
       if (cand.cell == Delaunay::Cell_handle()) continue;
       if (exclude[2 * s + k]) {
         ++out.n_excluded;
+        continue;
+      }
+      if (bad && (k == 1 || options.drop_both_bad_poles)) {
+        ++out.n_bad_poles;
+        continue;
+      }
+      if (min_radius != nullptr && cand.d2 < min_radius[s] * min_radius[s]) {
+        ++out.n_small_poles;
         continue;
       }
       std::int64_t id = cand.cell->info();

@@ -29,6 +29,12 @@ struct PowerCrustOptions {
   // A pole is merged into a larger pole whose centre is nearer than merge_tolerance * lfs, lfs
   // the smaller polar radius of the sample that claims the pole (see merge_poles); 0 keeps all.
   double merge_tolerance = 0.25;
+  // Bad-pole test (Power Crust's -R r): a sample whose cell is not long and skinny under r, its
+  // second pole nearer than the largest lfs lower bound |sv| (sin phi - r) / r over the Voronoi
+  // vertices v with |cos phi| < cos 2r, loses its second pole (both with drop_both_bad_poles).
+  // r >= 1 turns the test off.
+  double bad_pole_threshold = 1.0;
+  bool drop_both_bad_poles = false;
   // Insert points with TBB threads (when built with TBB). Parallel insertion only pays off with
   // enough idle cores: on two cores it was several times slower than sequential insertion.
   bool parallel = false;
@@ -53,7 +59,10 @@ struct PowerCrustResult {
   // Counts.
   std::size_t n_delaunay_cells = 0;
   std::size_t n_unreliable_centres = 0;  // Voronoi vertices skipped (flat or far-off cells)
+  std::vector<std::uint8_t> bad_samples;  // (n,) 1 where the bad-pole test failed
   std::size_t n_excluded = 0;            // (sample, pole) slots left out by the caller
+  std::size_t n_bad_poles = 0;           // slots left out by the bad-pole test (and not above)
+  std::size_t n_small_poles = 0;         // slots left out below min_radius (and not above)
   std::size_t n_raw_poles = 0;           // distinct poles before merging
   std::size_t n_regular_cells = 0;
   std::size_t n_unbounded_faces = 0;     // inner/outer faces skipped (never expected)
@@ -64,9 +73,11 @@ struct PowerCrustResult {
 
 // Power crust of n distinct points (row-major (n, 3)). `exclude` is a row-major (n, 2) array of
 // flags: a set flag leaves that sample's first (column 0) or second (column 1) pole out; a pole
-// shared by several samples is kept when one of them keeps it. Throws std::invalid_argument on
-// non-finite input or thresholds, std::domain_error when the points span less than 3D.
+// shared by several samples is kept when one of them keeps it. `min_radius` (n values, or null)
+// leaves out each pole of a sample whose polar radius is below the sample's value. Throws
+// std::invalid_argument on non-finite input or thresholds, std::domain_error when the points span
+// less than 3D.
 PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_t* exclude,
-                             const PowerCrustOptions& options);
+                             const double* min_radius, const PowerCrustOptions& options);
 
 }  // namespace crustmesh

@@ -233,8 +233,8 @@ def test_parallel_and_sequential_insertion_give_the_same_arrays(native):
     # schedule and CGAL's memory layout do not show.
     pts = datasets.knot(5000, rng=7).points
     ok = np.zeros((5000, 2), bool)
-    a = native.power_crust(pts, ok, 0.0, -0.5, 0.25, False)
-    b = native.power_crust(pts, ok, 0.0, -0.5, 0.25, True)
+    a = native.power_crust(pts, ok, None, 1.0, False, 0.0, -0.5, 0.25, False)
+    b = native.power_crust(pts, ok, None, 1.0, False, 0.0, -0.5, 0.25, True)
     for key in ("sample_poles", "pole_labels", "faces", "vertices", "shape_edges"):
         assert np.array_equal(a[key], b[key]), key
 
@@ -320,23 +320,31 @@ def test_native_kernel_validates_its_input(native):
     pts = datasets.sphere(50, rng=0).points
     ok = np.zeros((50, 2), bool)
     with pytest.raises(ValueError, match=r"exclude must have shape \(50, 2\)"):
-        native.power_crust(pts, np.zeros((49, 2), bool), 0.0, -0.5, 0.25)
+        native.power_crust(pts, np.zeros((49, 2), bool), None, 1.0, False, 0.0, -0.5, 0.25)
     bad = pts.copy()
     bad[3, 1] = np.inf
     with pytest.raises(ValueError, match="row 3 has a non-finite coordinate"):
-        native.power_crust(bad, ok, 0.0, -0.5, 0.25)
+        native.power_crust(bad, ok, None, 1.0, False, 0.0, -0.5, 0.25)
     with pytest.raises(ValueError, match="at least 4 rows"):
-        native.power_crust(pts[:3], ok[:3], 0.0, -0.5, 0.25)
+        native.power_crust(pts[:3], ok[:3], None, 1.0, False, 0.0, -0.5, 0.25)
     with pytest.raises(ValueError, match="merge_tolerance"):
-        native.power_crust(pts, ok, 0.0, -0.5, 2.0)
+        native.power_crust(pts, ok, None, 1.0, False, 0.0, -0.5, 2.0)
     with pytest.raises(ValueError, match="thresholds must be finite"):
-        native.power_crust(pts, ok, np.nan, -0.5, 0.25)
+        native.power_crust(pts, ok, None, 1.0, False, np.nan, -0.5, 0.25)
     with pytest.raises(ValueError, match="deep_cos must lie in"):
-        native.power_crust(pts, ok, 1.5, -0.5, 0.25)
+        native.power_crust(pts, ok, None, 1.0, False, 1.5, -0.5, 0.25)
     with pytest.raises(ArithmeticError, match="coplanar"):
-        native.power_crust(np.c_[pts[:, :2], np.zeros(50)], ok, 0.0, -0.5, 0.25)
+        native.power_crust(np.c_[pts[:, :2], np.zeros(50)], ok, None, 1.0, False, 0.0, -0.5,
+                           0.25)
+    with pytest.raises(ValueError, match=r"min_radius must have shape \(50,\)"):
+        native.power_crust(pts, ok, np.ones(49), 1.0, False, 0.0, -0.5, 0.25)
+    with pytest.raises(ValueError, match="min_radius must be finite and >= 0; row 7"):
+        native.power_crust(pts, ok, np.where(np.arange(50) == 7, -1.0, 0.0), 1.0, False, 0.0,
+                           -0.5, 0.25)
+    with pytest.raises(ValueError, match="bad_pole_threshold must be a finite number > 0"):
+        native.power_crust(pts, ok, None, 0.0, False, 0.0, -0.5, 0.25)
     with pytest.raises(TypeError):  # nanobind rejects a wrong shape before the kernel runs
-        native.power_crust(pts[:, :2].copy(), ok, 0.0, -0.5, 0.25)
+        native.power_crust(pts[:, :2].copy(), ok, None, 1.0, False, 0.0, -0.5, 0.25)
 
 
 def test_missing_native_module_says_how_to_get_it(monkeypatch):
@@ -345,3 +353,32 @@ def test_missing_native_module_says_how_to_get_it(monkeypatch):
     monkeypatch.setattr(module, "native_module", lambda: None)
     with pytest.raises(BackendUnavailableError, match="libcgal-dev"):
         power_crust(datasets.sphere(50, rng=0).points)
+
+
+@pytest.mark.parametrize("threshold", [0.5, 0.6])
+def test_native_bad_pole_test_matches_the_numpy_one(native, threshold):
+    # Both test the cells bounded by eight box corners, as the Power Crust program does; the
+    # NumPy counter centres the box as the program does, the kernel on the midpoint, and they
+    # compute circumcentres from different vertices, so a few borderline samples may differ.
+    from crustmesh.poles._compat import PowerCrustCounter
+
+    points = datasets.torus(5000, noise=0.003, rng=1).points
+    expected = PowerCrustCounter(points, rounding=False).bad_samples(threshold)
+    result = power_crust(points, noise_threshold=threshold)
+    assert expected.sum() > 50
+    assert np.count_nonzero(result.bad_samples != expected) <= 0.01 * expected.sum() + 3
+    assert result.surface.diagnostics.n_bad_poles > 0.9 * expected.sum()
+
+
+def test_small_poles_are_left_out_by_radius(native):
+    sample = datasets.sphere(3000, rng=2)
+    every = power_crust(sample.points)
+    radii = np.linalg.norm(every.poles[every.sample_poles[:, 1]] - sample.points, axis=1)
+    cut = np.median(radii)
+    result = power_crust(sample.points, min_pole_radius=np.full(3000, cut))
+    assert result.surface.diagnostics.n_small_poles >= 0.4 * 3000
+    kept = result.sample_poles[:, 1] >= 0
+    assert (np.linalg.norm(result.poles[result.sample_poles[kept, 1]] - sample.points[kept],
+                           axis=1) >= cut * (1 - 0.25)).all()
+    with pytest.raises(ValueError, match=r"min_pole_radius must be finite and >= 0; row 0"):
+        power_crust(sample.points, min_pole_radius=np.r_[-1.0, np.zeros(2999)])

@@ -14,7 +14,7 @@ def test_powercrust_method_is_watertight_with_its_medial_axis(native):
     mesh = crustmesh.reconstruct(sample.points, "powercrust")
     d = mesh.diagnostics
     assert d.method == "powercrust" and d.is_watertight and d.genus == 1
-    assert "pole tests" in d.timings
+    assert "noise" in d.timings and "poles" in d.timings
     axis = mesh.medial_axis
     assert axis is not None and axis.n_vertices > 0
     core = np.hypot(np.hypot(axis.vertices[:, 0], axis.vertices[:, 1]) - 1.0, axis.vertices[:, 2])

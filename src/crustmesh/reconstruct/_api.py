@@ -127,9 +127,10 @@ def reconstruct(
         merge_tolerance = check_range(merge_tolerance, "merge_tolerance", 0.0, 1.0)
     small_pole_ratio = check_range(small_pole_ratio, "small_pole_ratio", 0.0)
     if method == "powercrust":
-        return _power_crust_mesh(
-            pts, threshold, bad_pole_policy, backend, merge_tolerance, small_pole_ratio
-        )
+        if backend == "scipy":
+            raise ValueError("method='powercrust' needs the CGAL backend; got backend='scipy'")
+        return _power_crust_mesh(pts, threshold, bad_pole_policy, merge_tolerance,
+                                 small_pole_ratio)
 
     from ._crust import CRUST_MERGE_TOLERANCE, crust_triangles
 
@@ -204,7 +205,6 @@ def _power_crust_mesh(
     pts: np.ndarray,
     threshold: float,
     policy: str,
-    backend: str,
     merge_tolerance: float | None,
     small_pole_ratio: float,
 ) -> Mesh:
@@ -212,35 +212,20 @@ def _power_crust_mesh(
     from ._power_crust import power_crust
 
     timer = StageTimer()
-    exclude = None
-    n_bad = n_small = 0
-    noise_level = None
-    if threshold < 1.0 or (small_pole_ratio > 0 and len(pts) > 16):
-        with timer.stage("pole tests"):
-            tri = delaunay_tetrahedra(pts, backend=backend)
-            poles = compute_poles(tri)
-            bad = flag_bad_poles(tri, poles, threshold, policy=policy)
-            exclude = np.stack([bad.bad & (policy == "both"), bad.bad], axis=1)
-            n_bad = int(exclude.sum())
-            if small_pole_ratio > 0 and len(pts) > 16:
-                noise = estimate_noise(pts)
-                noise_level = noise.relative
-                small = poles.radii < small_pole_ratio * noise.sigma[:, None]
-                n_small = int((small & ~exclude).sum())
-                exclude |= small
+    min_radius, noise_level = None, None
+    if small_pole_ratio > 0 and len(pts) > 16:
+        with timer.stage("noise"):
+            noise = estimate_noise(pts)
+        min_radius, noise_level = small_pole_ratio * noise.sigma, noise.relative
     options = {} if merge_tolerance is None else {"merge_tolerance": merge_tolerance}
-    result = power_crust(pts, exclude_poles=exclude, **options)
+    result = power_crust(
+        pts, noise_threshold=threshold, bad_pole_policy=policy, min_pole_radius=min_radius,
+        **options,
+    )
     surface = result.surface
     surface.medial_axis = result.medial_axis
     surface.diagnostics = surface.diagnostics.replace(
-        n_bad_poles=n_bad,
-        n_small_poles=n_small,
-        noise_level=noise_level,
-        timings={**timer.timings, **surface.diagnostics.timings},
-    )
-    logger.debug(
-        "power crust: %d poles bad at r=%g, %d more below %g x the noise", n_bad, threshold,
-        n_small, small_pole_ratio,
+        noise_level=noise_level, timings={**timer.timings, **surface.diagnostics.timings}
     )
     return surface
 

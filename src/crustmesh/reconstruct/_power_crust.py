@@ -16,6 +16,7 @@ from .._validation import as_points, check_choice, check_range
 from ..delaunay import native_module
 from ..delaunay._backends import _first_copies, use_parallel
 from ..errors import BackendUnavailableError, DegenerateInputError
+from ..poles import POLICIES
 from ..quality import mesh_topology
 
 logger = logging.getLogger(__name__)
@@ -71,6 +72,8 @@ class PowerCrustResult:
     sample_poles : (N, 2) ndarray of int64
         For every input row, its first and second pole as rows of `poles` (the pole that
         replaced it when it was merged), -1 when it has none or it was left out.
+    bad_samples : (N,) ndarray of bool
+        Input rows that failed the bad-pole test (all False when it was off).
     timings : dict of str to float
         Seconds per stage.
     """
@@ -84,6 +87,7 @@ class PowerCrustResult:
     pole_stage: np.ndarray
     pole_hidden: np.ndarray
     sample_poles: np.ndarray
+    bad_samples: np.ndarray
     timings: dict[str, float] = field(default_factory=dict)
 
     @property
@@ -117,6 +121,9 @@ def power_crust(
     points: ArrayLike,
     *,
     exclude_poles: ArrayLike | None = None,
+    noise_threshold: float = 1.0,
+    bad_pole_policy: Literal["second", "both"] = "second",
+    min_pole_radius: ArrayLike | None = None,
     merge_tolerance: float = 0.25,
     deep_cos: float = 0.0,
     second_pass_deep_cos: float = -0.5,
@@ -128,8 +135,9 @@ def power_crust(
        samples' bounding box (centred on it) are added, so that every sample's Voronoi cell is
        bounded: each sample gets a finite first pole p1 (its farthest Voronoi vertex) and second
        pole p2 (the farthest with (v - s) . (p1 - s) <= 0). The corner sites get no poles.
-    2. Poles the caller marks bad are left out, and nearly coincident polar balls are merged
-       (see `merge_tolerance`). Each pole is weighted by its squared polar radius r^2.
+    2. Poles the caller marks, the bad poles under `noise_threshold` and the poles smaller than
+       `min_pole_radius` are left out, and nearly coincident polar balls are merged (see
+       `merge_tolerance`). Each pole is weighted by its squared polar radius r^2.
     3. The regular triangulation of the weighted poles (CGAL ``Regular_triangulation_3``) is
        built, and the poles are labelled inner or outer by a greedy priority-queue propagation:
        poles outside the samples' bounding box start outer with confidence 1; a labelled pole
@@ -156,6 +164,15 @@ def power_crust(
         each flagged sample (the Power Crust default for a bad pole); (N, 2): the first (column
         0) and second (column 1) pole of each sample. A pole shared by several samples is kept
         when one of them keeps it. Default: keep all.
+    noise_threshold : float
+        Bad-pole threshold r > 0 (Power Crust's ``-R``; see `crustmesh.poles.flag_bad_poles`),
+        tested on this triangulation with its box corners, as the Power Crust program does.
+        r >= 1 turns the test off. Default: 1 (off).
+    bad_pole_policy : {"second", "both"}
+        Poles left out at a bad sample. Default: "second".
+    min_pole_radius : (N,) array_like of float, optional
+        Per sample, the smallest polar radius kept: its poles with smaller radii are left out
+        (`reconstruct` passes ``small_pole_ratio`` times the estimated noise). Default: none.
     merge_tolerance : float
         A pole is merged into a larger pole whose centre lies within ``merge_tolerance * lfs``,
         lfs being the smaller polar radius of the sample it belongs to (an estimate of the local
@@ -242,6 +259,9 @@ def power_crust(
         deep_cos = check_range(deep_cos, "deep_cos", 0.0, 1.0)
         second_pass_deep_cos = check_range(second_pass_deep_cos, "second_pass_deep_cos", -1.0, 1.0)
         exclude = _as_exclude(exclude_poles, len(pts))
+        threshold = check_range(noise_threshold, "noise_threshold", 0.0, low_open=True)
+        check_choice(bad_pole_policy, "bad_pole_policy", POLICIES)
+        min_radius = _as_min_radius(min_pole_radius, len(pts))
         native = native_module()
         if native is None:
             raise BackendUnavailableError(_INSTALL_HINT)
@@ -258,9 +278,12 @@ def power_crust(
             row_to_unique = np.searchsorted(unique_rows, vertex_map)
             unique_exclude = np.zeros((len(unique_rows), 2), dtype=bool)
             np.logical_or.at(unique_exclude, row_to_unique, exclude)
+        if min_radius is not None:
+            min_radius = np.ascontiguousarray(min_radius[unique_rows])
         unique_pts = np.ascontiguousarray(pts[unique_rows])
     try:
-        raw = native.power_crust(unique_pts, unique_exclude, deep_cos, second_pass_deep_cos,
+        raw = native.power_crust(unique_pts, unique_exclude, min_radius, threshold,
+                                 bad_pole_policy == "both", deep_cos, second_pass_deep_cos,
                                  merge_tolerance, use_parallel())
     except ArithmeticError as exc:
         raise DegenerateInputError(f"points cannot be triangulated in 3D: {exc}") from None
@@ -284,7 +307,8 @@ def power_crust(
         n_tetrahedra=int(raw["n_delaunay_cells"]),
         n_poles=int(raw["n_raw_poles"]),
         n_merged_poles=int(raw["n_raw_poles"]) - len(inner),
-        n_bad_poles=int(raw["n_excluded"]),
+        n_bad_poles=int(raw["n_excluded"]) + int(raw["n_bad_poles"]),
+        n_small_poles=int(raw["n_small_poles"]),
         n_faces=surface.n_faces,
         is_manifold=topology.is_manifold,
         is_watertight=topology.is_watertight,
@@ -315,8 +339,23 @@ def power_crust(
         pole_stage=raw["pole_stage"],
         pole_hidden=raw["pole_hidden"].astype(bool),
         sample_poles=raw["sample_poles"][row_to_unique],
+        bad_samples=raw["bad_samples"][row_to_unique].astype(bool),
         timings=timings,
     )
+
+
+def _as_min_radius(min_pole_radius: ArrayLike | None, n: int) -> np.ndarray | None:
+    """(n,) float64 array of smallest kept polar radii, or None."""
+    if min_pole_radius is None:
+        return None
+    arr = np.asarray(min_pole_radius, dtype=np.float64)
+    if arr.shape != (n,):
+        raise ValueError(f"min_pole_radius must have shape ({n},) to match points; got {arr.shape}")
+    bad = ~(np.isfinite(arr) & (arr >= 0))
+    if bad.any():
+        row = int(np.flatnonzero(bad)[0])
+        raise ValueError(f"min_pole_radius must be finite and >= 0; row {row} is {arr[row]}")
+    return arr
 
 
 def _as_exclude(exclude_poles: ArrayLike | None, n: int) -> np.ndarray:
