@@ -29,7 +29,10 @@ class Mesh:
         What produced the mesh.
     medial_axis : Mesh, optional
         A medial-axis approximation, when the method makes one (the Power Crust's power shape:
-        inner poles as vertices with ``vertex_data["radius"]``, triangles joining them).
+        inner poles as vertices with ``vertex_data["radius"]``, triangles joining them, and
+        `edges` where the medial axis is a curve, as for tubes).
+    edges : (E, 2) array_like of int, optional
+        Segments that belong to no face, as rows of vertex indices. Default: none.
     """
 
     vertices: np.ndarray
@@ -38,10 +41,13 @@ class Mesh:
     face_data: dict[str, np.ndarray] = field(default_factory=dict)
     diagnostics: Diagnostics | None = None
     medial_axis: Mesh | None = None
+    edges: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         self.vertices = as_points(self.vertices, "vertices", min_rows=0)
         self.faces = as_faces(self.faces, len(self.vertices))
+        edges = np.empty((0, 2), np.int64) if self.edges is None else self.edges
+        self.edges = as_faces(edges, len(self.vertices), "edges", corners=2)
         for name, values in self.vertex_data.items():
             if len(values) != len(self.vertices):
                 raise ValueError(
@@ -73,4 +79,6 @@ class Mesh:
         if self.diagnostics is not None:
             d = self.diagnostics
             extra = f", method={d.method!r}, watertight={d.is_watertight}"
+        if len(self.edges):
+            extra = f", n_edges={len(self.edges)}" + extra
         return f"Mesh(n_vertices={self.n_vertices}, n_faces={self.n_faces}{extra})"

@@ -49,8 +49,12 @@ def as_points(points: ArrayLike, name: str = "points", min_rows: int = 1) -> np.
     return np.array(arr, dtype=np.float64, order="C", copy=True)
 
 
-def as_faces(faces: ArrayLike, n_vertices: int, name: str = "faces") -> np.ndarray:
-    """Return `faces` as a C-contiguous int64 array of shape (K, 3) indexing `n_vertices` rows.
+def as_faces(
+    faces: ArrayLike, n_vertices: int, name: str = "faces", corners: int = 3
+) -> np.ndarray:
+    """Return `faces` as a C-contiguous int64 (K, corners) array of indices below `n_vertices`.
+
+    ``corners=2`` checks edges.
 
     Raises
     ------
@@ -59,9 +63,9 @@ def as_faces(faces: ArrayLike, n_vertices: int, name: str = "faces") -> np.ndarr
     """
     arr = np.asarray(faces)
     if arr.size == 0:
-        arr = arr.reshape(0, 3)
-    if arr.ndim != 2 or arr.shape[1] != 3:
-        raise ValueError(f"{name} must have shape (K, 3); got {arr.shape}")
+        arr = arr.reshape(0, corners)
+    if arr.ndim != 2 or arr.shape[1] != corners:
+        raise ValueError(f"{name} must have shape (K, {corners}); got {arr.shape}")
     if not np.issubdtype(arr.dtype, np.integer):
         raise TypeError(f"{name} must hold integer vertex indices; got dtype {arr.dtype}")
     arr = np.ascontiguousarray(arr, dtype=np.int64)

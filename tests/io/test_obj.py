@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from crustmesh import Mesh
 from crustmesh.errors import ReadError
 from crustmesh.io import read_mesh, read_points, write_mesh
 
@@ -94,3 +95,12 @@ def test_read_points_ignores_faces(tmp_path):
 def test_malformed(tmp_path, text, message):
     with pytest.raises(ReadError, match=message):
         read_mesh(write(tmp_path, text, "bad.obj"))
+
+
+def test_loose_edges_are_written_as_l_lines(tmp_path, tetra):
+    curve = Mesh(tetra.vertices, tetra.faces[:1], edges=[[1, 3], [3, 2]])
+    path = tmp_path / "curve.obj"
+    write_mesh(path, curve)
+    lines = path.read_text().splitlines()
+    assert [line for line in lines if line.startswith("l ")] == ["l 2 4", "l 4 3"]
+    assert read_mesh(path).n_faces == 1  # readers take faces; the l lines do not break them

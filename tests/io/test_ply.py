@@ -37,6 +37,35 @@ def test_mesh_round_trip_is_exact(tmp_path, tetra, binary):
 
 
 @pytest.mark.parametrize("binary", [True, False])
+def test_loose_edges_round_trip_as_an_edge_element(tmp_path, tetra, binary):
+    curve = Mesh(tetra.vertices, np.zeros((0, 3), int), edges=[[0, 1], [1, 2], [2, 3], [3, 0]])
+    path = tmp_path / "curve.ply"
+    write_mesh(path, curve, binary=binary)
+    back = read_mesh(path)
+    np.testing.assert_array_equal(back.vertices, tetra.vertices)
+    np.testing.assert_array_equal(back.edges, curve.edges)
+    assert back.n_faces == 0
+    assert read_mesh(tmp_path / "curve.ply").edges.dtype == np.int64
+    write_mesh(tmp_path / "plain.ply", tetra)
+    assert read_mesh(tmp_path / "plain.ply").edges.shape == (0, 2)
+
+
+def test_bad_edge_elements_are_named(tmp_path):
+    vertices = "0 0 0\n1 0 0\n0 1 0\n"
+    path = tmp_path / "e.ply"
+    path.write_bytes(ply_header("ascii", ("vertex", 3, XYZ), ("edge", 1, ["int vertex1",
+                                "int vertex2"])) + (vertices + "0 7\n").encode())
+    with pytest.raises(ReadError, match=r"PLY edge 0 has vertex indices \[0, 7\], out of range"):
+        read_mesh(path)
+    path.write_bytes(ply_header("ascii", ("vertex", 3, XYZ), ("edge", 1, ["int a", "int b"]))
+                     + (vertices + "0 1\n").encode())
+    with pytest.raises(ReadError, match="'edge' needs scalar properties 'vertex1' and 'vertex2'"):
+        read_mesh(path)
+    with pytest.raises(ValueError, match=r"edges index 9 is out of range for 3 vertices"):
+        Mesh(np.eye(3), np.zeros((0, 3), int), edges=[[0, 9]])
+
+
+@pytest.mark.parametrize("binary", [True, False])
 def test_vertex_and_face_data_round_trip(tmp_path, random_mesh, binary):
     path = tmp_path / "r.ply"
     write_mesh(path, random_mesh, binary=binary)

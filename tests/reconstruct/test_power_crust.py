@@ -156,6 +156,17 @@ def test_power_shape_of_a_knot_is_its_core_curve(crusts):
     assert np.allclose(axis.vertex_data["radius"], sample.shape.tube_radius, rtol=0.01)
     degree = np.bincount(result.medial_edges.ravel(), minlength=axis.n_vertices)
     assert np.all(degree >= 1)
+    np.testing.assert_array_equal(axis.edges, result.medial_edges)
+
+
+def test_medial_curve_of_a_tube_is_written_with_its_edges(crusts, tmp_path):
+    from crustmesh import read_mesh, write_mesh
+
+    _, result = crusts["knot"]
+    write_mesh(tmp_path / "axis.ply", result.medial_axis)
+    back = read_mesh(tmp_path / "axis.ply")
+    np.testing.assert_array_equal(back.edges, result.medial_axis.edges)
+    np.testing.assert_allclose(back.vertex_data["radius"], result.medial_axis.vertex_data["radius"])
 
 
 def test_merging_keeps_the_topology_and_cuts_the_size(native):

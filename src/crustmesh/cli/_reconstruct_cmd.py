@@ -68,7 +68,8 @@ def add_reconstruction_options(parser) -> None:
         "--medial-axis",
         type=Path,
         metavar="FILE.ply",
-        help="with --method powercrust: write the power shape (medial axis)",
+        help="with --method powercrust: write the power shape (medial axis): its triangles, "
+        "and its curves as edges in .ply and .obj",
     )
     parser.add_argument(
         "--report",

@@ -35,12 +35,15 @@ class MeshArrays:
     faces : (K, 3) ndarray of int64
     vertex_data : dict of str to (N, ...) ndarray
     face_data : dict of str to (K, ...) ndarray
+    edges : (E, 2) ndarray of int64
+        Segments in no face (written by PLY and OBJ only).
     """
 
     vertices: np.ndarray
     faces: np.ndarray
     vertex_data: dict[str, np.ndarray] = field(default_factory=dict)
     face_data: dict[str, np.ndarray] = field(default_factory=dict)
+    edges: np.ndarray = field(default_factory=lambda: np.empty((0, 2), np.int64))
 
 
 def _path(path: PathLike) -> Path:
@@ -174,7 +177,10 @@ def _mesh_arrays(mesh: Any) -> MeshArrays:
                 raise ValueError(
                     f"mesh.{name}[{key!r}] must have {rows} rows; got {len(np.asarray(values))}"
                 )
-    return MeshArrays(vertices, faces, vertex_data, face_data)
+    edges = getattr(mesh, "edges", None)
+    edges = as_faces(np.empty((0, 2), np.int64) if edges is None else edges, len(vertices),
+                     "mesh.edges", corners=2)
+    return MeshArrays(vertices, faces, vertex_data, face_data, edges)
 
 
 def write_mesh(path: PathLike, mesh: Any, *, binary: bool = True) -> None:
@@ -187,7 +193,9 @@ def write_mesh(path: PathLike, mesh: Any, *, binary: bool = True) -> None:
     mesh : Mesh or object with ``vertices`` (N, 3) and ``faces`` (K, 3)
         The mesh. For PLY, ``vertex_data`` / ``face_data`` arrays of shape (N,) or (N, k) with
         int, float or bool values are written as extra properties (``"normal"`` as
-        ``nx ny nz``); for OBJ, ``vertex_data["normal"]`` is written as ``vn`` lines.
+        ``nx ny nz``); for OBJ, ``vertex_data["normal"]`` is written as ``vn`` lines. Its
+        ``edges`` (segments in no face) are written as a PLY ``edge`` element or OBJ ``l``
+        lines; OFF and STL have no place for them.
     binary : bool
         PLY: binary little-endian if True, ASCII if False. STL: binary (float32 coordinates) if
         True, ASCII if False. OBJ and OFF are always text. Default: True.

@@ -162,7 +162,9 @@ def read_obj_mesh(path: Path) -> Mesh:
 
 
 def write_obj_mesh(fh: BinaryIO, mesh, *, binary: bool = False) -> None:
-    """Write an OBJ mesh: ``v`` lines (17 significant digits), ``vn`` if normals, ``f`` lines.
+    """Write an OBJ mesh: ``v`` (17 significant digits), ``vn`` if normals, ``f``, ``l`` lines.
+
+    Loose edges (``mesh.edges``) become ``l`` lines.
 
     Parameters
     ----------
@@ -192,6 +194,8 @@ def write_obj_mesh(fh: BinaryIO, mesh, *, binary: bool = False) -> None:
             write_rows(fh, table, "f %d//%d %d//%d %d//%d")
         else:
             write_rows(fh, one, "f %d %d %d")
+    if len(mesh.edges):
+        write_rows(fh, mesh.edges + 1, "l %d %d")
 
 
 register_reader(".obj", name="obj", points=read_obj_points, mesh=read_obj_mesh)

@@ -503,7 +503,8 @@ def _load(path: Path, need_faces: bool):
     if vertex.count == 0:
         raise ReadError(f"{path}: PLY element 'vertex' has 0 records, no points")
     fi = _element_index(header, "face") if need_faces else None
-    upto = max(vi, fi if fi is not None else -1)
+    ei = _element_index(header, "edge") if need_faces else None
+    upto = max(vi, fi if fi is not None else -1, ei if ei is not None else -1)
     if header.format == "ascii":
         elements = _read_ascii(data, header, path, upto)
     else:
@@ -576,7 +577,8 @@ def read_ply_mesh(path: Path) -> Mesh:
     Returns
     -------
     Mesh
-        ``faces`` is (0, 3) when the file has no ``face`` element.
+        ``faces`` is (0, 3) when the file has no ``face`` element; ``edges`` holds an ``edge``
+        element's vertex1, vertex2.
     """
     header, elements, points, fi = _load(path, need_faces=True)
     vertex_data = _group_vertex_data(elements["vertex"])
@@ -616,8 +618,35 @@ def read_ply_mesh(path: Path) -> Mesh:
         for n, v in face_values.items():
             if isinstance(v, np.ndarray):
                 face_data[n] = np.repeat(v, per_triangle)
-    logger.debug("%s: %s PLY, %d vertices, %d faces", path, header.format, len(points), len(faces))
-    return Mesh(points, faces, vertex_data=vertex_data, face_data=face_data)
+    edges = _edges(elements.get("edge"), len(points), path)
+    logger.debug("%s: %s PLY, %d vertices, %d faces, %d edges", path, header.format, len(points),
+                 len(faces), len(edges))
+    return Mesh(points, faces, vertex_data=vertex_data, face_data=face_data, edges=edges)
+
+
+def _edges(values: dict | None, n_points: int, path: Path) -> np.ndarray:
+    """(E, 2) int64 rows of an ``edge`` element's vertex1, vertex2 ((0, 2) without one)."""
+    if values is None:
+        return np.zeros((0, 2), dtype=np.int64)
+    if not {"vertex1", "vertex2"} <= set(values) or any(
+        isinstance(values[k], _ListData) for k in ("vertex1", "vertex2")
+    ):
+        raise ReadError(
+            f"{path}: PLY element 'edge' needs scalar properties 'vertex1' and 'vertex2' "
+            f"(properties: {', '.join(values)})"
+        )
+    edges = np.column_stack([np.asarray(values[k]) for k in ("vertex1", "vertex2")])
+    if not np.issubdtype(edges.dtype, np.integer):
+        raise ReadError(f"{path}: PLY edge vertex indices must be integers; got {edges.dtype}")
+    edges = edges.astype(np.int64)
+    outside = (edges < 0) | (edges >= n_points)
+    if outside.any():
+        row = int(np.flatnonzero(outside.any(axis=1))[0])
+        raise ReadError(
+            f"{path}: PLY edge {row} has vertex indices {edges[row].tolist()}, out of range for "
+            f"{n_points} vertices"
+        )
+    return edges
 
 
 # ----------------------------------------------------------------------------- writing
@@ -695,6 +724,7 @@ def _write(
     vertex_data: dict,
     face_data: dict,
     binary: bool,
+    edges: np.ndarray | None = None,
 ) -> None:
     vcols = [(a, "f8", vertices[:, i]) for i, a in enumerate("xyz")]
     vcols += _columns(vertex_data, len(vertices), "vertex_data")
@@ -711,6 +741,11 @@ def _write(
         lines.append(f"element face {len(faces)}")
         lines.append("property list uchar int vertex_indices")
         lines += [f"property {_CODE_NAMES[code]} {name}" for name, code, _ in fcols]
+    ecols = []
+    if edges is not None and len(edges):
+        ecols = [(f"vertex{i + 1}", "i4", edges[:, i]) for i in range(2)]
+        lines.append(f"element edge {len(edges)}")
+        lines += [f"property int {name}" for name, _, _ in ecols]
     lines.append("end_header")
     fh.write(("\n".join(lines) + "\n").encode("ascii"))
     if binary:
@@ -719,12 +754,16 @@ def _write(
             cols = [("n", "u1", np.full(len(faces), 3))]
             cols += [(f"v{i}", "i4", faces[:, i]) for i in range(3)] + fcols
             _write_binary_block(fh, cols, len(faces))
+        if ecols:
+            _write_binary_block(fh, ecols, len(edges))
     else:
         _write_ascii_block(fh, vcols)
         if faces is not None:
             cols = [("n", "i4", np.full(len(faces), 3))]
             cols += [(f"v{i}", "i4", faces[:, i]) for i in range(3)] + fcols
             _write_ascii_block(fh, cols)
+        if ecols:
+            _write_ascii_block(fh, ecols)
 
 
 def _write_binary_block(fh: BinaryIO, cols: list, n: int) -> None:
@@ -746,6 +785,8 @@ def _write_ascii_block(fh: BinaryIO, cols: list) -> None:
 def write_ply_mesh(fh: BinaryIO, mesh, *, binary: bool = True) -> None:
     """Write a mesh as PLY: double x y z, extra vertex/face properties, int index lists.
 
+    Loose edges (``mesh.edges``) become an ``edge`` element of int vertex1, vertex2.
+
     Parameters
     ----------
     fh : BinaryIO
@@ -755,7 +796,7 @@ def write_ply_mesh(fh: BinaryIO, mesh, *, binary: bool = True) -> None:
     binary : bool
         Binary little-endian if True, else ASCII (17 significant digits: exact).
     """
-    _write(fh, mesh.vertices, mesh.faces, mesh.vertex_data, mesh.face_data, binary)
+    _write(fh, mesh.vertices, mesh.faces, mesh.vertex_data, mesh.face_data, binary, mesh.edges)
 
 
 def write_ply_points(fh: BinaryIO, points: np.ndarray, *, binary: bool = True) -> None:

@@ -53,7 +53,7 @@ class PowerCrustResult:
         The power shape: vertices are the inner poles (M, 3) with ``vertex_data["radius"]``
         (M,), their polar radii; faces are the regular-triangulation triangles joining three
         inner poles, in no particular orientation (the power shape is a 2-complex, generally
-        not a manifold).
+        not a manifold); its ``edges`` are `medial_edges`.
     medial_edges : (E, 2) ndarray of int64
         Regular-triangulation edges joining two inner poles that lie in no triangle of
         `medial_axis`, as rows of ``medial_axis.vertices``.
@@ -393,12 +393,13 @@ def _assemble(raw: dict) -> tuple[Mesh, Mesh, np.ndarray, np.ndarray, list[str]]
     inner_ids = np.flatnonzero(inner)
     remap = np.full(len(inner), -1, dtype=np.int64)
     remap[inner_ids] = np.arange(len(inner_ids), dtype=np.int64)
+    medial_edges = remap[raw["shape_edges"]]
     medial_axis = Mesh(
         raw["pole_points"][inner_ids],
         remap[raw["shape_triangles"]],
         vertex_data={"radius": raw["pole_radii"][inner_ids]},
+        edges=medial_edges,
     )
-    medial_edges = remap[raw["shape_edges"]]
 
     warnings = []
     n_default = int(np.count_nonzero(raw["pole_stage"] == STAGES.index("default")))

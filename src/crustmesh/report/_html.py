@@ -367,7 +367,7 @@ def write_report(
         The input samples, drawn as a point layer.
     medial_axis : Mesh, optional
         A medial-axis approximation (the power shape), drawn translucent and coloured by
-        ``medial_axis.vertex_data["radius"]`` when present.
+        ``medial_axis.vertex_data["radius"]`` when present; its ``edges`` as lines.
     sweep : object, optional
         A pole sweep (see `plot_pole_sweep`); adds its plots and a table.
     reference : array_like, Mesh or distance function, optional
@@ -506,7 +506,19 @@ def write_report(
                     n_total=len(mf),
                 )
             )
-        elif len(mv):
+        medial_edges = getattr(medial_axis, "edges", None)
+        medial_edges = as_faces(
+            np.empty((0, 2), np.int64) if medial_edges is None else medial_edges, len(mv),
+            "medial_axis.edges", corners=2,
+        )
+        if len(medial_edges):
+            layers.append(
+                _segments_layer(
+                    "medial curves" if len(mf) else "medial axis", mv, medial_edges,
+                    _COLORS["medial_axis"], visible=False,
+                )
+            )
+        elif not len(mf) and len(mv):
             layers.append(_points_layer("medial axis", mv, _COLORS["medial_axis"]))
 
     used = np.unique(faces) if len(faces) else np.arange(n)
