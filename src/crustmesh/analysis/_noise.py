@@ -87,12 +87,17 @@ def _quadric_residuals(pts: np.ndarray, index: np.ndarray, reach: np.ndarray) ->
     scale = np.where(reach > 0, reach, 1.0)
     local = (pts[index] - pts[index[:, :1]]) / scale[:, None, None]  # unit-sized neighbourhoods
     centred = local - local.mean(axis=1, keepdims=True)
-    _, frame = np.linalg.eigh(np.einsum("nki,nkj->nij", centred, centred))
-    uvw = np.einsum("nki,nij->nkj", local, frame)  # column 0: along the smallest axis
+    _, frame = np.linalg.eigh(np.matmul(centred.transpose(0, 2, 1), centred))
+    uvw = np.matmul(local, frame)  # column 0: along the smallest axis
     h, x, y = uvw[..., 0], uvw[..., 1], uvw[..., 2]
-    design = np.stack([x * x, x * y, y * y, x, y, np.ones_like(x)], axis=2)
-    normal = np.einsum("nki,nkj->nij", design, design) + 1e-9 * np.eye(6)
-    coef = np.linalg.solve(normal, np.einsum("nki,nk->ni", design, h)[..., None])[..., 0]
-    residual = h - np.einsum("nki,ni->nk", design, coef)
+    design = np.empty(x.shape + (6,))
+    np.multiply(x, x, out=design[..., 0])
+    np.multiply(x, y, out=design[..., 1])
+    np.multiply(y, y, out=design[..., 2])
+    design[..., 3], design[..., 4], design[..., 5] = x, y, 1.0
+    design_t = design.transpose(0, 2, 1)
+    normal = np.matmul(design_t, design) + 1e-9 * np.eye(6)
+    coef = np.linalg.solve(normal, np.matmul(design_t, h[..., None]))
+    residual = h - np.matmul(design, coef)[..., 0]
     rms = np.sqrt(np.einsum("nk,nk->n", residual, residual) / (k - 6))
     return np.where(reach > 0, rms * scale, 0.0)
