@@ -393,3 +393,12 @@ def test_small_poles_are_left_out_by_radius(native):
                            axis=1) >= cut * (1 - 0.25)).all()
     with pytest.raises(ValueError, match=r"min_pole_radius must be finite and >= 0; row 0"):
         power_crust(sample.points, min_pole_radius=np.r_[-1.0, np.zeros(2999)])
+
+
+def test_an_empty_power_crust_says_why(native):
+    rng = np.random.default_rng(0)
+    flat = np.r_[np.c_[rng.random((300, 2)), np.zeros(300)],
+                 np.c_[rng.random((300, 2)), np.full(300, 1e-3)]]
+    d = power_crust(flat).surface.diagnostics
+    assert d.n_faces == 0
+    assert any("the power crust is empty" in w for w in d.warnings)

@@ -296,7 +296,12 @@ def power_crust(
         topology = mesh_topology(surface.faces, surface.n_vertices)
     timings.update(timer.timings)
 
-    if not topology.is_watertight:
+    if not len(surface.faces):
+        warnings.append(
+            "the power crust is empty: no pole was labelled inner (the samples enclose no "
+            "volume the poles resolve: flat, too sparse, or every inner pole left out)"
+        )
+    elif not topology.is_watertight:
         warnings.append("the power crust is not watertight (degenerate power faces)")
     n_duplicates = len(pts) - len(unique_rows)
     surface.diagnostics = Diagnostics(
