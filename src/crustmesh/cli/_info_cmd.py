@@ -33,7 +33,7 @@ def run(args) -> int:
             "on" if use_parallel() else "off (CRUSTMESH_PARALLEL=1 turns it on)",
         ),
     ]
-    for optional in ("matplotlib", "laspy", "dask"):
+    for optional in ("matplotlib", "laspy"):
         try:
             module = __import__(optional)
             rows.append((optional, getattr(module, "__version__", "installed")))
