@@ -86,3 +86,17 @@ def test_invalid_input():
         crustmesh.reconstruct(np.eye(3))
     with pytest.raises(ValueError, match=r"shape \(N, 3\).*got \(4,\)"):
         crustmesh.reconstruct(np.ones(4))
+
+
+def test_the_same_input_gives_the_same_mesh_whatever_ran_before(native):
+    # The second triangulation's facet order can change within one process; the crust's rows
+    # are put in lexicographic order so that the filter (which breaks ties by position) sees one
+    # input. Grid-like samples have many cospherical ties.
+    grid = np.stack(np.meshgrid(*[np.linspace(0, 1, 9)] * 3), -1).reshape(-1, 3)
+    shell = grid[(grid == 0).any(axis=1) | (grid == 1).any(axis=1)]
+    first = crustmesh.reconstruct(shell)
+    crustmesh.reconstruct(datasets.knot(3000, rng=1).points)
+    again = crustmesh.reconstruct(shell)
+    raw = crustmesh.reconstruct(shell, filter=None).faces
+    assert np.array_equal(first.faces, again.faces)
+    assert (np.diff(raw[:, 0]) >= 0).all()

@@ -38,7 +38,8 @@ def crust_triangles(
     Returns
     -------
     faces : (K, 3) ndarray of int64
-        Triangles as rows of the input points, each listed once, vertices ascending.
+        Triangles as rows of the input points, each listed once, vertices ascending, rows in
+        lexicographic order.
     n_poles : int
         Poles inserted into the second triangulation, after merging.
 
@@ -66,7 +67,11 @@ def crust_triangles(
         local = native_module().sample_triangles(combined, len(samples), use_parallel())
     else:
         local = _scipy_sample_triangles(combined, len(samples))
-    return np.sort(samples[local], axis=1), len(centres)
+    faces = np.sort(samples[local], axis=1)
+    # Rows in lexicographic order: the triangulation's own order can change from call to call
+    # within one process, and the filter breaks its ties by position.
+    faces = faces[np.lexsort(faces.T[::-1])]
+    return faces, len(centres)
 
 
 def _bounded_poles(
