@@ -109,8 +109,10 @@ def _real_mesh_case(shared_file, name):
             "fandisk.off",
             marks=pytest.mark.xfail(
                 strict=True,
-                reason="measured: 6 boundary loops (205 edges) left along the sharp creases, where "
-                "the pole vectors miss the faces' normals and no candidate fan closes",
+                reason="measured: watertight, genus 0, but 1.35% (result to truth) and 0.66% (truth "
+                "to result) of the diagonal from the true surface, against 0.5%: along the sharp "
+                "creases the pole vectors miss the faces' normals, the umbrellas leave six holes "
+                "(205 edges) and their minimum-area patches cut the corners",
             ),
         ),
     ],
@@ -135,7 +137,7 @@ def test_real_mesh_watertight_and_close(shared_file, name):
             "hippo.mat",
             marks=[pytest.mark.slow, pytest.mark.xfail(
                 strict=True,
-                reason="measured: 19 boundary loops (723 edges) and 17 components: thin parts "
+                reason="measured: 11 boundary loops (436 edges) and 17 components: thin parts "
                 "(ears, legs) are sampled below the crust's density needs",
             )],
         ),
@@ -143,8 +145,8 @@ def test_real_mesh_watertight_and_close(shared_file, name):
             "block.mat",
             marks=pytest.mark.xfail(
                 strict=True,
-                reason="measured: 6 boundary loops (306 edges) along the block's sharp edges, "
-                "genus 3 instead of 0",
+                reason="measured: 1 boundary loop (72 edges) along the block's sharp edges, 2 "
+                "components, genus 3 instead of 0",
             ),
         ),
     ],

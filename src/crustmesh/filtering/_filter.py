@@ -67,7 +67,11 @@ alternatives and on guaranteeing the output rules, in this order:
 8. **Small holes** (native), with `fill_holes`. Each boundary loop of at most `max_hole_edges`
    edges is closed by its minimum-area triangulation (dynamic programming over the loop,
    Barequet & Sharir; Liepa) that adds no edge already in the mesh, and step 7 runs again on the
-   result (the patches are the first to go at a conflict). Longer loops stay boundaries.
+   result (the patches are the first to go at a conflict). Longer loops stay boundaries. The
+   default, 60 edges, was measured against 20: it closes fandisk's six crease holes (205
+   boundary edges; the result stays 1.2-1.35% of the diagonal from the true surface either way) and cuts the
+   crust of a 20k torus with noise of 0.1% of the diagonal from 2,085 to 255 boundary edges,
+   while a single range scan (bun000: 586 edges left, its outer border) stays open.
 
 Why no Tight-Cocone peel: it needs the Delaunay tetrahedra and an inside/outside labelling, and
 it rebuilds the surface wherever a vertex is "bad"; the steps above reach watertight results on
@@ -158,7 +162,7 @@ def filter_crust(
     sharp_angle_deg: float = 0.0,
     outer_sheet: bool | str = "prefer",
     fill_holes: bool = True,
-    max_hole_edges: int = 20,
+    max_hole_edges: int = 60,
     normal_test: str = "any",
 ) -> FilterResult:
     """Filter crust triangles into a manifold, consistently oriented surface.
@@ -186,7 +190,7 @@ def filter_crust(
         loops of at most `max_hole_edges` edges. Default: True.
     max_hole_edges : int
         Longest boundary loop (in edges) closed by a minimum-area patch; shorter than 3 turns the
-        patching off. Default: 20.
+        patching off. Default: 60.
     normal_test : {"any", "all"}
         Whether one vertex ("any") or every vertex ("all") must pass the normal test.
         Default: "any".
