@@ -24,7 +24,8 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--shape", choices=("torus", "sphere", "knot"), default="torus")
     args = parser.parse_args()
-    print(f"{'points':>9} {'crust s':>9} {'filter s':>9} {'ratio':>6}  watertight genus  steps (s, last run)")
+    print(f"{'points':>9} {'crust s':>9} {'filter s':>9} {'ratio':>6}  watertight genus  "
+          "steps (s, last run)")
     for n in args.sizes:
         points = getattr(datasets, args.shape)(n, rng=0).points
         crust_times, filter_times = [], []

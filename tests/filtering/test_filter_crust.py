@@ -109,8 +109,9 @@ def _real_mesh_case(shared_file, name):
             "fandisk.off",
             marks=pytest.mark.xfail(
                 strict=True,
-                reason="measured: watertight, genus 0, but 1.35% (result to truth) and 0.66% (truth "
-                "to result) of the diagonal from the true surface, against 0.5%: along the sharp "
+                reason="measured: watertight, genus 0, but 1.35% (result to truth) and 0.66% "
+                "(truth to result) of the diagonal from the true surface, against 0.5%: along the "
+                "sharp "
                 "creases the pole vectors miss the faces' normals, the umbrellas leave six holes "
                 "(205 edges) and their minimum-area patches cut the corners",
             ),

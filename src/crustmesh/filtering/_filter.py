@@ -69,9 +69,9 @@ alternatives and on guaranteeing the output rules, in this order:
    Barequet & Sharir; Liepa) that adds no edge already in the mesh, and step 7 runs again on the
    result (the patches are the first to go at a conflict). Longer loops stay boundaries. The
    default, 60 edges, was measured against 20: it closes fandisk's six crease holes (205
-   boundary edges; the result stays 1.2-1.35% of the diagonal from the true surface either way) and cuts the
-   crust of a 20k torus with noise of 0.1% of the diagonal from 2,085 to 255 boundary edges,
-   while a single range scan (bun000: 586 edges left, its outer border) stays open.
+   boundary edges; the result stays 1.2-1.35% of the diagonal from the true surface either
+   way), cuts the crust of a 20k torus with noise of 0.1% of the diagonal from 2,085 to 255
+   boundary edges, and leaves a single range scan open (bun000: its 586-edge outer border).
 
 Why no Tight-Cocone peel: it needs the Delaunay tetrahedra and an inside/outside labelling, and
 it rebuilds the surface wherever a vertex is "bad"; the steps above reach watertight results on
