@@ -16,7 +16,8 @@ class Diagnostics:
     apply to a method are None. `n_poles` counts the distinct finite poles kept after the
     bad-pole test; `n_merged_poles` those of them that merging left out; `n_small_poles` the
     poles the power crust left out as smaller than the noise. `noise_level` is the estimated
-    noise over the sample spacing (`crustmesh.analysis.estimate_noise`), when it was computed.
+    noise over the sample spacing (`crustmesh.analysis.estimate_noise`), when it was computed;
+    `denoise_steps` the projection steps applied to the samples first, when asked for.
     """
 
     method: str
@@ -29,6 +30,7 @@ class Diagnostics:
     n_bad_poles: int | None = None
     n_small_poles: int | None = None
     noise_level: float | None = None
+    denoise_steps: int | None = None
     n_crust_triangles: int | None = None
     n_faces: int | None = None
     removed: dict[str, int] = field(default_factory=dict)

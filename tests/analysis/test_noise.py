@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from crustmesh import datasets
-from crustmesh.analysis import estimate_noise
+from crustmesh.analysis import denoise_points, estimate_noise
 
 
 @pytest.mark.parametrize("make", [datasets.sphere, datasets.torus, datasets.knot])
@@ -43,3 +43,30 @@ def test_bad_arguments_are_named():
         estimate_noise(np.random.default_rng(0).random((50, 3)), k=5)
     with pytest.raises(ValueError, match="needs more than 16 points; got 12"):
         estimate_noise(np.random.default_rng(0).random((12, 3)))
+
+
+@pytest.mark.parametrize("make", [datasets.torus, datasets.knot])
+def test_denoising_moves_the_samples_toward_the_true_surface(make):
+    sample = make(20000, noise=0.0025, rng=4)
+    before = sample.shape.distance(sample.points).mean()
+    once = denoise_points(sample.points)
+    twice = denoise_points(sample.points, iterations=2)
+    assert sample.shape.distance(once).mean() < 0.6 * before
+    assert sample.shape.distance(twice).mean() < sample.shape.distance(once).mean()
+
+
+def test_denoising_clean_samples_barely_moves_them():
+    sample = datasets.sphere(10000, rng=2)
+    moved = np.linalg.norm(denoise_points(sample.points) - sample.points, axis=1)
+    assert moved.max() < 1e-3 * sample.shape.bbox_diagonal()
+
+
+def test_denoising_keeps_duplicates_and_rows():
+    points = datasets.torus(2000, noise=0.002, rng=0).points
+    doubled = np.concatenate([points, points[:50]])
+    out = denoise_points(doubled)
+    assert out.shape == doubled.shape
+    np.testing.assert_array_equal(out[2000:], out[:50])
+    np.testing.assert_array_equal(denoise_points(points, iterations=0), points)
+    with pytest.raises(ValueError, match="iterations must be an integer >= 0; got -1"):
+        denoise_points(points, iterations=-1)

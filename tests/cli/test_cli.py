@@ -62,6 +62,9 @@ def test_noisy_input_gets_a_noise_line_and_a_warning(tmp_path, capsys):
     assert "below the noise" in summary and "watertight yes" in summary
     assert main([*args, "--small-pole-ratio", "-1"]) == 2
     assert "small_pole_ratio" in capsys.readouterr().err
+    smooth = ["reconstruct", str(path), "-o", str(tmp_path / "smooth.ply"), "--denoise", "2"]
+    assert main(smooth) == 0
+    assert "watertight yes" in capsys.readouterr().out
 
 
 def test_info(capsys):

@@ -93,3 +93,18 @@ def test_open_crust_of_noisy_samples_points_to_the_power_crust():
     assert any("powercrust" in w for w in noisy.warnings)
     clean = crustmesh.reconstruct(datasets.torus(5000, rng=2).points).diagnostics
     assert clean.is_watertight and clean.warnings == () and clean.noise_level is None
+
+
+def test_denoised_crust_of_a_noisy_torus_is_closed_with_the_true_genus(native):
+    points = datasets.torus(20000, noise=0.0025, rng=1).points
+    plain = crustmesh.reconstruct(points).diagnostics
+    assert not plain.is_watertight and any("denoise=2" in w for w in plain.warnings)
+    mesh = crustmesh.reconstruct(points, denoise=2)
+    d = mesh.diagnostics
+    assert d.is_watertight and d.genus == 1 and d.n_components == 1
+    assert d.denoise_steps == 2
+    from crustmesh.analysis import denoise_points
+
+    np.testing.assert_array_equal(mesh.vertices, denoise_points(points, iterations=2))
+    with pytest.raises(ValueError, match="denoise must be an integer >= 0; got 1.5"):
+        crustmesh.reconstruct(points, denoise=1.5)

@@ -1,9 +1,9 @@
-"""Analyses of a point set: its noise level, and its bad and total poles over noise thresholds.
+"""Analyses of a point set: its noise, and its bad and total poles over noise thresholds.
 
-The pole sweep reproduces the seed's Table 1.
+`denoise_points` removes noise; the pole sweep reproduces the seed's Table 1.
 """
 
-from ._noise import NoiseEstimate, estimate_noise
+from ._noise import NoiseEstimate, denoise_points, estimate_noise
 from ._pole_sweep import SEED_TABLE_1, PoleSweep, boundary_edge_count, pole_sweep
 
 __all__ = [
@@ -11,6 +11,7 @@ __all__ = [
     "NoiseEstimate",
     "PoleSweep",
     "boundary_edge_count",
+    "denoise_points",
     "estimate_noise",
     "pole_sweep",
 ]

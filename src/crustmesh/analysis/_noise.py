@@ -1,4 +1,7 @@
-"""Noise estimate per sample: the residual of a local quadric fit to its nearest neighbours."""
+"""Noise of a point sample, from local quadric fits to each sample's nearest neighbours.
+
+The fit's residual estimates the noise; moving the sample onto its fit removes it.
+"""
 
 from __future__ import annotations
 
@@ -65,24 +68,79 @@ def estimate_noise(points: ArrayLike, k: int = 16) -> NoiseEstimate:
     that misfit: the estimate is an upper bound on the noise there. Vectorised in chunks of
     65,536 samples: O(N k) memory and time after the k-d tree query.
     """
-    from scipy.spatial import cKDTree
-
     pts = as_points(points)
+    if int(k) == k and k >= 10 and len(pts) <= k:
+        raise ValueError(f"estimating noise with k={int(k)} needs more than {int(k)} points; "
+                         f"got {len(pts)}")
+    sigma, _, spacing = _local_fits(pts, _check_k(k, len(pts)))
+    return NoiseEstimate(sigma=sigma, spacing=spacing)
+
+
+def denoise_points(points: ArrayLike, iterations: int = 1, k: int = 16) -> np.ndarray:
+    """Move every sample onto the quadric fitted to its nearest neighbours, `iterations` times.
+
+    One step is a moving-least-squares projection with a quadric: Gaussian noise of standard
+    deviation s leaves about s / 2 after one step and s / 2.4 after two, measured on the
+    built-in shapes. It also rounds what the quadric cannot follow: sharp edges, thin parts
+    and surfaces sampled so sparsely that k neighbours wrap around them (measured on clean
+    shared data: fertility's points moved up to 2.6% of the diagonal, knot.pts changed genus).
+    Use it on noisy scans, not on clean or CAD samples.
+
+    Parameters
+    ----------
+    points : (N, 3) array_like of float
+        Surface samples, N > k. Exact duplicates stay duplicates.
+    iterations : int
+        Projection steps, >= 0. Default: 1.
+    k : int
+        Neighbours per fit, including the sample itself; at least 10. Default: 16.
+
+    Returns
+    -------
+    (N, 3) ndarray of float64
+        The moved samples, row for row.
+    """
+    pts = as_points(points)
+    if int(iterations) != iterations or iterations < 0:
+        raise ValueError(f"iterations must be an integer >= 0; got {iterations!r}")
+    unique, inverse = np.unique(pts, axis=0, return_inverse=True)
+    k = _check_k(k, len(unique))
+    for _ in range(int(iterations)):
+        _, offset, _ = _local_fits(unique, k)
+        unique = unique + offset
+    return np.ascontiguousarray(unique[inverse.reshape(-1)])
+
+
+def _check_k(k: int, n: int) -> int:
     if int(k) != k or k < 10:
         raise ValueError(f"k must be an integer >= 10; got {k!r}")
-    k = int(k)
-    if len(pts) <= k:
-        raise ValueError(f"estimating noise with k={k} needs more than {k} points; got {len(pts)}")
+    if n <= k:
+        raise ValueError(f"fitting {int(k)} neighbours needs more than {int(k)} distinct points; "
+                         f"got {n}")
+    return int(k)
+
+
+def _local_fits(pts: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per sample: fit residual (N,), offset onto the fit (N, 3), nearest-neighbour distance."""
+    from scipy.spatial import cKDTree
+
     dist, index = cKDTree(pts).query(pts, k=k, workers=-1)
-    sigma = np.empty(len(pts))
+    sigma, offset = np.empty(len(pts)), np.empty((len(pts), 3))
     for start in range(0, len(pts), _CHUNK):
         stop = min(start + _CHUNK, len(pts))
-        sigma[start:stop] = _quadric_residuals(pts, index[start:stop], dist[start:stop, -1])
-    return NoiseEstimate(sigma=sigma, spacing=dist[:, 1].copy())
+        sigma[start:stop], offset[start:stop] = _quadric_fits(
+            pts, index[start:stop], dist[start:stop, -1]
+        )
+    return sigma, offset, dist[:, 1].copy()
 
 
-def _quadric_residuals(pts: np.ndarray, index: np.ndarray, reach: np.ndarray) -> np.ndarray:
-    """RMS residual of the quadric fits for one chunk; `reach` is each k-th neighbour distance."""
+def _quadric_fits(
+    pts: np.ndarray, index: np.ndarray, reach: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """RMS residual and the sample's offset onto its fit, for one chunk.
+
+    `index` rows start with the sample itself; `reach` is each k-th neighbour distance.
+    """
     k = index.shape[1]
     scale = np.where(reach > 0, reach, 1.0)
     local = (pts[index] - pts[index[:, :1]]) / scale[:, None, None]  # unit-sized neighbourhoods
@@ -100,4 +158,7 @@ def _quadric_residuals(pts: np.ndarray, index: np.ndarray, reach: np.ndarray) ->
     coef = np.linalg.solve(normal, np.matmul(design_t, h[..., None]))
     residual = h - np.matmul(design, coef)[..., 0]
     rms = np.sqrt(np.einsum("nk,nk->n", residual, residual) / (k - 6))
-    return np.where(reach > 0, rms * scale, 0.0)
+    # The sample sits at the origin of its frame: the fit's height there is its constant term.
+    offset = (coef[:, 5, 0] * scale)[:, None] * frame[:, :, 0]
+    ok = reach > 0
+    return np.where(ok, rms * scale, 0.0), np.where(ok[:, None], offset, 0.0)

@@ -65,6 +65,14 @@ def add_reconstruction_options(parser) -> None:
         "them (default: 4)",
     )
     parser.add_argument(
+        "--denoise",
+        type=int,
+        default=0,
+        metavar="N",
+        help="move the samples onto local quadric fits N times first (noisy scans; rounds sharp "
+        "edges; default: 0)",
+    )
+    parser.add_argument(
         "--medial-axis",
         type=Path,
         metavar="FILE.ply",
@@ -108,6 +116,7 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
         max_angle_deg=args.max_angle,
         merge_tolerance=args.merge_tolerance,
         small_pole_ratio=args.small_pole_ratio,
+        denoise=args.denoise,
         backend=args.backend,
     )
     write_mesh(args.output, mesh)

@@ -12,7 +12,7 @@ from .._diagnostics import Diagnostics
 from .._mesh import Mesh
 from .._stages import StageTimer
 from .._validation import as_points, check_choice, check_range
-from ..analysis._noise import estimate_noise
+from ..analysis._noise import denoise_points, estimate_noise
 from ..delaunay import delaunay_tetrahedra
 from ..poles import POLICIES, compute_poles, flag_bad_poles
 
@@ -35,6 +35,7 @@ def reconstruct(
     max_angle_deg: float = 60.0,
     merge_tolerance: float | None = None,
     small_pole_ratio: float = 4.0,
+    denoise: int = 0,
     backend: Literal["auto", "cgal", "scipy"] = "auto",
 ) -> Mesh:
     """Reconstruct a triangle mesh from surface samples.
@@ -76,6 +77,13 @@ def reconstruct(
         power crust would otherwise turn into tunnels and bubbles (the "big balls" rule of
         Dey & Goswami's Robust Cocone, with the measured noise as the scale). On clean samples
         sigma is about 0 and nothing is left out. 0 turns it off. Default: 4.
+    denoise : int
+        Moving-least-squares steps applied to the samples first (`denoise_points`): each moves
+        every sample onto a quadric fitted to its 16 nearest neighbours. For noisy scans: on 20k
+        samples of a sphere, torus and knot with noise of 0.1-0.25% of the diagonal, two steps
+        turn the crust from hundreds of holes into one watertight surface of the true genus.
+        It also rounds sharp edges and thin or sparsely sampled parts, so it is off by default.
+        The crust's vertices are then the moved samples. Default: 0.
     backend : {"auto", "cgal", "scipy"}
         Delaunay backend. Default: "auto" (CGAL when built). Filtering and the power crust
         always need the native module.
@@ -123,14 +131,24 @@ def reconstruct(
     threshold = check_range(noise_threshold, "noise_threshold", 0.0, low_open=True)
     check_choice(bad_pole_policy, "bad_pole_policy", POLICIES)
     check_range(max_angle_deg, "max_angle_deg", 0.0, 90.0, low_open=True)
+    if isinstance(denoise, bool) or int(denoise) != denoise or denoise < 0:
+        raise ValueError(f"denoise must be an integer >= 0; got {denoise!r}")
+    if denoise:
+        original = pts
+        pts = denoise_points(pts, int(denoise))
+        logger.info("denoise: %d steps moved the samples by up to %.3g", denoise,
+                    float(np.linalg.norm(pts - original, axis=1).max()))
     if merge_tolerance is not None:
         merge_tolerance = check_range(merge_tolerance, "merge_tolerance", 0.0, 1.0)
     small_pole_ratio = check_range(small_pole_ratio, "small_pole_ratio", 0.0)
     if method == "powercrust":
         if backend == "scipy":
             raise ValueError("method='powercrust' needs the CGAL backend; got backend='scipy'")
-        return _power_crust_mesh(pts, threshold, bad_pole_policy, merge_tolerance,
+        mesh = _power_crust_mesh(pts, threshold, bad_pole_policy, merge_tolerance,
                                  small_pole_ratio)
+        if denoise:
+            mesh.diagnostics = mesh.diagnostics.replace(denoise_steps=int(denoise))
+        return mesh
 
     from ._crust import CRUST_MERGE_TOLERANCE, crust_triangles
 
@@ -177,7 +195,7 @@ def reconstruct(
             warnings.append(
                 f"the samples look noisy (noise about {noise_level:.2f} x the sample spacing) "
                 f"and the crust has {topology_fields['n_boundary_edges']} boundary edges: the "
-                "crust needs noise-free samples; method='powercrust' tolerates noise"
+                "crust needs noise-free samples; denoise=2 or method='powercrust' tolerate noise"
             )
             logger.warning("crust: %s", warnings[-1])
 
@@ -195,6 +213,7 @@ def reconstruct(
         **filtered,
         **topology_fields,
         noise_level=noise_level,
+        denoise_steps=int(denoise) or None,
         timings=dict(timer.timings),
         warnings=tuple(warnings),
     )
