@@ -64,7 +64,8 @@ def test_noisy_input_gets_a_noise_line_and_a_warning(tmp_path, capsys):
     assert "small_pole_ratio" in capsys.readouterr().err
     smooth = ["reconstruct", str(path), "-o", str(tmp_path / "smooth.ply"), "--denoise", "2"]
     assert main(smooth) == 0
-    assert "watertight yes" in capsys.readouterr().out
+    summary = capsys.readouterr().out
+    assert "watertight yes" in summary and "denoised   2 step(s)" in summary
 
 
 def test_info(capsys):

@@ -160,6 +160,8 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
                 f"{d.n_boundary_edges} boundary edges, {d.n_components} component(s), "
                 f"genus {d.genus})"
             )
+        if d.denoise_steps:
+            lines.append(f"denoised   {d.denoise_steps} step(s): vertices are the moved samples")
         if d.noise_level is not None:
             lines.append(f"noise      about {d.noise_level:.2f} x the sample spacing")
         lines.extend(f"warning    {message}" for message in d.warnings)
