@@ -1,6 +1,6 @@
 """Crust time against filter time on uniform torus (or sphere, knot) samples.
 
-Usage: python benchmarks/bench_filtering.py [--sizes 100000 1000000] [--repeats 3]
+Usage: python benchmarks/bench_filtering.py [--sizes 100k,1M] [--repeats 3] [--shape torus]
 
 Prints, per size, the median wall-clock seconds of the raw crust (`crustmesh.reconstruct`:
 Delaunay, poles, crust) and of `filter_crust` on its output, and their ratio (target <= 0.30).
@@ -12,6 +12,8 @@ import argparse
 import statistics
 import time
 
+from _common import parse_sizes
+
 import crustmesh
 from crustmesh import datasets
 from crustmesh.filtering import filter_crust
@@ -20,13 +22,13 @@ from crustmesh.quality import mesh_topology
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--sizes", type=int, nargs="+", default=[100_000, 1_000_000])
+    parser.add_argument("--sizes", default="100k,1M")
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--shape", choices=("torus", "sphere", "knot"), default="torus")
     args = parser.parse_args()
     print(f"{'points':>9} {'crust s':>9} {'filter s':>9} {'ratio':>6}  watertight genus  "
           "steps (s, last run)")
-    for n in args.sizes:
+    for n in parse_sizes(args.sizes):
         points = getattr(datasets, args.shape)(n, rng=0).points
         crust_times, filter_times = [], []
         for _ in range(args.repeats):
