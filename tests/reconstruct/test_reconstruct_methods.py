@@ -102,7 +102,7 @@ def test_denoised_crust_of_a_noisy_torus_is_closed_with_the_true_genus(native):
     mesh = crustmesh.reconstruct(points, denoise=2)
     d = mesh.diagnostics
     assert d.is_watertight and d.genus == 1 and d.n_components == 1
-    assert d.denoise_steps == 2
+    assert d.denoise_steps == 2 and "denoise" in d.timings
     from crustmesh.analysis import denoise_points
 
     np.testing.assert_array_equal(mesh.vertices, denoise_points(points, iterations=2))

@@ -133,21 +133,26 @@ def reconstruct(
     check_range(max_angle_deg, "max_angle_deg", 0.0, 90.0, low_open=True)
     if isinstance(denoise, bool) or int(denoise) != denoise or denoise < 0:
         raise ValueError(f"denoise must be an integer >= 0; got {denoise!r}")
-    if denoise:
-        original = pts
-        pts = denoise_points(pts, int(denoise))
-        logger.info("denoise: %d steps moved the samples by up to %.3g", denoise,
-                    float(np.linalg.norm(pts - original, axis=1).max()))
     if merge_tolerance is not None:
         merge_tolerance = check_range(merge_tolerance, "merge_tolerance", 0.0, 1.0)
     small_pole_ratio = check_range(small_pole_ratio, "small_pole_ratio", 0.0)
+    if method == "powercrust" and backend == "scipy":
+        raise ValueError("method='powercrust' needs the CGAL backend; got backend='scipy'")
+
+    timer = StageTimer()
+    if denoise:
+        original = pts
+        with timer.stage("denoise"):
+            pts = denoise_points(pts, int(denoise))
+        logger.info("denoise: %d steps moved the samples by up to %.3g", denoise,
+                    float(np.linalg.norm(pts - original, axis=1).max()))
     if method == "powercrust":
-        if backend == "scipy":
-            raise ValueError("method='powercrust' needs the CGAL backend; got backend='scipy'")
         mesh = _power_crust_mesh(pts, threshold, bad_pole_policy, merge_tolerance,
                                  small_pole_ratio)
-        if denoise:
-            mesh.diagnostics = mesh.diagnostics.replace(denoise_steps=int(denoise))
+        mesh.diagnostics = mesh.diagnostics.replace(
+            denoise_steps=int(denoise) or None,
+            timings={**timer.timings, **mesh.diagnostics.timings},
+        )
         return mesh
 
     from ._crust import CRUST_MERGE_TOLERANCE, crust_triangles
@@ -155,7 +160,6 @@ def reconstruct(
     if merge_tolerance is None:
         merge_tolerance = CRUST_MERGE_TOLERANCE
 
-    timer = StageTimer()
     with timer.stage("delaunay"):
         tri = delaunay_tetrahedra(pts, backend=backend)
     with timer.stage("poles"):
