@@ -66,7 +66,7 @@ def estimate_noise(points: ArrayLike, k: int = 16) -> NoiseEstimate:
     Where the neighbourhood is not a height field over its principal plane (samples so sparse
     that k neighbours wrap around a thin tube, or a sharp edge), the residual also measures
     that misfit: the estimate is an upper bound on the noise there. Vectorised in chunks of
-    65,536 samples: O(N k) memory and time after the k-d tree query.
+    65,536 samples (neighbour queries included): O(N) memory beyond the k-d tree.
     """
     pts = as_points(points)
     if int(k) == k and k >= 10 and len(pts) <= k:
@@ -124,14 +124,14 @@ def _local_fits(pts: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray, np.nda
     """Per sample: fit residual (N,), offset onto the fit (N, 3), nearest-neighbour distance."""
     from scipy.spatial import cKDTree
 
-    dist, index = cKDTree(pts).query(pts, k=k, workers=-1)
-    sigma, offset = np.empty(len(pts)), np.empty((len(pts), 3))
+    tree = cKDTree(pts)
+    sigma, offset, spacing = np.empty(len(pts)), np.empty((len(pts), 3)), np.empty(len(pts))
     for start in range(0, len(pts), _CHUNK):
         stop = min(start + _CHUNK, len(pts))
-        sigma[start:stop], offset[start:stop] = _quadric_fits(
-            pts, index[start:stop], dist[start:stop, -1]
-        )
-    return sigma, offset, dist[:, 1].copy()
+        dist, index = tree.query(pts[start:stop], k=k, workers=-1)
+        sigma[start:stop], offset[start:stop] = _quadric_fits(pts, index, dist[:, -1])
+        spacing[start:stop] = dist[:, 1]
+    return sigma, offset, spacing
 
 
 def _quadric_fits(
