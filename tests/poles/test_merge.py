@@ -61,3 +61,14 @@ def test_feature_size_is_the_smallest_polar_radius_of_the_claiming_samples():
         owners = (poles.positive_index == indices[k]) | (poles.negative_index == indices[k])
         assert owners.any()
         assert sizes[k] == pytest.approx(per_sample[owners].min())
+
+
+def test_without_the_native_module_every_pole_is_kept(monkeypatch, caplog):
+    import importlib
+
+    module = importlib.import_module("crustmesh.poles._merge")
+    monkeypatch.setattr(module, "native_module", lambda: None)
+    with caplog.at_level("INFO", logger="crustmesh.poles._merge"):
+        keeper = merge_poles(np.zeros((5, 3)), np.ones(5), np.ones(5))
+    assert keeper.tolist() == [0, 1, 2, 3, 4]
+    assert "needs the native module" in caplog.text
