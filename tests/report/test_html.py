@@ -192,6 +192,18 @@ def test_boundary_edges_layer(tmp_path):
     assert "No diagnostics" in out.read_text()
 
 
+def test_medial_curve_is_drawn_as_lines(tmp_path):
+    angle = np.linspace(0, 2 * np.pi, 40, endpoint=False)
+    circle = np.c_[np.cos(angle), np.sin(angle), np.zeros(40)]
+    curve = Mesh(circle, np.zeros((0, 3), int), vertex_data={"radius": np.full(40, 0.2)},
+                 edges=np.c_[np.arange(40), (np.arange(40) + 1) % 40])
+    out = write_report(tmp_path / "tube.html", open_grid(), medial_axis=curve)
+    layers = {layer["label"]: layer for layer in _payload(_parse(out))["layers"]}
+    pos, seg = _layer_arrays(layers["medial axis"])
+    assert layers["medial axis"]["kind"] == "lines" and len(seg) == 40
+    np.testing.assert_allclose(np.linalg.norm(pos, axis=1), 1.0, rtol=1e-6)
+
+
 def test_large_mesh_view_is_reduced_metrics_are_not(tmp_path):
     v, f = torus(120, 60)  # 14,400 faces
     mesh = Mesh(v, f)
