@@ -146,8 +146,9 @@ def test_real_mesh_watertight_and_close(shared_file, name):
             "block.mat",
             marks=pytest.mark.xfail(
                 strict=True,
-                reason="measured: 1 boundary loop (72 edges) along the block's sharp edges, 2 "
-                "components, genus 3 instead of 0",
+                reason="measured: 1 boundary loop (72 edges) along the block's sharp edges and a "
+                "second, stray component; the genus, 3 (two crossing through-holes, as the power "
+                "crust also finds), is right",
             ),
         ),
     ],

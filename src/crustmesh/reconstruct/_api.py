@@ -197,9 +197,10 @@ def reconstruct(
             noise_level = estimate_noise(pts).relative
         if noise_level > NOISY:
             warnings.append(
-                f"the samples look noisy (noise about {noise_level:.2f} x the sample spacing) "
-                f"and the crust has {topology_fields['n_boundary_edges']} boundary edges: the "
-                "crust needs noise-free samples; denoise=2 or method='powercrust' tolerate noise"
+                f"the samples look noisy (local fits miss them by about {noise_level:.2f} x the "
+                "sample spacing; sharp edges do that too) and the crust has "
+                f"{topology_fields['n_boundary_edges']} boundary edges: the crust needs "
+                "noise-free samples; for noise, denoise=2 or method='powercrust' help"
             )
             logger.warning("crust: %s", warnings[-1])
 
