@@ -4,6 +4,8 @@ Methods (each peer only where its package is installed; otherwise a "not install
 
 - ``crustmesh``: ``crustmesh.reconstruct(points)`` with its defaults (crust + umbrella filter).
   No normals, no radii.
+- ``crustmesh-denoise``: the same with ``denoise=2`` (two moving-least-squares steps first).
+- ``crustmesh-powercrust``: ``crustmesh.reconstruct(points, "powercrust")`` with its defaults.
 - ``o3d-bpa``: Open3D ball pivoting (pip ``open3d``). Normals the way a user gets them:
   ``estimate_normals()`` (its default, 30 nearest neighbours) then
   ``orient_normals_consistent_tangent_plane(30)``; radii = mean nearest-neighbour spacing
@@ -17,7 +19,8 @@ Methods (each peer only where its package is installed; otherwise a "not install
   bindings do not expose it, its rows say so.
 
 Inputs: the built-in ``sphere``, ``torus`` and ``knot`` (``--n`` random samples, default 20,000;
-the truth is the shape's exact distance function) and, when ``../shared/data`` exists beside the
+the truth is the shape's exact distance function; ``--noise F`` adds Gaussian noise of F times
+the diagonal) and, when ``../shared/data`` exists beside the
 repository (or ``$CRUSTMESH_DATA`` is set), ``spot``, ``fertility``, ``armadillo``, ``fandisk``
 (the mesh's vertices are the cloud, the mesh is the truth).
 
@@ -61,7 +64,9 @@ REAL = {
     "armadillo": "armadillo.obj",
     "fandisk": "fandisk.off",
 }
-METHODS = ("crustmesh", "o3d-bpa", "o3d-poisson", "cgal-afsr")
+METHODS = (
+    "crustmesh", "crustmesh-denoise", "crustmesh-powercrust", "o3d-bpa", "o3d-poisson", "cgal-afsr"
+)
 AFSR_MODULE = "CGAL.CGAL_Advancing_front_surface_reconstruction"
 O3D_KNN = 30  # estimate_normals' default neighbourhood, reused for the orientation graph
 BPA_FACTORS = (1.0, 2.0, 4.0)
@@ -72,11 +77,19 @@ POISSON_DEPTH = 9
 # Child side: one method on one cloud, in a fresh interpreter.
 
 
-def _run_crustmesh(points: np.ndarray):
+def _run_crustmesh(points: np.ndarray, **options):
     import crustmesh
 
-    mesh = crustmesh.reconstruct(points)
+    mesh = crustmesh.reconstruct(points, **options)
     return mesh.vertices, mesh.faces
+
+
+def _run_crustmesh_denoise(points: np.ndarray):
+    return _run_crustmesh(points, denoise=2)
+
+
+def _run_crustmesh_powercrust(points: np.ndarray):
+    return _run_crustmesh(points, method="powercrust")
 
 
 def _open3d_cloud(points: np.ndarray):
@@ -121,6 +134,8 @@ def _run_afsr(points: np.ndarray):
 
 RUNNERS = {
     "crustmesh": _run_crustmesh,
+    "crustmesh-denoise": _run_crustmesh_denoise,
+    "crustmesh-powercrust": _run_crustmesh_powercrust,
     "o3d-bpa": _run_bpa,
     "o3d-poisson": _run_poisson,
     "cgal-afsr": _run_afsr,
@@ -129,6 +144,8 @@ RUNNERS = {
 
 IMPORTS = {
     "crustmesh": ("crustmesh",),
+    "crustmesh-denoise": ("crustmesh",),
+    "crustmesh-powercrust": ("crustmesh",),
     "o3d-bpa": ("open3d",),
     "o3d-poisson": ("open3d",),
     "cgal-afsr": ("CGAL.CGAL_Kernel", "CGAL.CGAL_Point_set_3", AFSR_MODULE),
@@ -168,6 +185,8 @@ def _child(method: str, in_path: str, out_path: str, repeats: int) -> None:
 
 PROBE = {
     "crustmesh": "import crustmesh._native",
+    "crustmesh-denoise": "import crustmesh._native",
+    "crustmesh-powercrust": "import crustmesh._native",
     "o3d-bpa": "import open3d",
     "o3d-poisson": "import open3d",
     "cgal-afsr": (
@@ -238,12 +257,12 @@ def data_dir() -> Path:
     return Path(__file__).resolve().parent.parent.parent / "shared" / "data"
 
 
-def load_input(name: str, n: int) -> Input:
+def load_input(name: str, n: int, noise: float = 0.0) -> Input:
     import crustmesh
     from crustmesh.quality import mesh_topology
 
     if name in BUILTIN:
-        sample = getattr(crustmesh.datasets, name)(n, rng=0)
+        sample = getattr(crustmesh.datasets, name)(n, noise=noise, rng=0)
         return Input(
             name,
             np.asarray(sample.points, dtype=np.float64),
@@ -430,6 +449,10 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=1, help="timed runs per cell (median)")
     parser.add_argument("--n", type=int, default=20_000, help="samples of the built-in shapes")
     parser.add_argument(
+        "--noise", type=float, default=0.0,
+        help="Gaussian noise on the built-in shapes, as a fraction of the diagonal (default: 0)",
+    )
+    parser.add_argument(
         "--timeout",
         type=float,
         default=300.0,
@@ -487,7 +510,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory(prefix="crustmesh-peers-") as tmp:
         workdir = Path(tmp)
         for name in names:
-            inp = load_input(name, args.n)
+            inp = load_input(name, args.n, args.noise)
             in_path = workdir / f"{name}.npy"
             np.save(in_path, inp.points)
             for method in methods:
@@ -535,6 +558,10 @@ def main() -> None:
         "genus is - where the result is not a manifold (undefined); 'WRONG' marks a genus "
         "other than the truth's.",
     ]
+    if args.noise:
+        notes.append(f"built-in shapes: Gaussian noise of {args.noise:g} x the bounding-box "
+                     "diagonal per coordinate (rng 0); the Hausdorff truth is the noise-free "
+                     "shape.")
     print(format_table(rows))
     print()
     for note in notes:
