@@ -12,7 +12,8 @@ Methods (each peer only where its package is installed; otherwise a "not install
   x [1, 2, 4], as Open3D's documentation suggests.
 - ``o3d-poisson``: Open3D screened Poisson, depth 9, with the same normals. The low-density
   vertices are NOT trimmed (no density quantile cut), so what is measured is what the call
-  returns. Poisson makes new vertices: its "samples used" cell gives its vertex count instead.
+  returns. Poisson makes new vertices: its "samples used" cell gives its vertex count instead,
+  as for the power crust (its vertices are power-diagram vertices).
 - ``cgal-afsr``: CGAL's advancing front surface reconstruction through the ``cgal`` SWIG
   bindings on PyPI (module ``CGAL.CGAL_Advancing_front_surface_reconstruction``), default
   parameters (radius ratio bound 5, beta 0.52), indexed-triangle output. If the installed
@@ -67,6 +68,8 @@ REAL = {
 METHODS = (
     "crustmesh", "crustmesh-denoise", "crustmesh-powercrust", "o3d-bpa", "o3d-poisson", "cgal-afsr"
 )
+# Methods whose vertices are not the input samples.
+NEW_VERTICES = ("crustmesh-powercrust", "o3d-poisson")
 AFSR_MODULE = "CGAL.CGAL_Advancing_front_surface_reconstruction"
 O3D_KNN = 30  # estimate_normals' default neighbourhood, reused for the orientation graph
 BPA_FACTORS = (1.0, 2.0, 4.0)
@@ -305,7 +308,8 @@ def run_method(
 ) -> Row:
     from crustmesh.quality import mesh_distance, mesh_topology
 
-    row = Row(inp.name, method, truth_genus=inp.truth_genus, interpolating=method != "o3d-poisson")
+    row = Row(inp.name, method, truth_genus=inp.truth_genus,
+              interpolating=method not in NEW_VERTICES)
     out_path = workdir / f"{inp.name}-{method}.npz"
     cmd = [
         sys.executable,
