@@ -69,3 +69,10 @@ class Diagnostics:
             rows.append((key, value))
         width = max(len(k) for k, _ in rows)
         return "\n".join(f"{k.rjust(width)}: {v}" for k, v in rows)
+
+
+def topology_fields(topology: Any) -> dict[str, Any]:
+    """Return the `Diagnostics` fields that describe a `crustmesh.quality.Topology`."""
+    names = ("is_manifold", "is_watertight", "is_oriented", "n_boundary_edges",
+             "n_boundary_loops", "n_components", "euler_characteristic", "genus")
+    return {name: getattr(topology, name) for name in names}

@@ -8,7 +8,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._diagnostics import Diagnostics
+from .._diagnostics import Diagnostics, topology_fields
 from .._mesh import Mesh
 from .._stages import StageTimer
 from .._validation import as_points, check_choice, check_range
@@ -260,13 +260,6 @@ def _topology_fields(faces: np.ndarray, n_vertices: int, n_duplicates: int) -> d
 
     topo = mesh_topology(faces, n_vertices)
     return {
-        "is_manifold": topo.is_manifold,
-        "is_watertight": topo.is_watertight,
-        "is_oriented": topo.is_oriented,
-        "n_boundary_edges": topo.n_boundary_edges,
-        "n_boundary_loops": topo.n_boundary_loops,
-        "n_components": topo.n_components,
-        "euler_characteristic": topo.euler_characteristic,
-        "genus": topo.genus,
+        **topology_fields(topo),
         "n_vertices_unused": n_vertices - n_duplicates - topo.n_vertices_used,
     }

@@ -9,7 +9,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._diagnostics import Diagnostics
+from .._diagnostics import Diagnostics, topology_fields
 from .._mesh import Mesh
 from .._stages import StageTimer
 from .._validation import as_points, check_choice, check_range
@@ -315,14 +315,7 @@ def power_crust(
         n_bad_poles=int(raw["n_excluded"]) + int(raw["n_bad_poles"]),
         n_small_poles=int(raw["n_small_poles"]),
         n_faces=surface.n_faces,
-        is_manifold=topology.is_manifold,
-        is_watertight=topology.is_watertight,
-        is_oriented=topology.is_oriented,
-        n_boundary_edges=topology.n_boundary_edges,
-        n_boundary_loops=topology.n_boundary_loops,
-        n_components=topology.n_components,
-        euler_characteristic=topology.euler_characteristic,
-        genus=topology.genus,
+        **topology_fields(topology),
         timings=timings,
         warnings=tuple(warnings),
     )
