@@ -28,7 +28,7 @@ import json
 from _common import median_time
 from crustmesh import datasets
 from crustmesh.delaunay import delaunay_tetrahedra
-from crustmesh.reconstruct._power_crust import power_crust
+from crustmesh.methods._power_crust import power_crust
 points = getattr(datasets, "{shape}")({n}, rng=0).points
 out = {{}}
 if "{what}" == "delaunay":

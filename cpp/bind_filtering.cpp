@@ -17,13 +17,6 @@ using FacesArray = nb::ndarray<const std::int64_t, nb::shape<-1, 3>, nb::c_conti
 using VectorArray = nb::ndarray<const double, nb::shape<-1>, nb::c_contig, nb::device::cpu>;
 using MaskArray = nb::ndarray<const std::uint8_t, nb::shape<-1>, nb::c_contig, nb::device::cpu>;
 
-template <class T>
-nb::ndarray<nb::numpy, T, nb::shape<-1>> vector_to_numpy(std::vector<T>&& data) {
-  auto* heap = new std::vector<T>(std::move(data));
-  nb::capsule owner(heap, [](void* p) noexcept { delete static_cast<std::vector<T>*>(p); });
-  return nb::ndarray<nb::numpy, T, nb::shape<-1>>(heap->data(), {heap->size()}, owner);
-}
-
 void bind(nb::module_& m) {
   m.def(
       "filter_crust",
@@ -60,10 +53,10 @@ void bind(nb::module_& m) {
                                       cost.data(), alive.data(), options);
         }
         nb::dict result;
-        result["state"] = vector_to_numpy<std::int8_t>(std::move(out.state));
-        result["flip"] = vector_to_numpy<std::uint8_t>(std::move(out.flip));
-        result["votes"] = vector_to_numpy<std::int8_t>(std::move(out.votes));
-        result["has_umbrella"] = vector_to_numpy<std::uint8_t>(std::move(out.has_umbrella));
+        result["state"] = owned(std::move(out.state), {out.state.size()});
+        result["flip"] = owned(std::move(out.flip), {out.flip.size()});
+        result["votes"] = owned(std::move(out.votes), {out.votes.size()});
+        result["has_umbrella"] = owned(std::move(out.has_umbrella), {out.has_umbrella.size()});
         result["n_filled_faces"] = out.n_filled_faces;
         result["n_holes_filled"] = out.n_holes_filled;
         result["n_boundary_edges"] = out.n_boundary_edges;
@@ -109,8 +102,8 @@ void bind(nb::module_& m) {
           out = filtering::run_cleanup(points.data(), n, faces.data(), nf, cost.data());
         }
         nb::dict result;
-        result["state"] = vector_to_numpy<std::int8_t>(std::move(out.state));
-        result["flip"] = vector_to_numpy<std::uint8_t>(std::move(out.flip));
+        result["state"] = owned(std::move(out.state), {out.state.size()});
+        result["flip"] = owned(std::move(out.flip), {out.flip.size()});
         result["timings"] = out.timings;
         return result;
       },

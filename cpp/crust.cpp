@@ -1,29 +1,28 @@
-#include "kernels.hpp"
-#include "triangulation.hpp"
+#include "crust.hpp"
+#include "sample_triangulation.hpp"
 
 namespace crustmesh {
 
 std::vector<std::int64_t> sample_triangles(const double* xyz, std::size_t n,
                                            std::size_t n_samples, bool parallel) {
-  const IndexedPoints pts = indexed_points(xyz, n);
-  const auto dt = build_delaunay(pts, parallel);
-  require_full_dimension(*dt);
-
-  const auto is_sample = [n_samples](const Delaunay::Vertex_handle& v) {
-    return v->info() < static_cast<std::int64_t>(n_samples);
-  };
+  std::vector<std::int64_t> rows(n_samples);
+  for (std::size_t i = 0; i < n_samples; ++i) rows[i] = static_cast<std::int64_t>(i);
+  const SampleTriangulation st(xyz, n_samples, rows.data(), n_samples, xyz + 3 * n_samples,
+                               n - n_samples, parallel);
+  const Delaunay& dt = st.dt();
+  const auto& row = st.row_of_rank();
   std::vector<std::int64_t> out;
-  for (auto f = dt->finite_facets_begin(); f != dt->finite_facets_end(); ++f) {
-    const auto& cell = f->first;
-    const int skip = f->second;
-    Delaunay::Vertex_handle v[3];
+  for (auto f = dt.finite_facets_begin(); f != dt.finite_facets_end(); ++f) {
+    std::int64_t v[3];
     int k = 0;
-    for (int i = 0; i < 4; ++i) {
-      if (i != skip) v[k++] = cell->vertex(i);
+    bool samples = true;
+    for (int i = 0; i < 4 && samples; ++i) {
+      if (i == f->second) continue;
+      const auto vh = f->first->vertex(i);
+      samples = st.is_sample(vh);
+      if (samples) v[k++] = row[vh->info()];
     }
-    if (is_sample(v[0]) && is_sample(v[1]) && is_sample(v[2])) {
-      for (const auto& vh : v) out.push_back(vh->info());
-    }
+    if (samples) out.insert(out.end(), v, v + 3);
   }
   return out;
 }

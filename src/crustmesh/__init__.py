@@ -19,7 +19,7 @@ from .errors import (
 )
 from .io import read_mesh, read_points, write_mesh, write_points
 from .poles import Poles, compute_poles
-from .reconstruct import reconstruct
+from .methods import reconstruct
 
 try:
     __version__ = version("crustmesh")

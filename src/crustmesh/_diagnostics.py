@@ -17,7 +17,8 @@ class Diagnostics:
     bad-pole test; `n_merged_poles` those of them that merging left out; `n_small_poles` the
     poles the power crust left out as smaller than the noise. `noise_level` is the estimated
     noise over the sample spacing (`crustmesh.analysis.estimate_noise`), when it was computed;
-    `denoise_steps` the projection steps applied to the samples first, when asked for.
+    `denoise_steps` the projection steps applied to the samples first, when asked for;
+    `n_candidates` the candidate triangles before filtering (the raw crust, or the cocone's).
     """
 
     method: str
@@ -31,7 +32,7 @@ class Diagnostics:
     n_small_poles: int | None = None
     noise_level: float | None = None
     denoise_steps: int | None = None
-    n_crust_triangles: int | None = None
+    n_candidates: int | None = None
     n_faces: int | None = None
     removed: dict[str, int] = field(default_factory=dict)
     n_holes_filled: int | None = None

@@ -103,14 +103,27 @@ def test_auto_prefers_native(native):
 
 
 def test_native_rejects_bad_buffers(native):
-    with pytest.raises(ValueError, match="at least 4 rows"):
-        native.delaunay_tetrahedra(np.zeros((3, 3)))
-    with pytest.raises(ValueError, match="non-finite"):
-        native.delaunay_tetrahedra(
-            np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, np.inf]], float)
+    rows = np.arange(4, dtype=np.int64)
+    with pytest.raises(ValueError, match="at least 4 points"):
+        native.SampleTriangulation(np.zeros((3, 3)), rows[:3])
+    with pytest.raises(ValueError, match="row 3 has a non-finite"):
+        native.SampleTriangulation(
+            np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, np.inf]], float), rows
         )
+    with pytest.raises(ValueError, match=r"rows\[3\] = 7 lies outside \[0, 4\)"):
+        native.SampleTriangulation(np.eye(4, 3), np.array([0, 1, 2, 7]))
+    with pytest.raises(ValueError, match="extra site 0"):
+        native.SampleTriangulation(np.eye(4, 3), rows, np.full((1, 3), np.nan))
+    with pytest.raises(ArithmeticError, match="coplanar"):
+        native.SampleTriangulation(np.eye(4, 3) * [1, 1, 0], rows)
     with pytest.raises(TypeError):
-        native.delaunay_tetrahedra(np.zeros((5, 2)))
+        native.SampleTriangulation(np.zeros((5, 2)), rows)
+    tri = native.SampleTriangulation(np.eye(4, 3), rows)
+    with pytest.raises(RuntimeError, match="compute the poles first"):
+        tri.cocone_candidates(0.3)
+    tri.release()
+    with pytest.raises(RuntimeError, match="released"):
+        tri.tetrahedra()
     with pytest.raises(ValueError, match="n_samples"):
         native.sample_triangles(np.random.default_rng(0).random((10, 3)), 11)
 

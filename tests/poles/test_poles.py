@@ -67,3 +67,50 @@ def test_duplicates_get_no_poles():
     poles = compute_poles(tri)
     assert np.isnan(poles.vectors[500:]).all()
     assert np.isfinite(poles.vectors[:500]).all()
+
+
+def _by_row(poles, k):
+    """(N, 4): pole position and polar radius of side k (0: p+, 1: p-) per sample."""
+    position = poles.positive if k == 0 else poles.negative
+    return np.column_stack([position, poles.radii[:, k]])
+
+
+def test_native_poles_match_the_numpy_oracle(native):
+    # Random samples of a noisy torus are in general position, so CGAL and Qhull give the same
+    # triangulation; the native kernel and the NumPy one must then agree on every pole.
+    sample = datasets.torus(6000, noise=0.002, rng=8)
+    native_tri = delaunay_tetrahedra(sample.points, backend="cgal")
+    numpy_tri = delaunay_tetrahedra(sample.points, backend="scipy")
+    fast, oracle = compute_poles(native_tri), compute_poles(numpy_tri)
+    assert fast.voronoi_vertices is None and oracle.voronoi_vertices is not None
+    np.testing.assert_array_equal(fast.on_hull, oracle.on_hull)
+    for k in (0, 1):
+        np.testing.assert_allclose(_by_row(fast, k), _by_row(oracle, k), rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(fast.vectors, oracle.vectors, rtol=1e-9, atol=1e-12)
+    # The ids name the same tetrahedra (each backend in its own numbering).
+    assert (fast.negative_index >= 0).sum() > 5000
+    fast_rows = np.sort(native_tri.tetrahedra[fast.negative_index], axis=1)
+    oracle_rows = np.sort(numpy_tri.tetrahedra[oracle.negative_index], axis=1)
+    assert (fast_rows == oracle_rows).all()
+
+
+def test_native_lfs_bounds_match_the_numpy_oracle(native):
+    from crustmesh.poles import flag_bad_poles
+
+    sample = datasets.torus(4000, noise=0.004, rng=11)
+    native_tri = delaunay_tetrahedra(sample.points, backend="cgal")
+    numpy_tri = delaunay_tetrahedra(sample.points, backend="scipy")
+    for r in (0.5, 0.6, 0.7):
+        fast = flag_bad_poles(native_tri, compute_poles(native_tri), r)
+        oracle = flag_bad_poles(numpy_tri, compute_poles(numpy_tri), r)
+        np.testing.assert_allclose(fast.lfs_bound, oracle.lfs_bound, rtol=1e-9, atol=1e-12)
+        np.testing.assert_array_equal(fast.bad, oracle.bad)
+        assert 0 < fast.n_bad < len(sample.points)
+
+
+def test_native_triangulation_is_released_after_use(native):
+    tri = delaunay_tetrahedra(datasets.sphere(500, rng=1).points)
+    n = tri.n_tetrahedra
+    tets = tri.tetrahedra  # made while the native triangulation lives, kept afterwards
+    tri.release()
+    assert tri.native.released and len(tets) == n == tri.n_tetrahedra

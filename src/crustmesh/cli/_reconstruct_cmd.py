@@ -8,7 +8,7 @@ from pathlib import Path
 
 from ..delaunay import BACKENDS
 from ..io._atomic import write_text_atomic
-from ..reconstruct import METHODS
+from ..methods import METHODS
 
 
 def register(subparsers) -> None:
@@ -148,8 +148,8 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
             + f" left out, {d.n_merged_poles} merged into nearby larger ones)",
             f"triangles  {d.n_faces}"
             + (
-                f" (from {d.n_crust_triangles} crust triangles)"
-                if d.n_crust_triangles not in (None, d.n_faces)
+                f" (from {d.n_candidates} candidate triangles)"
+                if d.n_candidates not in (None, d.n_faces)
                 else ""
             ),
         ]

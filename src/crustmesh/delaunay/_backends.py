@@ -104,16 +104,16 @@ def delaunay_tetrahedra(points: ArrayLike, *, backend: Backend = "auto") -> Tria
         raise DegenerateInputError(
             f"points must contain at least 4 distinct points; got {np.count_nonzero(first)}"
         )
+    if vertex_map is None:
+        vertex_map = np.arange(len(pts), dtype=np.int64)
     if chosen == "cgal":
-        tets, nbrs = _cgal(pts)
+        tri = Triangulation(pts, vertex_map, chosen, native=_cgal(pts, np.flatnonzero(first)))
     else:
         tets, nbrs = _scipy(pts)
-    if vertex_map is not None:
         tets = vertex_map[tets]
-    else:
-        vertex_map = np.arange(len(pts), dtype=np.int64)
-    logger.debug("%s Delaunay: %d points, %d tetrahedra", chosen, len(pts), len(tets))
-    return Triangulation(pts, tets, nbrs, vertex_map, chosen)
+        tri = Triangulation(pts, vertex_map, chosen, tetrahedra=tets, neighbours=nbrs)
+    logger.debug("%s Delaunay: %d points, %d tetrahedra", chosen, len(pts), tri.n_tetrahedra)
+    return tri
 
 
 def _first_copies(pts: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
@@ -132,13 +132,13 @@ def _first_copies(pts: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
     return vertex_map == np.arange(len(pts)), vertex_map
 
 
-def _cgal(pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _cgal(pts: np.ndarray, rows: np.ndarray):
+    """The native triangulation of ``pts[rows]`` (distinct rows)."""
     native = native_module()
     try:
-        tets, nbrs, _ = native.delaunay_tetrahedra(pts, use_parallel())
+        return native.SampleTriangulation(pts, rows, None, use_parallel())
     except ArithmeticError as exc:
         raise DegenerateInputError(f"points cannot be triangulated in 3D: {exc}") from None
-    return tets, nbrs
 
 
 def _scipy(pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -11,7 +11,7 @@ import numpy as np
 from .._validation import check_choice, check_range
 from ..delaunay import Triangulation
 from ._poles import Poles
-from ._voronoi import voronoi_incidences
+from ._voronoi import circumcentres, voronoi_incidences
 
 logger = logging.getLogger(__name__)
 
@@ -119,8 +119,9 @@ def flag_bad_poles(
 
     Notes
     -----
-    Vectorised over the 4M (sample, tetrahedron) incidences in chunks, like `compute_poles`:
-    O(M) time, O(N) memory beyond the triangulation. Samples on the convex hull use their
+    Native (one pass over the cells) for poles from the CGAL backend, else vectorised over the
+    4M (sample, tetrahedron) incidences in chunks, like `compute_poles`: O(M) time, O(N) memory
+    beyond the triangulation. Samples on the convex hull use their
     pole vector (the average outer hull normal); their p+ at infinity is never a kept pole.
     The bound is non-increasing in r (the band of near-tangent vertices narrows and
     ``(sin phi - r) / r`` falls), so the number of bad samples never grows with the
@@ -146,13 +147,16 @@ def flag_bad_poles(
     """
     r = check_threshold(threshold)
     check_choice(policy, "policy", POLICIES)
-    _check_matching(triangulation, poles)
+    if triangulation.native is not None and poles.voronoi_vertices is None:
+        _check_sizes(triangulation, poles, triangulation.n_tetrahedra)
+        lfs = np.asarray(triangulation.native.lfs_bounds(r)) if r < 1.0 else \
+            np.zeros(len(poles.vectors))
+        return _flags_from_bound(lfs, poles, r, policy)
+    centres = _matching_centres(triangulation, poles)
     pts, n = triangulation.points, len(poles.vectors)
     lfs = np.zeros(n)
     if r < 1.0:
-        for sample, _, offset, dist2 in voronoi_incidences(
-            pts, triangulation.tetrahedra, poles.voronoi_vertices
-        ):
+        for sample, _, offset, dist2 in voronoi_incidences(pts, triangulation.tetrahedra, centres):
             chunk = _sample_dist_cos(sample, offset, dist2, poles.vectors)
             np.maximum(lfs, lfs_lower_bound(*chunk, n, r), out=lfs)
     return _flags_from_bound(lfs, poles, r, policy)
@@ -172,8 +176,8 @@ def pole_incidences(
     cos : (K,) ndarray of float64
         Cosine of the angle between s->v and the pole vector of s.
     """
-    _check_matching(triangulation, poles)
-    pts, tets, centres = triangulation.points, triangulation.tetrahedra, poles.voronoi_vertices
+    centres = _matching_centres(triangulation, poles)
+    pts, tets = triangulation.points, triangulation.tetrahedra
     parts = [
         _sample_dist_cos(sample, offset, dist2, poles.vectors)
         for sample, _, offset, dist2 in voronoi_incidences(pts, tets, centres)
@@ -181,14 +185,28 @@ def pole_incidences(
     return tuple(np.concatenate(column) for column in zip(*parts, strict=True))
 
 
-def _check_matching(triangulation: Triangulation, poles: Poles) -> None:
-    pts, tets, centres = triangulation.points, triangulation.tetrahedra, poles.voronoi_vertices
-    if len(centres) != len(tets) or len(poles.vectors) != len(pts):
+def _check_sizes(triangulation: Triangulation, poles: Poles, n_tetrahedra: int) -> None:
+    highest = max(int(poles.positive_index.max(initial=-1)), int(poles.negative_index.max(initial=-1)))
+    if len(poles.vectors) != len(triangulation.points) or highest >= n_tetrahedra:
         raise ValueError(
-            f"poles must come from this triangulation ({len(pts)} points, {len(tets)} "
-            f"tetrahedra); got poles for {len(poles.vectors)} points and {len(centres)} "
-            "tetrahedra"
+            f"poles must come from this triangulation ({len(triangulation.points)} points, "
+            f"{n_tetrahedra} tetrahedra); got poles for {len(poles.vectors)} points and "
+            f"tetrahedron ids up to {highest}"
         )
+
+
+def _matching_centres(triangulation: Triangulation, poles: Poles) -> np.ndarray:
+    """The (M, 3) Voronoi vertices of `triangulation`, checked against `poles`."""
+    centres = poles.voronoi_vertices
+    if centres is None:
+        centres = circumcentres(triangulation.points, triangulation.tetrahedra)
+    _check_sizes(triangulation, poles, len(centres))
+    if len(centres) != triangulation.n_tetrahedra:
+        raise ValueError(
+            f"poles must come from this triangulation ({triangulation.n_tetrahedra} "
+            f"tetrahedra); got poles with {len(centres)} Voronoi vertices"
+        )
+    return centres
 
 
 def _sample_dist_cos(sample, offset, dist2, vectors):

@@ -63,13 +63,4 @@ def pole_feature_sizes(poles: Poles, pole_indices: np.ndarray) -> np.ndarray:
         Over the samples claiming each pole (as p+ or p-), the smallest of their finite polar
         radii; inf when no claiming sample has one.
     """
-    per_sample = np.fmin(poles.radii[:, 0], poles.radii[:, 1])
-    per_sample = np.where(np.isfinite(per_sample), per_sample, np.inf)
-    out = np.full(len(pole_indices), np.inf)
-    for index in (poles.positive_index, poles.negative_index):
-        claimed = index >= 0
-        where = np.searchsorted(pole_indices, index[claimed])
-        where = np.minimum(where, max(len(pole_indices) - 1, 0))
-        hit = pole_indices[where] == index[claimed] if len(pole_indices) else where < 0
-        np.minimum.at(out, where[hit], per_sample[claimed][hit])
-    return out
+    return poles.pole_table(pole_indices).feature_sizes

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -16,11 +17,12 @@ class Poles:
 
     Attributes
     ----------
-    voronoi_vertices : (M, 3) ndarray of float64
-        Circumcentre of each Delaunay tetrahedron (NaN for flat ones).
     positive_index, negative_index : (N,) ndarray of int64
-        Tetrahedron whose circumcentre is the sample's first pole p+ / second pole p-;
-        -1 when that pole is at infinity (p+ of a hull sample) or absent.
+        Tetrahedron (row of ``Triangulation.tetrahedra``) whose circumcentre is the sample's
+        first pole p+ / second pole p-; -1 when that pole is at infinity (p+ of a hull sample)
+        or absent.
+    positive, negative : (N, 3) ndarray of float64
+        Positions of p+ / p-; NaN rows where the pole is at infinity or absent.
     vectors : (N, 3) ndarray of float64
         Unit pole vector n+ (toward p+; the average outer hull normal on the hull). It
         approximates the unoriented surface normal. NaN for merged duplicates.
@@ -28,43 +30,74 @@ class Poles:
         Polar radii |s p+| and |s p-|; inf for a pole at infinity, NaN when absent.
     on_hull : (N,) ndarray of bool
         Samples on the convex hull (their Voronoi cell is unbounded).
+    voronoi_vertices : (M, 3) ndarray of float64 or None
+        Circumcentre of each tetrahedron (NaN for flat ones) when the poles were computed in
+        NumPy; None from the native kernel, which never stores them.
     """
 
-    voronoi_vertices: np.ndarray
     positive_index: np.ndarray
     negative_index: np.ndarray
+    positive: np.ndarray
+    negative: np.ndarray
     vectors: np.ndarray
     radii: np.ndarray
     on_hull: np.ndarray
-
-    @property
-    def positive(self) -> np.ndarray:
-        """(N, 3) positions of p+; NaN rows where p+ is at infinity or absent."""
-        return _positions(self.voronoi_vertices, self.positive_index)
-
-    @property
-    def negative(self) -> np.ndarray:
-        """(N, 3) positions of p-; NaN rows where p- is absent."""
-        return _positions(self.voronoi_vertices, self.negative_index)
+    voronoi_vertices: np.ndarray | None = None
 
     def finite_pole_indices(self) -> np.ndarray:
         """Distinct tetrahedra whose circumcentres are finite poles, (P,) int64 sorted."""
         both = np.concatenate([self.positive_index, self.negative_index])
         return np.unique(both[both >= 0])
 
+    def pole_table(self, pole_indices: np.ndarray) -> PoleTable:
+        """Centres, radii, feature sizes and a claiming sample of the poles `pole_indices`.
 
-def _positions(centres: np.ndarray, index: np.ndarray) -> np.ndarray:
-    out = np.full((len(index), 3), np.nan)
-    ok = index >= 0
-    out[ok] = centres[index[ok]]
-    return out
+        Parameters
+        ----------
+        pole_indices : (P,) ndarray of int64
+            Sorted distinct tetrahedra whose circumcentres are poles of some sample.
+
+        Returns
+        -------
+        PoleTable
+        """
+        centres = np.full((len(pole_indices), 3), np.nan)
+        radii = np.full(len(pole_indices), np.nan)
+        sizes = np.full(len(pole_indices), np.inf)
+        anchors = np.full(len(pole_indices), -1, dtype=np.int64)
+        per_sample = np.fmin(self.radii[:, 0], self.radii[:, 1])
+        per_sample = np.where(np.isfinite(per_sample), per_sample, np.inf)
+        for k, (index, position) in enumerate(
+            ((self.positive_index, self.positive), (self.negative_index, self.negative))
+        ):
+            claimed = np.flatnonzero(index >= 0)
+            where = np.searchsorted(pole_indices, index[claimed])
+            where = np.minimum(where, max(len(pole_indices) - 1, 0))
+            hit = pole_indices[where] == index[claimed] if len(pole_indices) else where < 0
+            rows, slots = claimed[hit], where[hit]
+            centres[slots] = position[rows]
+            radii[slots] = self.radii[rows, k]
+            anchors[slots] = rows
+            np.minimum.at(sizes, slots, per_sample[rows])
+        return PoleTable(centres, radii, sizes, anchors)
+
+
+class PoleTable(NamedTuple):
+    """Per pole: its centre (P, 3), its radius (P,), the local feature size estimate (P,) (the
+    smallest finite polar radius of the samples claiming it; inf if none) and one claiming
+    sample (P,) int64, a vertex of its Delaunay tetrahedron."""
+
+    centres: np.ndarray
+    radii: np.ndarray
+    feature_sizes: np.ndarray
+    anchors: np.ndarray
 
 
 def compute_poles(triangulation: Triangulation) -> Poles:
     """Compute the poles p+ and p- of every sample of a Delaunay triangulation.
 
     p+ is the Voronoi vertex of the sample's cell farthest from it; p- is the farthest one
-    with a negative projection on the pole vector n+ = p+ - s. A sample on the convex hull has
+    with a non-positive projection on the pole vector n+ = p+ - s. A sample on the convex hull has
     an unbounded cell: p+ lies at infinity and n+ is the average outer normal of the hull
     triangles around it (Amenta, Bern & Kamvysselis 1998).
 
@@ -79,14 +112,18 @@ def compute_poles(triangulation: Triangulation) -> Poles:
 
     Notes
     -----
-    Vectorised over the 4M (sample, tetrahedron) incidences, in chunks of about a million
-    tetrahedra: O(M) time, O(M) memory for the circumcentres and O(N) for the rest.
+    With the CGAL backend one native pass over the cells finds p+ and a second p-: O(M) time
+    and O(N) memory beyond the triangulation. Otherwise (SciPy) it is vectorised over the 4M
+    (sample, tetrahedron) incidences, in chunks of about a million tetrahedra: O(M) memory for
+    the circumcentres. Equally far candidates may be decided differently by the two paths.
 
     References
     ----------
     N. Amenta, M. Bern, M. Kamvysselis, "A new Voronoi-based surface reconstruction
     algorithm", SIGGRAPH 1998.
     """
+    if triangulation.native is not None:
+        return _native_poles(triangulation)
     pts = triangulation.points
     tets = triangulation.tetrahedra
     n = len(pts)
@@ -106,7 +143,7 @@ def compute_poles(triangulation: Triangulation) -> Poles:
     negative = _Farthest(n)
     for sample, tet, offset, dist2 in voronoi_incidences(pts, tets, centres):
         side = np.einsum("ij,ij->i", offset, vectors[sample])
-        negative.update(sample, tet, dist2, side < 0)
+        negative.update(sample, tet, dist2, side <= 0)
     negative_index = negative.tet
 
     radii = np.full((n, 2), np.nan)
@@ -114,7 +151,24 @@ def compute_poles(triangulation: Triangulation) -> Poles:
     for k, index in enumerate((positive_index, negative_index)):
         ok = index >= 0
         radii[ok, k] = np.linalg.norm(centres[index[ok]] - pts[ok], axis=1)
-    return Poles(centres, positive_index, negative_index, vectors, radii, on_hull)
+    return Poles(positive_index, negative_index, _positions(centres, positive_index),
+                 _positions(centres, negative_index), vectors, radii, on_hull, centres)
+
+
+def _native_poles(triangulation: Triangulation) -> Poles:
+    out = triangulation.native.poles()
+    return Poles(
+        np.asarray(out["positive_index"]), np.asarray(out["negative_index"]),
+        np.asarray(out["positive"]), np.asarray(out["negative"]), np.asarray(out["vectors"]),
+        np.asarray(out["radii"]), np.asarray(out["on_hull"]).astype(bool),
+    )
+
+
+def _positions(centres: np.ndarray, index: np.ndarray) -> np.ndarray:
+    out = np.full((len(index), 3), np.nan)
+    ok = index >= 0
+    out[ok] = centres[index[ok]]
+    return out
 
 
 class _Farthest:

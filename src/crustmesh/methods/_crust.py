@@ -6,7 +6,7 @@ import numpy as np
 
 from ..delaunay import Triangulation, native_module, use_parallel
 from ..poles import Poles
-from ..poles._merge import merge_poles, pole_feature_sizes
+from ..poles import merge_poles
 
 #: Default `merge_tolerance` of the crust: on the analytic shapes and the shared data it adds
 #: about 0.1% candidate triangles and removes none, and the filtered meshes keep their topology.
@@ -26,7 +26,7 @@ def crust_triangles(
     triangulation : Triangulation
         Delaunay triangulation of the samples (its backend is used again here).
     poles : Poles
-        The samples' poles; ``poles.voronoi_vertices`` holds every tetrahedron's circumcentre.
+        The samples' poles.
     pole_tetrahedra : (P,) ndarray of int64
         Sorted distinct tetrahedra whose circumcentres are the finite poles to add.
     merge_tolerance : float
@@ -54,13 +54,10 @@ def crust_triangles(
     """
     vm = triangulation.vertex_map
     samples = np.flatnonzero(vm == np.arange(len(vm)))
-    centres = _bounded_poles(triangulation, pole_tetrahedra, poles.voronoi_vertices)
+    table = poles.pole_table(pole_tetrahedra)
+    centres = _bounded_poles(triangulation.points, table.centres, table.anchors)
     if merge_tolerance > 0 and len(centres):
-        radii = np.linalg.norm(
-            centres - triangulation.points[triangulation.tetrahedra[pole_tetrahedra, 0]], axis=1
-        )
-        merge_radii = merge_tolerance * pole_feature_sizes(poles, pole_tetrahedra)
-        keeper = merge_poles(centres, radii, merge_radii)
+        keeper = merge_poles(centres, table.radii, merge_tolerance * table.feature_sizes)
         centres = centres[keeper == np.arange(len(keeper))]
     combined = np.concatenate([triangulation.points[samples], centres])
     if triangulation.backend == "cgal":
@@ -74,16 +71,14 @@ def crust_triangles(
     return faces, len(centres)
 
 
-def _bounded_poles(
-    triangulation: Triangulation, pole_tetrahedra: np.ndarray, centres: np.ndarray
-) -> np.ndarray:
-    pts = triangulation.points
+def _bounded_poles(pts: np.ndarray, centres: np.ndarray, anchors: np.ndarray) -> np.ndarray:
+    """Poles (P, 3) farther than two diagonals from the box centre moved toward their sample."""
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     middle, limit = (lo + hi) / 2, 2.0 * np.linalg.norm(hi - lo)
-    poles = centres[pole_tetrahedra].copy()
+    poles = centres.copy()
     far = np.linalg.norm(poles - middle, axis=1) > limit
     if far.any():
-        anchor = pts[triangulation.tetrahedra[pole_tetrahedra[far], 0]]
+        anchor = pts[anchors[far]]
         ray = poles[far] - anchor
         # Solve |anchor + t * ray - middle| = limit for t in (0, 1).
         rel = anchor - middle

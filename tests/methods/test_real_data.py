@@ -22,7 +22,7 @@ def test_crust_on_real_point_sets(shared_file, name, n_points, n_duplicates):
     assert d.n_points == n_points and d.n_duplicates == n_duplicates
     # A closed surface triangulation has about 2 triangles per vertex; the raw crust keeps a
     # few more (it is not yet filtered), never far fewer.
-    assert 1.8 * n_points <= d.n_crust_triangles <= 4.0 * n_points
+    assert 1.8 * n_points <= d.n_candidates <= 4.0 * n_points
     used = np.unique(mesh.faces)
     assert len(used) >= 0.97 * n_points
     assert d.n_poles <= 2 * n_points

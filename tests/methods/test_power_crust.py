@@ -8,7 +8,7 @@ from scipy.spatial import cKDTree
 
 from crustmesh import BackendUnavailableError, DegenerateInputError, datasets
 from crustmesh.quality import mesh_topology
-from crustmesh.reconstruct._power_crust import STAGES, PowerCrustResult, power_crust
+from crustmesh.methods._power_crust import STAGES, PowerCrustResult, power_crust
 
 N = 20000
 SHAPES = ("sphere", "torus", "knot")
@@ -359,8 +359,7 @@ def test_native_kernel_validates_its_input(native):
 
 
 def test_missing_native_module_says_how_to_get_it(monkeypatch):
-    # (crustmesh.reconstruct is also the name of a function, so import the module by path.)
-    module = importlib.import_module("crustmesh.reconstruct._power_crust")
+    module = importlib.import_module("crustmesh.methods._power_crust")
     monkeypatch.setattr(module, "native_module", lambda: None)
     with pytest.raises(BackendUnavailableError, match="libcgal-dev"):
         power_crust(datasets.sphere(50, rng=0).points)

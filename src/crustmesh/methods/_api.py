@@ -18,7 +18,7 @@ from ..poles import POLICIES, compute_poles, flag_bad_poles
 
 logger = logging.getLogger(__name__)
 
-METHODS = ("crust", "powercrust")
+METHODS = ("crust", "cocone", "powercrust")
 #: Relative noise (`NoiseEstimate.relative`) above which an open crust gets a warning: the
 #: clean shared data measure at most 0.08 except at sharp edges and on the sparse knot.pts.
 NOISY = 0.2
@@ -27,7 +27,7 @@ FILTERS = ("umbrella", "none")
 
 def reconstruct(
     points: ArrayLike,
-    method: Literal["crust", "powercrust"] = "crust",
+    method: Literal["crust", "cocone", "powercrust"] = "crust",
     *,
     filter: Literal["umbrella", "none"] | None = "umbrella",
     noise_threshold: float = 0.6,
@@ -44,20 +44,24 @@ def reconstruct(
     ----------
     points : (N, 3) array_like of float
         Samples of a surface, in any units; exact duplicates are merged and counted.
-    method : {"crust", "powercrust"}
+    method : {"crust", "cocone", "powercrust"}
         "crust": Delaunay triangles of samples and poles between samples (Amenta, Bern &
-        Kamvysselis), the mesh's vertices are the input points. "powercrust": the boundary of
+        Kamvysselis), the mesh's vertices are the input points. "cocone": the Delaunay
+        triangles whose dual Voronoi edge meets the cocones of their vertices (Amenta, Choi,
+        Dey & Leekha): one triangulation instead of two, same vertices, same filter.
+        "powercrust": the boundary of
         the union of inner polar balls' power cells (Amenta, Choi & Kolluri); its vertices are
         power-diagram vertices near the surface, and ``mesh.medial_axis`` holds the power shape.
         Default: "crust".
     filter : {"umbrella", "none"} or None
-        For the crust: "umbrella" turns the candidate triangles into a manifold, oriented
+        For the crust and the cocone: "umbrella" turns the candidate triangles into a manifold, oriented
         surface (`crustmesh.filtering.filter_crust`); None or "none" returns the raw crust
         (unoriented, possibly non-manifold). Default: "umbrella".
     noise_threshold : float
         Bad-pole threshold r > 0 (Power Crust's ``-R``): a sample whose Voronoi cell is not long
         and skinny under r has bad poles, which are left out of the crust's second
-        triangulation and of the power crust. r >= 1 turns the test off. Default: 0.6.
+        triangulation and of the power crust (the cocone reads only the pole vectors). r >= 1
+        turns the test off. Default: 0.6.
     bad_pole_policy : {"second", "both"}
         Poles left out at a bad sample. Default: "second".
     max_angle_deg : float
@@ -155,28 +159,42 @@ def reconstruct(
         )
         return mesh
 
-    from ._crust import CRUST_MERGE_TOLERANCE, crust_triangles
-
-    if merge_tolerance is None:
-        merge_tolerance = CRUST_MERGE_TOLERANCE
-
     with timer.stage("delaunay"):
         tri = delaunay_tetrahedra(pts, backend=backend)
+    n_tetrahedra = tri.n_tetrahedra
     with timer.stage("poles"):
         poles = compute_poles(tri)
-        bad = flag_bad_poles(tri, poles, threshold, policy=bad_pole_policy)
-    with timer.stage("crust"):
-        faces, n_inserted = crust_triangles(tri, poles, bad.kept_pole_indices, merge_tolerance)
-    n_crust = len(faces)
+    counts: dict = {}
+    if method == "cocone":
+        from ._cocone import cocone_triangles
+
+        with timer.stage("cocone"):
+            faces = cocone_triangles(tri, poles)
+        tri.release()
+        bad = None
+    else:
+        from ._crust import CRUST_MERGE_TOLERANCE, crust_triangles
+
+        with timer.stage("poles"):
+            bad = flag_bad_poles(tri, poles, threshold, policy=bad_pole_policy)
+        tri.release()
+        with timer.stage("crust"):
+            faces, n_inserted = crust_triangles(
+                tri, poles, bad.kept_pole_indices,
+                CRUST_MERGE_TOLERANCE if merge_tolerance is None else merge_tolerance,
+            )
+        counts = {"n_poles": bad.n_poles, "n_merged_poles": bad.n_poles - n_inserted,
+                  "n_bad_poles": bad.n_dropped}
+    n_candidates = len(faces)
     vertex_data = {
         "pole_vector": poles.vectors,
         "polar_radius": poles.radii,
         "pole_positive": poles.positive,
         "pole_negative": poles.negative,
         "on_hull": poles.on_hull,
-        "bad_pole": bad.bad,
-        "lfs_bound": bad.lfs_bound,
     }
+    if bad is not None:
+        vertex_data.update(bad_pole=bad.bad, lfs_bound=bad.lfs_bound)
     filtered: dict = {}
     if filter_name == "umbrella":
         from ..filtering import filter_crust
@@ -198,22 +216,20 @@ def reconstruct(
         if noise_level > NOISY:
             warnings.append(
                 f"the samples look noisy (local fits miss them by about {noise_level:.2f} x the "
-                "sample spacing; sharp edges do that too) and the crust has "
-                f"{topology_fields['n_boundary_edges']} boundary edges: the crust needs "
+                f"sample spacing; sharp edges do that too) and the {method} has "
+                f"{topology_fields['n_boundary_edges']} boundary edges: the {method} needs "
                 "noise-free samples; for noise, denoise=2 or method='powercrust' help"
             )
-            logger.warning("crust: %s", warnings[-1])
+            logger.warning("%s: %s", method, warnings[-1])
 
     diagnostics = Diagnostics(
         method=method,
         backend=tri.backend,
         n_points=len(pts),
         n_duplicates=tri.n_duplicates,
-        n_tetrahedra=len(tri.tetrahedra),
-        n_poles=bad.n_poles,
-        n_merged_poles=bad.n_poles - n_inserted,
-        n_bad_poles=bad.n_dropped,
-        n_crust_triangles=n_crust,
+        n_tetrahedra=n_tetrahedra,
+        **counts,
+        n_candidates=n_candidates,
         n_faces=len(faces),
         **filtered,
         **topology_fields,

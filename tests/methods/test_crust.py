@@ -28,7 +28,7 @@ def test_raw_crust_uses_the_samples_and_hugs_the_surface(make, merge_tolerance):
     assert far.max() <= 2 * spacing(sample.points)
     d = mesh.diagnostics
     assert d.n_points == 20000 and d.n_duplicates == 0
-    assert d.n_crust_triangles == len(mesh.faces) > 1.9 * 20000
+    assert d.n_candidates == len(mesh.faces) > 1.9 * 20000
     assert set(d.timings) >= {"delaunay", "poles", "crust"}
 
 
@@ -71,7 +71,7 @@ def test_mesh_carries_pole_data():
     assert mesh.vertex_data["pole_vector"].shape == (2000, 3)
     assert mesh.vertex_data["polar_radius"].shape == (2000, 2)
     text = repr(mesh.diagnostics)
-    assert "n_crust_triangles" in text and "timings" in text
+    assert "n_candidates" in text and "timings" in text
     assert mesh.diagnostics.as_dict()["n_points"] == 2000
 
 

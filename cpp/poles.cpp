@@ -1,0 +1,175 @@
+#include "poles.hpp"
+
+#include <cmath>
+
+#include "interrupt.hpp"
+
+namespace crustmesh {
+
+namespace {
+
+// The usable circumcentre of a finite cell: false for exactly flat cells and for centres beyond
+// options.far_limit.
+bool usable_centre(const CanonicalCell& cell, const PoleOptions& options, Vec3& centre) {
+  if (!cell_centre(cell, centre)) return false;
+  if (std::isfinite(options.far_limit)) {
+    const Vec3 off = sub(centre, options.middle);
+    if (dot(off, off) > options.far_limit * options.far_limit) return false;
+  }
+  return true;
+}
+
+// The unit outer normal of the hull facet of infinite cell c, and its three sample ranks.
+bool hull_facet(const Delaunay& dt, const Delaunay::Cell_handle& c, Vec3& normal,
+                std::int64_t (&ids)[3]) {
+  const int inf = c->index(dt.infinite_vertex());
+  Vec3 p[3];
+  int m = 0;
+  for (int k = 0; k < 4; ++k) {
+    if (k == inf) continue;
+    const Point& q = c->vertex(k)->point();
+    p[m] = {q.x(), q.y(), q.z()};
+    ids[m++] = c->vertex(k)->info();
+  }
+  Vec3 n = cross(sub(p[1], p[0]), sub(p[2], p[0]));
+  const double len = norm(n);
+  if (!(len > 0.0)) return false;
+  // Outward: away from the finite cell on the other side.
+  const auto inside = c->neighbor(inf);
+  const Point& o = inside->vertex(inside->index(c))->point();
+  if (dot(n, sub(Vec3{o.x(), o.y(), o.z()}, p[0])) > 0.0) n = scaled(n, -1.0);
+  normal = scaled(n, 1.0 / len);
+  return true;
+}
+
+}  // namespace
+
+SamplePoles compute_poles(const SampleTriangulation& st, const PoleOptions& options) {
+  const Delaunay& dt = st.dt();
+  const std::size_t n = st.n_samples();
+  const auto ns = static_cast<std::int64_t>(n);
+  SamplePoles out;
+  out.first_cell.assign(n, -1);
+  out.second_cell.assign(n, -1);
+  out.first.assign(n, Vec3{0.0, 0.0, 0.0});
+  out.second.assign(n, Vec3{0.0, 0.0, 0.0});
+  out.first_d2.assign(n, -1.0);
+  out.second_d2.assign(n, -1.0);
+  out.vector.assign(n, Vec3{0.0, 0.0, 0.0});
+  out.on_hull.assign(n, 0);
+  std::vector<Delaunay::Cell_handle> first_of(n), second_of(n);
+  InterruptPoller poller;
+
+  // Hull samples: the sum of the unit outer normals around them; p+ at infinity.
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
+    if (!dt.is_infinite(c)) continue;
+    Vec3 normal;
+    std::int64_t ids[3];
+    if (!hull_facet(dt, c, normal, ids)) continue;
+    for (const std::int64_t s : ids) {
+      if (s >= ns) continue;
+      out.on_hull[s] = 1;
+      out.vector[s] = add(out.vector[s], normal);
+    }
+  }
+  for (std::size_t s = 0; s < n; ++s) {
+    if (out.on_hull[s]) out.first_d2[s] = std::numeric_limits<double>::infinity();
+  }
+
+  const auto better = [](double d2, const Delaunay::Cell_handle& c, double best_d2,
+                         const Delaunay::Cell_handle& best) {
+    return d2 > best_d2 || (d2 == best_d2 && best != Delaunay::Cell_handle() &&
+                            cell_key(c) < cell_key(best));
+  };
+  // p+: the farthest Voronoi vertex of each bounded cell.
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
+    poller.tick();
+    const CanonicalCell cell = canonical_cell(c);
+    Vec3 centre;
+    if (!usable_centre(cell, options, centre)) {
+      ++out.n_unreliable_centres;
+      continue;
+    }
+    for (int k = 0; k < 4; ++k) {
+      const std::int64_t s = cell.info[k];
+      if (s >= ns || out.on_hull[s]) continue;
+      const Vec3 d = sub(centre, cell.point[k]);
+      const double d2 = dot(d, d);
+      if (better(d2, c, out.first_d2[s], first_of[s])) {
+        out.first_d2[s] = d2;
+        out.first[s] = centre;
+        first_of[s] = c;
+      }
+    }
+  }
+  // Unit pole vectors: toward p+, or the normalised normal sum on the hull.
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
+    const std::int64_t s = v->info();
+    if (s >= ns) continue;
+    if (out.on_hull[s]) {
+      const double len = norm(out.vector[s]);
+      out.vector[s] = len > 0.0 ? scaled(out.vector[s], 1.0 / len) : Vec3{0.0, 0.0, 0.0};
+    } else if (first_of[s] != Delaunay::Cell_handle()) {
+      out.first_cell[s] = first_of[s]->info();
+      const Point& p = v->point();
+      const Vec3 d = sub(out.first[s], Vec3{p.x(), p.y(), p.z()});
+      const double len = norm(d);
+      out.vector[s] = len > 0.0 ? scaled(d, 1.0 / len) : Vec3{0.0, 0.0, 0.0};
+    }
+  }
+  // p-: the farthest Voronoi vertex on the other side of the pole vector (cos <= 0).
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
+    poller.tick();
+    const CanonicalCell cell = canonical_cell(c);
+    Vec3 centre;
+    if (!usable_centre(cell, options, centre)) continue;
+    for (int k = 0; k < 4; ++k) {
+      const std::int64_t s = cell.info[k];
+      if (s >= ns || out.vector[s] == Vec3{0.0, 0.0, 0.0}) continue;
+      const Vec3 d = sub(centre, cell.point[k]);
+      if (dot(d, out.vector[s]) > 0.0) continue;
+      const double d2 = dot(d, d);
+      if (better(d2, c, out.second_d2[s], second_of[s])) {
+        out.second_d2[s] = d2;
+        out.second[s] = centre;
+        second_of[s] = c;
+      }
+    }
+  }
+  for (std::size_t s = 0; s < n; ++s) {
+    if (second_of[s] != Delaunay::Cell_handle()) out.second_cell[s] = second_of[s]->info();
+  }
+  return out;
+}
+
+std::vector<double> lfs_lower_bounds(const SampleTriangulation& st, const SamplePoles& poles,
+                                     double r, const PoleOptions& options) {
+  const std::size_t n = st.n_samples();
+  const auto ns = static_cast<std::int64_t>(n);
+  std::vector<double> bound(n, 0.0);
+  if (!(r < 1.0)) return bound;
+  const double band = std::cos(2.0 * r);
+  const Delaunay& dt = st.dt();
+  InterruptPoller poller;
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
+    poller.tick();
+    const CanonicalCell cell = canonical_cell(c);
+    Vec3 centre;
+    if (!usable_centre(cell, options, centre)) continue;
+    for (int k = 0; k < 4; ++k) {
+      const std::int64_t s = cell.info[k];
+      if (s >= ns) continue;
+      const Vec3 d = sub(centre, cell.point[k]);
+      const double d2 = dot(d, d);
+      if (!(d2 > 0.0)) continue;
+      const double dist = std::sqrt(d2);
+      const double cos_phi = dot(d, poles.vector[s]) / dist;
+      if (!(cos_phi > -band && cos_phi < band)) continue;
+      const double value = dist / r * (std::sqrt(std::max(0.0, 1.0 - cos_phi * cos_phi)) - r);
+      if (value > bound[s]) bound[s] = value;
+    }
+  }
+  return bound;
+}
+
+}  // namespace crustmesh

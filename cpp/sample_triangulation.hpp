@@ -1,0 +1,71 @@
+// The Delaunay triangulation of the samples, kept native between the stages that read it
+// (poles, cocone, export to NumPy). Samples are ranked along CGAL's spatial sort (the order they
+// are inserted in), so per-sample arrays indexed by rank are read roughly in the order the cells
+// are visited; vertex info is the rank, or n_samples + k for the k-th extra site. Finite cells
+// carry their id 0..n_cells-1 (iteration order) in their info, infinite cells -1.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "triangulation.hpp"
+#include "vec3.hpp"
+
+namespace crustmesh {
+
+class SampleTriangulation {
+ public:
+  // Triangulates the rows `rows` (distinct points) of the row-major buffer `xyz` with
+  // `n_rows` rows, plus `extra` sites (row-major, `n_extra` of them) that are not samples.
+  // Throws std::invalid_argument on a non-finite coordinate or a row outside [0, n_rows), and
+  // std::domain_error when the points span less than 3D.
+  SampleTriangulation(const double* xyz, std::size_t n_rows, const std::int64_t* rows,
+                      std::size_t n_samples, const double* extra, std::size_t n_extra,
+                      bool parallel);
+
+  std::size_t n_rows() const { return n_rows_; }
+  std::size_t n_samples() const { return row_of_rank_.size(); }
+  std::size_t n_cells() const { return n_cells_; }
+  bool released() const { return dt_ == nullptr; }
+  // Input row of each sample rank.
+  const std::vector<std::int64_t>& row_of_rank() const { return row_of_rank_; }
+  // The triangulation; throws std::logic_error after release().
+  const Delaunay& dt() const;
+  // Whether vertex handle v is a sample (not infinite, not an extra site).
+  bool is_sample(const Delaunay::Vertex_handle& v) const {
+    return !dt_->is_infinite(v) && v->info() < static_cast<std::int64_t>(n_samples());
+  }
+  // Finite cells as input rows (m, 4), positively oriented, and the neighbour across the face
+  // opposite each vertex (m, 4), -1 for the infinite side. Extra sites are rows n_rows + k.
+  std::vector<std::int64_t> tetrahedra() const;
+  std::vector<std::int64_t> neighbours() const;
+  // Frees the triangulation (the rank order stays).
+  void release() { dt_.reset(); }
+
+ private:
+  std::size_t n_rows_ = 0, n_cells_ = 0;
+  std::vector<std::int64_t> row_of_rank_;
+  std::unique_ptr<Delaunay> dt_;
+};
+
+// A cell's four vertices in decreasing info order, with their positions: the circumcentre
+// computed from them does not depend on which vertex CGAL stores first. (Decreasing, not
+// increasing: measured, centres computed from the lowest-ranked vertex made the regular
+// triangulation of the poles 1.3 to 8 times slower, with far more exact fallbacks.)
+struct CanonicalCell {
+  std::array<std::int64_t, 4> info;
+  std::array<Vec3, 4> point;
+};
+CanonicalCell canonical_cell(const Delaunay::Cell_handle& c);
+
+// The circumcentre of a finite cell from its canonical vertex order; false as `circumcentre`.
+inline bool cell_centre(const CanonicalCell& cell, Vec3& out) {
+  return circumcentre(cell.point[0], cell.point[1], cell.point[2], cell.point[3], out);
+}
+
+// The sorted vertex infos of a cell: a name for it that does not depend on memory addresses.
+std::array<std::int64_t, 4> cell_key(const Delaunay::Cell_handle& c);
+
+}  // namespace crustmesh
