@@ -18,8 +18,8 @@ from .errors import (
     WriteError,
 )
 from .io import read_mesh, read_points, write_mesh, write_points
-from .poles import Poles, compute_poles
 from .methods import reconstruct
+from .poles import Poles, compute_poles
 
 try:
     __version__ = version("crustmesh")

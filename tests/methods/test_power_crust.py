@@ -7,8 +7,8 @@ import pytest
 from scipy.spatial import cKDTree
 
 from crustmesh import BackendUnavailableError, DegenerateInputError, datasets
-from crustmesh.quality import mesh_topology
 from crustmesh.methods._power_crust import STAGES, PowerCrustResult, power_crust
+from crustmesh.quality import mesh_topology
 
 N = 20000
 SHAPES = ("sphere", "torus", "knot")

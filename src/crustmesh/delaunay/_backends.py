@@ -133,7 +133,7 @@ def _first_copies(pts: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
 
 
 def _cgal(pts: np.ndarray, rows: np.ndarray):
-    """The native triangulation of ``pts[rows]`` (distinct rows)."""
+    """Triangulate ``pts[rows]`` (distinct rows) natively."""
     native = native_module()
     try:
         return native.SampleTriangulation(pts, rows, None, use_parallel())

@@ -54,9 +54,9 @@ def reconstruct(
         power-diagram vertices near the surface, and ``mesh.medial_axis`` holds the power shape.
         Default: "crust".
     filter : {"umbrella", "none"} or None
-        For the crust and the cocone: "umbrella" turns the candidate triangles into a manifold, oriented
-        surface (`crustmesh.filtering.filter_crust`); None or "none" returns the raw crust
-        (unoriented, possibly non-manifold). Default: "umbrella".
+        For the crust and the cocone: "umbrella" turns the candidate triangles into a
+        manifold, oriented surface (`crustmesh.filtering.filter_crust`); None or "none" returns
+        the raw candidates (unoriented, possibly non-manifold). Default: "umbrella".
     noise_threshold : float
         Bad-pole threshold r > 0 (Power Crust's ``-R``): a sample whose Voronoi cell is not long
         and skinny under r has bad poles, which are left out of the crust's second

@@ -1,5 +1,4 @@
-"""The Cocone's candidate triangles: Delaunay triangles whose dual Voronoi edge meets the
-cocones of their three vertices (Amenta, Choi, Dey & Leekha 2000)."""
+"""The Cocone's candidates: Delaunay triangles whose dual Voronoi edge meets three cocones."""
 
 from __future__ import annotations
 

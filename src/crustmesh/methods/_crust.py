@@ -5,8 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..delaunay import Triangulation, native_module, use_parallel
-from ..poles import Poles
-from ..poles import merge_poles
+from ..poles import Poles, merge_poles
 
 #: Default `merge_tolerance` of the crust: on the analytic shapes and the shared data it adds
 #: about 0.1% candidate triangles and removes none, and the filtered meshes keep their topology.

@@ -186,7 +186,8 @@ def pole_incidences(
 
 
 def _check_sizes(triangulation: Triangulation, poles: Poles, n_tetrahedra: int) -> None:
-    highest = max(int(poles.positive_index.max(initial=-1)), int(poles.negative_index.max(initial=-1)))
+    highest = max(int(poles.positive_index.max(initial=-1)),
+                  int(poles.negative_index.max(initial=-1)))
     if len(poles.vectors) != len(triangulation.points) or highest >= n_tetrahedra:
         raise ValueError(
             f"poles must come from this triangulation ({len(triangulation.points)} points, "
@@ -196,7 +197,7 @@ def _check_sizes(triangulation: Triangulation, poles: Poles, n_tetrahedra: int) 
 
 
 def _matching_centres(triangulation: Triangulation, poles: Poles) -> np.ndarray:
-    """The (M, 3) Voronoi vertices of `triangulation`, checked against `poles`."""
+    """Return the (M, 3) Voronoi vertices of `triangulation`, checked against `poles`."""
     centres = poles.voronoi_vertices
     if centres is None:
         centres = circumcentres(triangulation.points, triangulation.tetrahedra)

@@ -83,9 +83,11 @@ class Poles:
 
 
 class PoleTable(NamedTuple):
-    """Per pole: its centre (P, 3), its radius (P,), the local feature size estimate (P,) (the
-    smallest finite polar radius of the samples claiming it; inf if none) and one claiming
-    sample (P,) int64, a vertex of its Delaunay tetrahedron."""
+    """Per pole: centre (P, 3), radius (P,), feature size (P,) and a claiming sample (P,).
+
+    The feature size is the smallest finite polar radius of the samples claiming the pole (inf
+    if none); the claiming sample (int64) is a vertex of the pole's Delaunay tetrahedron.
+    """
 
     centres: np.ndarray
     radii: np.ndarray
