@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "filtering.hpp"
+#include "union_find.hpp"
 
 namespace crustmesh {
 namespace filtering {
@@ -74,22 +75,6 @@ inline bool traverses(const Index* faces, Index f, Index x, Index y) {
   return false;
 }
 
-struct UnionFind {
-  std::vector<Index> parent;
-  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  Index find(Index x) {
-    while (parent[x] != x) {
-      parent[x] = parent[parent[x]];
-      x = parent[x];
-    }
-    return x;
-  }
-  void unite(Index a, Index b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
 
 }  // namespace
 

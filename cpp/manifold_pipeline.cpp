@@ -5,34 +5,13 @@
 #include <numeric>
 
 #include "filtering.hpp"
+#include "stopwatch.hpp"
+#include "union_find.hpp"
 
 namespace crustmesh {
 namespace filtering {
 
 namespace {
-
-class Stopwatch {
- public:
-  explicit Stopwatch(std::vector<std::pair<std::string, double>>& out) : out_(out) { reset(); }
-  void lap(const char* name) {
-    const auto now = std::chrono::steady_clock::now();
-    out_.emplace_back(name, std::chrono::duration<double>(now - last_).count());
-    last_ = now;
-  }
-  void reset() { last_ = std::chrono::steady_clock::now(); }
-
- private:
-  std::vector<std::pair<std::string, double>>& out_;
-  std::chrono::steady_clock::time_point last_;
-};
-
-Index find_root(std::vector<Index>& parent, Index x) {
-  while (parent[x] != x) {
-    parent[x] = parent[parent[x]];
-    x = parent[x];
-  }
-  return x;
-}
 
 // Exact duplicates (same vertex set): the first copy stays.
 void mark_duplicates(const Adjacency& adj, std::vector<std::int8_t>& state,
@@ -151,8 +130,7 @@ FilterOutput run_filter(const double* points, std::size_t n_vertices, const Inde
   }
   clock.lap("cleanup");
   // Holes filled: edge-connected groups of kept completion faces.
-  std::vector<Index> parent(n_faces);
-  std::iota(parent.begin(), parent.end(), 0);
+  UnionFind groups(n_faces);
   std::vector<std::uint8_t> filled(n_faces, 0);
   for (std::size_t f = 0; f < n_faces; ++f) filled[f] = in_mesh[f] && !agreed[f];
   for (std::size_t e = 0; e < adj.edge_a.size(); ++e) {
@@ -161,11 +139,11 @@ FilterOutput run_filter(const double* points, std::size_t n_vertices, const Inde
       const Index g = adj.ef[i];
       if (!filled[g]) continue;
       if (first < 0) first = g;
-      else parent[find_root(parent, g)] = find_root(parent, first);
+      else groups.unite(g, first);
     }
   }
   for (std::size_t f = 0; f < n_faces; ++f) {
-    if (filled[f] && find_root(parent, static_cast<Index>(f)) == static_cast<Index>(f)) {
+    if (filled[f] && groups.find(static_cast<Index>(f)) == static_cast<Index>(f)) {
       ++out.n_holes_filled;
     }
   }

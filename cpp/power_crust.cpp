@@ -1,7 +1,8 @@
-// The Power Crust (Amenta, Choi, Kolluri 2001) on CGAL: Delaunay poles of the samples bounded by
-// eight box corners, the regular triangulation of the poles weighted by their squared polar
-// radii, the greedy inside/outside labelling of the poles, then the power crust (power-diagram
-// faces between inner and outer poles) and the power shape (simplices joining inner poles).
+// The Power Crust (Amenta, Choi, Kolluri 2001) on CGAL, in stages: the samples' Delaunay poles
+// bounded by eight box corners (the shared pole kernel), the selection and merging of the polar
+// balls, their regular triangulation (weights: squared polar radii), the greedy inside/outside
+// labelling, then the power crust (power-diagram faces between inner and outer poles) and the
+// power shape (simplices joining inner poles).
 #include "power_crust.hpp"
 
 #include <CGAL/Cartesian_converter.h>
@@ -9,21 +10,21 @@
 #include <CGAL/Regular_triangulation_3.h>
 #include <CGAL/Regular_triangulation_cell_base_3.h>
 #include <CGAL/Regular_triangulation_vertex_base_3.h>
-#include <CGAL/Spatial_sort_traits_adapter_3.h>
-#include <CGAL/property_map.h>
-#include <CGAL/spatial_sort.h>
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <deque>
 #include <limits>
 #include <queue>
 #include <stdexcept>
 
+#include "interrupt.hpp"
 #include "pole_merge.hpp"
-#include "triangulation.hpp"
+#include "poles.hpp"
+#include "sample_triangulation.hpp"
+#include "stopwatch.hpp"
+#include "vec3.hpp"
 
 namespace crustmesh {
 namespace {
@@ -38,74 +39,26 @@ using RegularCb = CGAL::Triangulation_cell_base_with_info_3<
 using RegularTds = CGAL::Triangulation_data_structure_3<RegularVb, RegularCb, Concurrency>;
 using Regular = CGAL::Regular_triangulation_3<Kernel, RegularTds>;
 
-using Vec3 = std::array<double, 3>;
 using ExactKernel = CGAL::Exact_predicates_exact_constructions_kernel;
 
-// Cell info values of the Delaunay triangulation before poles get their ids.
-constexpr std::int64_t kNotPole = -1;
-constexpr std::int64_t kNoCentre = -2;
-
-class Stopwatch {
- public:
-  explicit Stopwatch(std::vector<std::pair<std::string, double>>& out) : out_(out) {}
-  void lap(const char* name) {
-    const auto now = std::chrono::steady_clock::now();
-    out_.emplace_back(name, std::chrono::duration<double>(now - last_).count());
-    last_ = now;
-  }
-
- private:
-  std::vector<std::pair<std::string, double>>& out_;
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-};
-
-inline Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-inline Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
 inline Vec3 xyz_of(const Point& p) { return {p.x(), p.y(), p.z()}; }
 
-// Circumcentre of the tetrahedron (a, b, c, d), computed relative to a so that the cancellation
-// error of a sliver stays proportional to its size. False for a tetrahedron whose floating-point
-// determinant is zero (no Voronoi vertex) or whose centre is not finite.
-bool circumcentre(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, Vec3& out) {
-  const Vec3 u = sub(b, a), v = sub(c, a), w = sub(d, a);
-  const Vec3 vw = cross(v, w), wu = cross(w, u), uv = cross(u, v);
-  const double det = dot(u, vw);
-  if (det == 0.0) return false;
-  const double uu = dot(u, u), vv = dot(v, v), ww = dot(w, w);
-  const double scale = 0.5 / det;
-  for (int k = 0; k < 3; ++k) {
-    out[k] = a[k] + (uu * vw[k] + vv * wu[k] + ww * uv[k]) * scale;
-  }
-  return std::isfinite(out[0]) && std::isfinite(out[1]) && std::isfinite(out[2]);
-}
-
-// Throws std::domain_error unless the points span 3D (exact predicates).
-void require_three_dimensions(const IndexedPoints& pts) {
-  const std::size_t n = pts.size();
+// Throws std::domain_error unless the n points (row-major) span 3D (exact predicates).
+void require_three_dimensions(const double* xyz, std::size_t n) {
+  const auto at = [xyz](std::size_t i) { return Point(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]); };
   std::size_t i1 = 1;
-  while (i1 < n && pts[i1].first == pts[0].first) ++i1;
+  while (i1 < n && at(i1) == at(0)) ++i1;
   if (i1 == n) throw std::domain_error("the points span 0 dimensions: all points coincide");
   std::size_t i2 = i1 + 1;
-  while (i2 < n && CGAL::collinear(pts[0].first, pts[i1].first, pts[i2].first)) ++i2;
+  while (i2 < n && CGAL::collinear(at(0), at(i1), at(i2))) ++i2;
   if (i2 == n) {
     throw std::domain_error("the points span only 1 dimension: all points are collinear");
   }
   std::size_t i3 = i2 + 1;
-  while (i3 < n &&
-         CGAL::orientation(pts[0].first, pts[i1].first, pts[i2].first, pts[i3].first) ==
-             CGAL::COPLANAR) {
-    ++i3;
-  }
+  while (i3 < n && CGAL::orientation(at(0), at(i1), at(i2), at(i3)) == CGAL::COPLANAR) ++i3;
   if (i3 == n) {
     throw std::domain_error("the points span only 2 dimensions: all points are coplanar");
   }
-}
-
-inline Vec3 pole_at(const std::vector<double>& points, std::int64_t i) {
-  return {points[3 * i], points[3 * i + 1], points[3 * i + 2]};
 }
 
 // The power-diagram vertex dual to a regular-triangulation cell: the point of equal power with
@@ -208,40 +161,6 @@ std::size_t place_flagged(std::vector<double>& xyz, const std::vector<std::int64
   return placed;
 }
 
-// The vertex rows of a Delaunay cell, sorted: breaks ties between equally far Voronoi vertices
-// independently of memory addresses.
-inline std::array<std::int64_t, 4> dt_key(const Delaunay::Cell_handle& c) {
-  std::array<std::int64_t, 4> key{c->vertex(0)->info(), c->vertex(1)->info(),
-                                  c->vertex(2)->info(), c->vertex(3)->info()};
-  std::sort(key.begin(), key.end());
-  return key;
-}
-
-// The vertices of a Delaunay cell (coordinates and rows) in decreasing row order, so that the
-// computed circumcentre does not depend on which vertex CGAL stores first (rounding would).
-// Decreasing, not increasing: measured, centres computed from the lowest-ranked vertex made the
-// regular triangulation of the poles 1.3 to 8 times slower (far more exact-arithmetic fallbacks
-// in its power tests) on the torus, knot, sphere and armadillo; from the highest it is as fast
-// as CGAL's own vertex order.
-inline void canonical_vertices(const Delaunay::Cell_handle& c, Vec3 (&v)[4],
-                               std::int64_t (&id)[4]) {
-  int order[4] = {0, 1, 2, 3};
-  for (int k = 0; k < 4; ++k) id[k] = c->vertex(k)->info();
-  std::sort(order, order + 4, [&](int a, int b) { return id[a] > id[b]; });
-  std::int64_t sorted[4];
-  for (int k = 0; k < 4; ++k) {
-    v[k] = xyz_of(c->vertex(order[k])->point());
-    sorted[k] = id[order[k]];
-  }
-  std::copy(sorted, sorted + 4, id);
-}
-
-struct Candidate {
-  double d2 = -1.0;  // squared distance from the sample
-  Delaunay::Cell_handle cell;
-  Vec3 centre{};
-};
-
 // Compressed adjacency lists (neighbour ids and a weight per entry).
 struct Adjacency {
   std::vector<std::int64_t> offset;
@@ -287,159 +206,75 @@ inline float intersection_cos(double w1, double w2, double d2) {
   return static_cast<float>(std::max(-2.0, std::min(1.0, value)));
 }
 
-}  // namespace
 
-PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_t* exclude,
-                             const double* min_radius, const PowerCrustOptions& options) {
-  if (!(options.deep_cos >= 0.0 && options.deep_cos <= 1.0)) {
-    throw std::invalid_argument("deep_cos must lie in [0, 1]; got " +
-                                std::to_string(options.deep_cos));
-  }
-  if (!(options.second_pass_deep_cos >= -1.0 && options.second_pass_deep_cos <= 1.0)) {
-    throw std::invalid_argument("second_pass_deep_cos must lie in [-1, 1]; got " +
-                                std::to_string(options.second_pass_deep_cos));
-  }
-  if (!(options.bad_pole_threshold > 0.0) || !std::isfinite(options.bad_pole_threshold)) {
-    throw std::invalid_argument("bad_pole_threshold must be a finite number > 0; got " +
-                                std::to_string(options.bad_pole_threshold));
-  }
-  if (n < 4) {
-    throw std::invalid_argument("points must have at least 4 rows; got " + std::to_string(n));
-  }
-  PowerCrustResult out;
-  Stopwatch watch(out.timings);
 
-  // --- Delaunay triangulation of the samples and eight far box corners -------------------------
-  IndexedPoints pts = indexed_points(xyz, n);
-  require_three_dimensions(pts);
-  // Samples are numbered along a space-filling curve (rank), so that the per-sample arrays are
-  // read in roughly the order the cells are visited: the pole passes are memory-bound.
-  std::vector<std::int64_t> rank(n);
-  {
-    std::vector<Point> bare(n);
-    for (std::size_t i = 0; i < n; ++i) bare[i] = pts[i].first;
-    std::vector<std::size_t> order(n);
-    for (std::size_t i = 0; i < n; ++i) order[i] = i;
-    using Map = CGAL::Pointer_property_map<Point>::type;
-    const CGAL::Spatial_sort_traits_adapter_3<Kernel, Map> traits(CGAL::make_property_map(bare));
-    CGAL::spatial_sort(order.begin(), order.end(), traits);
-    for (std::size_t r = 0; r < n; ++r) rank[order[r]] = static_cast<std::int64_t>(r);
-    for (std::size_t i = 0; i < n; ++i) pts[i].second = rank[i];
-  }
-  Vec3 lo = xyz_of(pts[0].first), hi = lo;
-  for (const auto& p : pts) {
-    const Vec3 q = xyz_of(p.first);
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = std::min(lo[k], q[k]);
-      hi[k] = std::max(hi[k], q[k]);
-    }
-  }
-  Vec3 middle{};
+
+// The samples' bounding box: its corners, centre and largest extent.
+struct Box {
+  Vec3 lo, hi, middle;
   double extent = 0.0;
+};
+
+Box bounding_box(const double* xyz, std::size_t n) {
+  Box b;
+  b.lo = b.hi = row_of(xyz, 0);
+  for (std::size_t i = 1; i < n; ++i) {
+    const Vec3 q = row_of(xyz, i);
+    for (int k = 0; k < 3; ++k) {
+      b.lo[k] = std::min(b.lo[k], q[k]);
+      b.hi[k] = std::max(b.hi[k], q[k]);
+    }
+  }
   for (int k = 0; k < 3; ++k) {
-    middle[k] = 0.5 * (lo[k] + hi[k]);
-    extent = std::max(extent, hi[k] - lo[k]);
+    b.middle[k] = 0.5 * (b.lo[k] + b.hi[k]);
+    b.extent = std::max(b.extent, b.hi[k] - b.lo[k]);
   }
-  const double half_width = 4.0 * extent;
+  return b;
+}
+
+// The eight corners of the cube of half-width h around `middle`, row-major (8, 3).
+std::vector<double> cube_corners(const Vec3& middle, double h) {
+  std::vector<double> out;
   for (int corner = 0; corner < 8; ++corner) {
-    pts.emplace_back(Point(middle[0] + ((corner & 1) ? half_width : -half_width),
-                           middle[1] + ((corner & 2) ? half_width : -half_width),
-                           middle[2] + ((corner & 4) ? half_width : -half_width)),
-                     static_cast<std::int64_t>(n + corner));
+    out.push_back(middle[0] + ((corner & 1) ? h : -h));
+    out.push_back(middle[1] + ((corner & 2) ? h : -h));
+    out.push_back(middle[2] + ((corner & 4) ? h : -h));
   }
-  std::unique_ptr<Delaunay> dt;
-  if (kParallel && options.parallel) {
-    dt = build_delaunay(pts);
-  } else {
-    dt = std::make_unique<Delaunay>();
-    dt->insert(pts.begin(), pts.end());
-  }
-  IndexedPoints().swap(pts);
-  watch.lap("delaunay");
+  return out;
+}
 
-  // --- Poles: farthest Voronoi vertex of each (bounded) cell, then the farthest on the other side
-  // A true Voronoi vertex of a sample's cell is the centre of a ball through the sample that holds
-  // no corner, so it lies within a few box widths; a centre much farther off comes from a sliver
-  // whose floating-point circumcentre cannot be trusted.
-  const double far2 = std::pow(16.0 * half_width, 2);
-  std::vector<Candidate> first(n), second(n);
-  for (auto c = dt->finite_cells_begin(); c != dt->finite_cells_end(); ++c) {
-    ++out.n_delaunay_cells;
-    Vec3 v[4];
-    std::int64_t id[4];
-    canonical_vertices(c, v, id);
-    Vec3 centre;
-    if (!circumcentre(v[0], v[1], v[2], v[3], centre)) {
-      c->info() = kNoCentre;
-      ++out.n_unreliable_centres;
-      continue;
-    }
-    const Vec3 off = sub(centre, middle);
-    if (dot(off, off) > far2) {
-      c->info() = kNoCentre;
-      ++out.n_unreliable_centres;
-      continue;
-    }
-    c->info() = kNotPole;
-    for (int k = 0; k < 4; ++k) {
-      const std::int64_t s = id[k];
-      if (s >= static_cast<std::int64_t>(n)) continue;
-      const Vec3 d = sub(centre, v[k]);
-      const double d2 = dot(d, d);
-      if (d2 > first[s].d2 || (d2 == first[s].d2 && dt_key(c) < dt_key(first[s].cell))) {
-        first[s] = Candidate{d2, c, centre};
-      }
-    }
-  }
-  // The second pass also takes the bad-pole test's lfs lower bound over the near-tangent
-  // Voronoi vertices (angle phi to the first pole vector with |cos phi| < cos 2r, strictly).
-  const double threshold = options.bad_pole_threshold;
-  const bool test_bad = threshold < 1.0;
-  const double band = std::cos(2.0 * threshold);
-  std::vector<double> lfs_bound(test_bad ? n : 0, 0.0);
-  for (auto c = dt->finite_cells_begin(); c != dt->finite_cells_end(); ++c) {
-    if (c->info() == kNoCentre) continue;
-    Vec3 v[4];
-    std::int64_t id[4];
-    canonical_vertices(c, v, id);
-    Vec3 centre;
-    circumcentre(v[0], v[1], v[2], v[3], centre);
-    for (int k = 0; k < 4; ++k) {
-      const std::int64_t s = id[k];
-      if (s >= static_cast<std::int64_t>(n)) continue;
-      const Vec3 d = sub(centre, v[k]);
-      const double d2 = dot(d, d);
-      const Vec3 axis = sub(first[s].centre, v[k]);
-      const double along = dot(d, axis);
-      if (test_bad && d2 > 0.0) {
-        const double cos_phi = along / std::sqrt(d2 * dot(axis, axis));
-        if (std::abs(cos_phi) < band) {
-          const double bound =
-              std::sqrt(d2) / threshold *
-              (std::sqrt(std::max(0.0, 1.0 - cos_phi * cos_phi)) - threshold);
-          lfs_bound[s] = std::max(lfs_bound[s], bound);
-        }
-      }
-      if (along > 0.0) continue;
-      if (d2 > second[s].d2 || (d2 == second[s].d2 && dt_key(c) < dt_key(second[s].cell))) {
-        second[s] = Candidate{d2, c, centre};
-      }
-    }
-  }
+// The polar balls that take part in the power diagram, and how the samples claim them.
+struct PoleSet {
+  std::vector<double> weight;                // (p,) squared polar radius
+  std::vector<std::int32_t> opp_a, opp_b;    // the two poles of a sample ...
+  std::vector<float> opp_w;                  // ... and -cos of the angle between them
+};
 
-  // Number the kept poles in sample order; a pole shared by several samples is kept once.
+// Numbers the poles the samples keep (in sample order, a shared pole once), after the caller's
+// exclusions, the bad-pole test and the minimum radius, then merges nearly coincident balls.
+// Fills out.sample_poles, pole_points, pole_radii, bad_samples and the counts.
+PoleSet select_poles(const SampleTriangulation& st, const SamplePoles& poles,
+                     const std::vector<double>& lfs_bound, const double* xyz,
+                     const std::uint8_t* exclude, const double* min_radius,
+                     const PowerCrustOptions& options, PowerCrustResult& out) {
+  const std::size_t n = st.n_samples();
+  std::vector<std::int64_t> rank_of(n);
+  for (std::size_t r = 0; r < n; ++r) rank_of[st.row_of_rank()[r]] = static_cast<std::int64_t>(r);
+  const bool test_bad = options.bad_pole_threshold < 1.0;
+  std::vector<std::int64_t> pole_of_cell(st.n_cells(), -1);
   std::vector<double> raw_d2, raw_delta;
   std::vector<Vec3> raw_centre;
   std::vector<std::int64_t> raw_of(2 * n, -1);
   out.bad_samples.assign(n, 0);
   for (std::size_t s = 0; s < n; ++s) {
-    const std::int64_t r = rank[s];
-    const bool bad = test_bad && second[r].cell != Delaunay::Cell_handle() &&
-                     second[r].d2 < lfs_bound[r] * lfs_bound[r];
+    const std::int64_t r = rank_of[s];
+    const bool bad = test_bad && poles.second_cell[r] >= 0 &&
+                     poles.second_d2[r] < lfs_bound[r] * lfs_bound[r];
     out.bad_samples[s] = bad ? 1 : 0;
     for (int k = 0; k < 2; ++k) {
-      Candidate& cand = k == 0 ? first[r] : second[r];
-      if (cand.cell == Delaunay::Cell_handle()) continue;
+      const std::int64_t cell = k == 0 ? poles.first_cell[r] : poles.second_cell[r];
+      if (cell < 0) continue;
+      const double d2 = k == 0 ? poles.first_d2[r] : poles.second_d2[r];
       if (exclude[2 * s + k]) {
         ++out.n_excluded;
         continue;
@@ -448,57 +283,49 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
         ++out.n_bad_poles;
         continue;
       }
-      if (min_radius != nullptr && cand.d2 < min_radius[s] * min_radius[s]) {
+      if (min_radius != nullptr && d2 < min_radius[s] * min_radius[s]) {
         ++out.n_small_poles;
         continue;
       }
-      std::int64_t id = cand.cell->info();
+      std::int64_t id = pole_of_cell[cell];
       if (id < 0) {
         id = static_cast<std::int64_t>(raw_d2.size());
-        cand.cell->info() = id;
-        raw_d2.push_back(cand.d2);
-        raw_centre.push_back(cand.centre);
+        pole_of_cell[cell] = id;
+        raw_d2.push_back(d2);
+        raw_centre.push_back(k == 0 ? poles.first[r] : poles.second[r]);
         // Merge radius: merge_tolerance times the smaller polar radius of the claiming sample,
         // an estimate of its local feature size.
-        const double other = (k == 0 ? second[r] : first[r]).d2;
-        const double lfs2 = other > 0.0 ? std::min(cand.d2, other) : cand.d2;
+        const double other = k == 0 ? poles.second_d2[r] : poles.first_d2[r];
+        const double lfs2 = other > 0.0 ? std::min(d2, other) : d2;
         raw_delta.push_back(options.merge_tolerance * std::sqrt(lfs2));
       }
       raw_of[2 * s + k] = id;
     }
   }
-  dt.reset();
-  std::vector<Candidate>().swap(first);
-  std::vector<Candidate>().swap(second);
   out.n_raw_poles = raw_d2.size();
 
   // Merge nearly coincident balls (see PowerCrustOptions::merge_tolerance), then number the
   // surviving poles in the same order.
   const std::vector<std::int64_t> keeper = merge_poles(raw_centre, raw_d2, raw_delta);
-  std::vector<double>().swap(raw_delta);
   std::vector<std::int64_t> final_id(raw_d2.size(), -1);
-  std::vector<double> weight;  // squared polar radius per pole
+  PoleSet set;
   for (std::size_t i = 0; i < raw_d2.size(); ++i) {
     if (keeper[i] != static_cast<std::int64_t>(i)) continue;
-    final_id[i] = static_cast<std::int64_t>(weight.size());
-    weight.push_back(raw_d2[i]);
+    final_id[i] = static_cast<std::int64_t>(set.weight.size());
+    set.weight.push_back(raw_d2[i]);
     out.pole_points.insert(out.pole_points.end(), raw_centre[i].begin(), raw_centre[i].end());
   }
-  const std::size_t n_poles = weight.size();
+  const std::size_t n_poles = set.weight.size();
   if (n_poles > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()) - 8) {
     throw std::invalid_argument("too many poles for the labelling graph: " +
                                 std::to_string(n_poles));
   }
-  std::vector<Vec3>().swap(raw_centre);
-  std::vector<double>().swap(raw_d2);
   out.pole_radii.resize(n_poles);
-  for (std::size_t i = 0; i < n_poles; ++i) out.pole_radii[i] = std::sqrt(weight[i]);
+  for (std::size_t i = 0; i < n_poles; ++i) out.pole_radii[i] = std::sqrt(set.weight[i]);
 
   // Each sample's two poles should get opposite labels, the more surely the more opposite the
   // pole vectors are: weight -cos of the angle between s->p1 and s->p2.
   out.sample_poles.assign(2 * n, -1);
-  std::vector<std::int32_t> opp_a, opp_b;
-  std::vector<float> opp_w;
   for (std::size_t s = 0; s < n; ++s) {
     for (int k = 0; k < 2; ++k) {
       const std::int64_t raw = raw_of[2 * s + k];
@@ -506,69 +333,71 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
     }
     const std::int64_t p1 = out.sample_poles[2 * s], p2 = out.sample_poles[2 * s + 1];
     if (p1 < 0 || p2 < 0 || p1 == p2) continue;
-    const Vec3 sample{xyz[3 * s], xyz[3 * s + 1], xyz[3 * s + 2]};
-    const Vec3 a = sub(pole_at(out.pole_points, p1), sample);
-    const Vec3 b = sub(pole_at(out.pole_points, p2), sample);
+    const Vec3 sample = row_of(xyz, s);
+    const Vec3 a = sub(row_of(out.pole_points.data(), p1), sample);
+    const Vec3 b = sub(row_of(out.pole_points.data(), p2), sample);
     const double denominator = std::sqrt(dot(a, a) * dot(b, b));
-    opp_a.push_back(static_cast<std::int32_t>(p1));
-    opp_b.push_back(static_cast<std::int32_t>(p2));
-    opp_w.push_back(denominator > 0 ? static_cast<float>(-dot(a, b) / denominator) : 0.0f);
+    set.opp_a.push_back(static_cast<std::int32_t>(p1));
+    set.opp_b.push_back(static_cast<std::int32_t>(p2));
+    set.opp_w.push_back(denominator > 0 ? static_cast<float>(-dot(a, b) / denominator) : 0.0f);
   }
-  std::vector<std::int64_t>().swap(raw_of);
-  watch.lap("poles");
+  return set;
+}
 
-  // --- Regular triangulation of the weighted poles ----------------------------------------------
-  // Eight zero-weight sites outside every polar ball and around all poles make every pole's power
-  // cell bounded; they count as outer and take no part in the labelling.
-  double reach = extent;
+// The regular triangulation of the weighted poles plus eight zero-weight sites outside every
+// polar ball and around all poles, which make every pole's power cell bounded (they count as
+// outer and take no part in the labelling; their ids follow the poles').
+std::unique_ptr<Regular> regular_triangulation(const PoleSet& set, const PowerCrustResult& out,
+                                               const Box& box, bool parallel) {
+  const std::size_t n_poles = set.weight.size();
+  double reach = box.extent;
   for (std::size_t i = 0; i < n_poles; ++i) {
-    const Vec3 p{out.pole_points[3 * i], out.pole_points[3 * i + 1], out.pole_points[3 * i + 2]};
-    const Vec3 off = sub(p, middle);
+    const Vec3 off = sub(row_of(out.pole_points.data(), i), box.middle);
     reach = std::max(reach, std::sqrt(dot(off, off)) + out.pole_radii[i]);
   }
   std::vector<std::pair<WeightedPoint, std::int64_t>> wpts;
   wpts.reserve(n_poles + 8);
   for (std::size_t i = 0; i < n_poles; ++i) {
-    wpts.emplace_back(WeightedPoint(Point(out.pole_points[3 * i], out.pole_points[3 * i + 1],
-                                          out.pole_points[3 * i + 2]),
-                                    weight[i]),
+    const Vec3 p = row_of(out.pole_points.data(), i);
+    wpts.emplace_back(WeightedPoint(Point(p[0], p[1], p[2]), set.weight[i]),
                       static_cast<std::int64_t>(i));
   }
+  const std::vector<double> corners = cube_corners(box.middle, 2.0 * reach);
   for (int corner = 0; corner < 8; ++corner) {
-    const double h = 2.0 * reach;
-    wpts.emplace_back(WeightedPoint(Point(middle[0] + ((corner & 1) ? h : -h),
-                                          middle[1] + ((corner & 2) ? h : -h),
-                                          middle[2] + ((corner & 4) ? h : -h)),
-                                    0.0),
+    const Vec3 c = row_of(corners.data(), corner);
+    wpts.emplace_back(WeightedPoint(Point(c[0], c[1], c[2]), 0.0),
                       static_cast<std::int64_t>(n_poles + corner));
   }
-  Regular rt;
+  auto rt = std::make_unique<Regular>();
 #ifdef CRUSTMESH_WITH_TBB
-  if (options.parallel) {
-    CGAL::Bbox_3 box;
-    for (const auto& p : wpts) box += p.first.point().bbox();
-    Regular::Lock_data_structure lock(box, 50);
-    rt.set_lock_data_structure(&lock);
-    rt.insert(wpts.begin(), wpts.end());
-    rt.set_lock_data_structure(nullptr);
+  if (parallel) {
+    CGAL::Bbox_3 bbox;
+    for (const auto& p : wpts) bbox += p.first.point().bbox();
+    Regular::Lock_data_structure lock(bbox, 50);
+    rt->set_lock_data_structure(&lock);
+    rt->insert(wpts.begin(), wpts.end());
+    rt->set_lock_data_structure(nullptr);
   } else {
-    rt.insert(wpts.begin(), wpts.end());
+    rt->insert(wpts.begin(), wpts.end());
   }
 #else
-  rt.insert(wpts.begin(), wpts.end());
+  (void)parallel;
+  rt->insert(wpts.begin(), wpts.end());
 #endif
-  decltype(wpts)().swap(wpts);
-  if (rt.dimension() < 3) {
+  if (rt->dimension() < 3) {
     throw std::domain_error("the regular triangulation of the poles is not 3-dimensional");
   }
-  out.n_regular_cells = rt.number_of_finite_cells();
-  out.pole_hidden.assign(n_poles, 1);
-  for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v) {
-    if (v->info() < static_cast<std::int64_t>(n_poles)) out.pole_hidden[v->info()] = 0;
-  }
-  watch.lap("regular_triangulation");
+  return rt;
+}
 
-  // --- Labelling ---------------------------------------------------------------------------------
+// Labels every pole inner or outer: the priority-queue propagation from the poles outside the
+// box, then a second pass over what the queue left. Fills out.pole_labels and pole_stage.
+void label_poles(const Regular& rt, const PoleSet& set, const Box& box,
+                 const PowerCrustOptions& options, PowerCrustResult& out) {
+  const std::size_t n_poles = set.weight.size();
+  const std::vector<double>& weight = set.weight;
+  const Vec3& lo = box.lo;
+  const Vec3& hi = box.hi;
   const auto is_pole = [n_poles](const Regular::Vertex_handle& v) {
     return v->info() < static_cast<std::int64_t>(n_poles);
   };
@@ -584,7 +413,7 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
     edge_w.push_back(intersection_cos(weight[a], weight[b], d2));
   }
   const Adjacency balls(n_poles, edge_a, edge_b, edge_w);
-  const Adjacency opposite(n_poles, opp_a, opp_b, opp_w);
+  const Adjacency opposite(n_poles, set.opp_a, set.opp_b, set.opp_w);
   std::vector<std::int32_t>().swap(edge_a);
   std::vector<std::int32_t>().swap(edge_b);
   std::vector<float>().swap(edge_w);
@@ -706,9 +535,17 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
   for (std::size_t i = 0; i < n_poles; ++i) {
     if (label[i] < 0) label[i] = kOuter;  // stage stays kDefault
   }
-  watch.lap("labelling");
 
-  // --- Power crust: the dual polygon of every inner/outer edge, fanned, oriented outward ---------
+}
+
+// The power crust: the dual polygon of every inner/outer edge, fanned, oriented outward. Fills
+// out.vertices, faces, face_polygon, polygon_poles and their counts.
+void extract_power_crust(Regular& rt, PowerCrustResult& out) {
+  const std::size_t n_poles = out.pole_radii.size();
+  const std::vector<std::int8_t>& label = out.pole_labels;
+  const auto is_pole = [n_poles](const Regular::Vertex_handle& v) {
+    return v->info() < static_cast<std::int64_t>(n_poles);
+  };
   const auto label_of = [&](const Regular::Vertex_handle& v) {
     return is_pole(v) ? label[v->info()] : kOuter;
   };
@@ -794,9 +631,17 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
   std::vector<Face>().swap(power_faces);
   std::vector<Regular::Cell_handle>().swap(rings);
   if (out.n_flat_vertices > 0) place_flagged(out.vertices, out.faces, flat);
-  watch.lap("power_crust");
 
-  // --- Power shape: triangles and otherwise unused edges whose vertices are all inner poles ----
+}
+
+// The power shape: regular-triangulation triangles, and edges in no such triangle, whose
+// vertices are all inner poles. Fills out.shape_triangles and shape_edges.
+void extract_power_shape(const Regular& rt, PowerCrustResult& out) {
+  const std::size_t n_poles = out.pole_radii.size();
+  const std::vector<std::int8_t>& label = out.pole_labels;
+  const auto is_pole = [n_poles](const Regular::Vertex_handle& v) {
+    return v->info() < static_cast<std::int64_t>(n_poles);
+  };
   const auto inner_pole = [&](const Regular::Vertex_handle& v) {
     return !rt.is_infinite(v) && is_pole(v) && label[v->info()] == kInner;
   };
@@ -833,6 +678,70 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
     }
   }
   sort_rows<2>(out.shape_edges);
+}
+
+}  // namespace
+
+PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_t* exclude,
+                             const double* min_radius, const PowerCrustOptions& options) {
+  if (!(options.deep_cos >= 0.0 && options.deep_cos <= 1.0)) {
+    throw std::invalid_argument("deep_cos must lie in [0, 1]; got " +
+                                std::to_string(options.deep_cos));
+  }
+  if (!(options.second_pass_deep_cos >= -1.0 && options.second_pass_deep_cos <= 1.0)) {
+    throw std::invalid_argument("second_pass_deep_cos must lie in [-1, 1]; got " +
+                                std::to_string(options.second_pass_deep_cos));
+  }
+  if (!(options.bad_pole_threshold > 0.0) || !std::isfinite(options.bad_pole_threshold)) {
+    throw std::invalid_argument("bad_pole_threshold must be a finite number > 0; got " +
+                                std::to_string(options.bad_pole_threshold));
+  }
+  if (n < 4) {
+    throw std::invalid_argument("points must have at least 4 rows; got " + std::to_string(n));
+  }
+  PowerCrustResult out;
+  Stopwatch watch(out.timings);
+  require_three_dimensions(xyz, n);
+
+  // The samples and eight far box corners: every sample's Voronoi cell is bounded.
+  const Box box = bounding_box(xyz, n);
+  const double half_width = 4.0 * box.extent;
+  const std::vector<double> corners = cube_corners(box.middle, half_width);
+  std::vector<std::int64_t> rows(n);
+  for (std::size_t i = 0; i < n; ++i) rows[i] = static_cast<std::int64_t>(i);
+  SampleTriangulation st(xyz, n, rows.data(), n, corners.data(), 8, options.parallel);
+  out.n_delaunay_cells = st.n_cells();
+  watch.lap("delaunay");
+
+  // A true Voronoi vertex of a sample's cell is the centre of a ball through the sample that
+  // holds no corner, so it lies within a few box widths; a centre much farther off comes from a
+  // sliver whose floating-point circumcentre cannot be trusted.
+  PoleOptions pole_options;
+  pole_options.far_limit = 16.0 * half_width;
+  pole_options.middle = box.middle;
+  const SamplePoles poles = compute_poles(st, pole_options);
+  out.n_unreliable_centres = poles.n_unreliable_centres;
+  const std::vector<double> lfs =
+      lfs_lower_bounds(st, poles, options.bad_pole_threshold, pole_options);
+  st.release();
+  const PoleSet set = select_poles(st, poles, lfs, xyz, exclude, min_radius, options, out);
+  watch.lap("poles");
+
+  const std::unique_ptr<Regular> rt = regular_triangulation(set, out, box, options.parallel);
+  out.n_regular_cells = rt->number_of_finite_cells();
+  out.pole_hidden.assign(set.weight.size(), 1);
+  for (auto v = rt->finite_vertices_begin(); v != rt->finite_vertices_end(); ++v) {
+    if (v->info() < static_cast<std::int64_t>(set.weight.size())) out.pole_hidden[v->info()] = 0;
+  }
+  watch.lap("regular_triangulation");
+  poll_interrupt();
+  label_poles(*rt, set, box, options, out);
+  watch.lap("labelling");
+  poll_interrupt();
+  extract_power_crust(*rt, out);
+  watch.lap("power_crust");
+  poll_interrupt();
+  extract_power_shape(*rt, out);
   watch.lap("power_shape");
   return out;
 }
