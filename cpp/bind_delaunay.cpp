@@ -24,8 +24,8 @@ using RowsArray = nb::ndarray<const std::int64_t, nb::shape<-1>, nb::c_contig, n
 // A SampleTriangulation and, once computed, its poles.
 struct NativeTriangulation {
   std::unique_ptr<SampleTriangulation> st;
+  std::optional<VoronoiVertices> voronoi;
   std::optional<SamplePoles> poles;
-  PoleOptions pole_options;
 
   const SamplePoles& require_poles() const {
     if (!poles) throw std::logic_error("compute the poles first");
@@ -78,7 +78,6 @@ nb::dict poles_dict(const SampleTriangulation& st, const SamplePoles& p) {
                            return p.on_hull[r];
                          }),
                          {n});
-  out["n_unreliable_centres"] = p.n_unreliable_centres;
   return out;
 }
 
@@ -101,7 +100,7 @@ void bind(nb::module_& m) {
                                                            rows.data(), rows.shape(0),
                                                            extra_xyz, n_extra, parallel);
             }();
-            new (self) NativeTriangulation{std::move(st), std::nullopt, PoleOptions{}};
+            new (self) NativeTriangulation{std::move(st), std::nullopt, std::nullopt};
           },
           nb::arg("points"), nb::arg("rows"), nb::arg("extra") = nb::none(),
           nb::arg("parallel") = false,
@@ -134,19 +133,23 @@ void bind(nb::module_& m) {
           "(M, 4) int64 cell across the face opposite each vertex, -1 outside.")
       .def(
           "poles",
-          [](NativeTriangulation& t, double far_limit, std::optional<std::array<double, 3>> middle) {
+          [](NativeTriangulation& t, double far_limit, std::optional<std::array<double, 3>> middle,
+             bool second) {
             if (!(far_limit > 0.0)) throw std::invalid_argument("far_limit must be > 0");
-            t.pole_options.far_limit = far_limit;
-            if (middle) t.pole_options.middle = *middle;
+            PoleOptions options;
+            options.far_limit = far_limit;
+            if (middle) options.middle = *middle;
             {
               nb::gil_scoped_release release;
-              t.poles = compute_poles(*t.st, t.pole_options);
+              t.voronoi = voronoi_vertices(*t.st, options);
+              t.poles = compute_poles(*t.st, *t.voronoi, second);
             }
             return poles_dict(*t.st, *t.poles);
           },
           nb::arg("far_limit") = std::numeric_limits<double>::infinity(),
-          nb::arg("middle") = nb::none(),
-          "Poles of every sample, as per-row arrays in a dict (see crustmesh.poles.Poles).")
+          nb::arg("middle") = nb::none(), nb::arg("second") = true,
+          "Poles of every sample, as per-row arrays in a dict (see crustmesh.poles.Poles);\n"
+          "second=False skips p- (the cocone reads only the pole vectors).")
       .def(
           "lfs_bounds",
           [](const NativeTriangulation& t, double r) {
@@ -156,7 +159,7 @@ void bind(nb::module_& m) {
             std::vector<double> bound;
             {
               nb::gil_scoped_release release;
-              bound = lfs_lower_bounds(*t.st, t.require_poles(), r, t.pole_options);
+              bound = lfs_lower_bounds(*t.st, *t.voronoi, t.require_poles(), r);
             }
             return owned(per_row<double>(*t.st, 1, 0.0,
                                          [&](std::size_t k, std::size_t) { return bound[k]; }),
@@ -172,15 +175,20 @@ void bind(nb::module_& m) {
             std::vector<std::int64_t> out;
             {
               nb::gil_scoped_release release;
-              out = cocone_candidates(*t.st, t.require_poles(), theta);
+              out = cocone_candidates(*t.st, *t.voronoi, t.require_poles(), theta);
               const auto& row = t.st->row_of_rank();
               for (auto& v : out) v = row[v];
             }
             return to_numpy<3>(std::move(out));
           },
           nb::arg("theta"), "(K, 3) int64 cocone candidate triangles as input rows.")
-      .def("release", [](NativeTriangulation& t) { t.st->release(); },
-           "Free the triangulation (its poles stay).");
+      .def(
+          "release",
+          [](NativeTriangulation& t) {
+            t.st->release();
+            t.voronoi.reset();
+          },
+          "Free the triangulation and its Voronoi vertices (the poles stay).");
 
   m.def(
       "sample_triangles",

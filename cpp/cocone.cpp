@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "interrupt.hpp"
+#include "parallel.hpp"
 
 namespace crustmesh {
 
@@ -28,59 +28,73 @@ struct Endpoint {
 }  // namespace
 
 std::vector<std::int64_t> cocone_candidates(const SampleTriangulation& st,
+                                            const VoronoiVertices& voronoi,
                                             const SamplePoles& poles, double theta) {
   const Delaunay& dt = st.dt();
   const auto ns = static_cast<std::int64_t>(st.n_samples());
   const double sin_theta = std::sin(theta);
-  std::vector<std::int64_t> out;
-  InterruptPoller poller(1u << 14);
   const auto centre_of = [&](const Delaunay::Cell_handle& c) {
     Endpoint e;
-    e.known = cell_centre(canonical_cell(c), e.point);
+    e.known = voronoi.usable[c->info()] != 0;
+    e.point = voronoi.centre[c->info()];
     return e;
   };
-  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
-    poller.tick();
-    const Endpoint here = centre_of(c);
-    for (int i = 0; i < 4; ++i) {
-      const auto other = c->neighbor(i);
-      const bool hull = dt.is_infinite(other);
-      if (!hull && other->info() < c->info()) continue;  // each facet once
-      std::int64_t ids[3];
-      Vec3 p[3];
-      bool samples = true;
-      for (int j = 0, m = 0; j < 4; ++j) {
-        if (j == i) continue;
-        const auto v = c->vertex(j);
-        ids[m] = v->info();
-        const Point& q = v->point();
-        p[m++] = {q.x(), q.y(), q.z()};
-        samples = samples && v->info() < ns;
+  // Facets of the cells [begin, end), each facet once (from the cell of smaller id).
+  const auto facets_of = [&](std::size_t begin, std::size_t end, std::vector<std::int64_t>& out) {
+    for (std::size_t id = begin; id < end; ++id) {
+      const auto& c = voronoi.cell[id];
+      const Endpoint here = centre_of(c);
+      for (int i = 0; i < 4; ++i) {
+        const auto other = c->neighbor(i);
+        const bool hull = dt.is_infinite(other);
+        if (!hull && other->info() < static_cast<std::int64_t>(id)) continue;
+        std::int64_t ids[3];
+        Vec3 p[3];
+        bool samples = true;
+        for (int j = 0, m = 0; j < 4; ++j) {
+          if (j == i) continue;
+          const auto v = c->vertex(j);
+          ids[m] = v->info();
+          p[m++] = xyz_of(v->point());
+          samples = samples && v->info() < ns;
+        }
+        if (!samples) continue;
+        Endpoint there;
+        if (hull) {
+          // Outer normal: away from the cell's vertex opposite the facet.
+          Vec3 n = cross(sub(p[1], p[0]), sub(p[2], p[0]));
+          if (dot(n, sub(xyz_of(c->vertex(i)->point()), p[0])) > 0.0) n = scaled(n, -1.0);
+          there.known = norm(n) > 0.0;
+          there.at_infinity = true;
+          there.point = n;
+        } else {
+          there = centre_of(other);
+        }
+        bool candidate = true;
+        for (int m = 0; m < 3 && candidate; ++m) {
+          if (!here.known || !there.known) break;  // an unknown endpoint: inside every cocone
+          const Vec3& v = poles.vector[ids[m]];
+          const int a = cone_side(sub(here.point, p[m]), v, sin_theta);
+          const int b = there.at_infinity ? cone_side(there.point, v, sin_theta)
+                                          : cone_side(sub(there.point, p[m]), v, sin_theta);
+          candidate = !(a != 0 && a == b);
+        }
+        if (candidate) out.insert(out.end(), ids, ids + 3);
       }
-      if (!samples) continue;
-      Endpoint there;
-      if (hull) {
-        // Outer normal: away from the cell's vertex opposite the facet.
-        const Point& o = c->vertex(i)->point();
-        Vec3 n = cross(sub(p[1], p[0]), sub(p[2], p[0]));
-        if (dot(n, sub(Vec3{o.x(), o.y(), o.z()}, p[0])) > 0.0) n = scaled(n, -1.0);
-        there.known = norm(n) > 0.0;
-        there.at_infinity = true;
-        there.point = n;
-      } else {
-        there = centre_of(other);
-      }
-      bool candidate = true;
-      for (int m = 0; m < 3 && candidate; ++m) {
-        const Vec3& v = poles.vector[ids[m]];
-        if (!here.known || !there.known) break;  // an unknown endpoint: inside every cocone
-        const int a = cone_side(sub(here.point, p[m]), v, sin_theta);
-        const int b = there.at_infinity ? cone_side(there.point, v, sin_theta)
-                                        : cone_side(sub(there.point, p[m]), v, sin_theta);
-        candidate = !(a != 0 && a == b);
-      }
-      if (candidate) out.insert(out.end(), ids, ids + 3);
     }
+  };
+  constexpr std::size_t kChunk = 1u << 14;
+  std::vector<std::vector<std::int64_t>> parts((st.n_cells() + kChunk - 1) / kChunk);
+  for_each_chunk(st.n_cells(), kChunk, [&](std::size_t k, std::size_t begin, std::size_t end) {
+    facets_of(begin, end, parts[k]);
+  });
+  std::size_t total = 0;
+  for (const auto& part : parts) total += part.size();
+  std::vector<std::int64_t> out;
+  out.reserve(total);
+  for (auto& part : parts) {
+    out.insert(out.end(), part.begin(), part.end());
+    std::vector<std::int64_t>().swap(part);
   }
   return out;
 }

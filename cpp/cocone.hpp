@@ -16,6 +16,7 @@ namespace crustmesh {
 // ray from the circumcentre of its finite cell along the triangle's outer normal. An endpoint
 // whose cell has no circumcentre (exactly flat) counts as inside every cocone.
 std::vector<std::int64_t> cocone_candidates(const SampleTriangulation& st,
+                                            const VoronoiVertices& voronoi,
                                             const SamplePoles& poles, double theta);
 
 }  // namespace crustmesh

@@ -2,22 +2,14 @@
 
 #include <cmath>
 
+#include <iterator>
+
 #include "interrupt.hpp"
+#include "parallel.hpp"
 
 namespace crustmesh {
 
 namespace {
-
-// The usable circumcentre of a finite cell: false for exactly flat cells and for centres beyond
-// options.far_limit.
-bool usable_centre(const CanonicalCell& cell, const PoleOptions& options, Vec3& centre) {
-  if (!cell_centre(cell, centre)) return false;
-  if (std::isfinite(options.far_limit)) {
-    const Vec3 off = sub(centre, options.middle);
-    if (dot(off, off) > options.far_limit * options.far_limit) return false;
-  }
-  return true;
-}
 
 // The unit outer normal of the hull facet of infinite cell c, and its three sample ranks.
 bool hull_facet(const Delaunay& dt, const Delaunay::Cell_handle& c, Vec3& normal,
@@ -44,7 +36,32 @@ bool hull_facet(const Delaunay& dt, const Delaunay::Cell_handle& c, Vec3& normal
 
 }  // namespace
 
-SamplePoles compute_poles(const SampleTriangulation& st, const PoleOptions& options) {
+VoronoiVertices voronoi_vertices(const SampleTriangulation& st, const PoleOptions& options) {
+  const Delaunay& dt = st.dt();
+  VoronoiVertices out;
+  out.cell.reserve(st.n_cells());
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) out.cell.push_back(c);
+  out.centre.resize(st.n_cells());
+  out.usable.assign(st.n_cells(), 0);
+  const bool bounded = std::isfinite(options.far_limit);
+  const double far2 = options.far_limit * options.far_limit;
+  for_each_chunk(st.n_cells(), 1u << 15, [&](std::size_t, std::size_t begin, std::size_t end) {
+    for (std::size_t id = begin; id < end; ++id) {
+      Vec3& centre = out.centre[id];
+      bool ok = cell_centre(canonical_cell(out.cell[id]), centre);
+      if (ok && bounded) {
+        const Vec3 off = sub(centre, options.middle);
+        ok = dot(off, off) <= far2;
+      }
+      out.usable[id] = ok ? 1 : 0;
+    }
+  });
+  for (const std::uint8_t ok : out.usable) out.n_unusable += ok ? 0 : 1;
+  return out;
+}
+
+SamplePoles compute_poles(const SampleTriangulation& st, const VoronoiVertices& voronoi,
+                          bool second) {
   const Delaunay& dt = st.dt();
   const std::size_t n = st.n_samples();
   const auto ns = static_cast<std::int64_t>(n);
@@ -61,8 +78,9 @@ SamplePoles compute_poles(const SampleTriangulation& st, const PoleOptions& opti
   InterruptPoller poller;
 
   // Hull samples: the sum of the unit outer normals around them; p+ at infinity.
-  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
-    if (!dt.is_infinite(c)) continue;
+  std::vector<Delaunay::Cell_handle> infinite;
+  dt.incident_cells(dt.infinite_vertex(), std::back_inserter(infinite));
+  for (const auto& c : infinite) {
     Vec3 normal;
     std::int64_t ids[3];
     if (!hull_facet(dt, c, normal, ids)) continue;
@@ -82,18 +100,16 @@ SamplePoles compute_poles(const SampleTriangulation& st, const PoleOptions& opti
                             cell_key(c) < cell_key(best));
   };
   // p+: the farthest Voronoi vertex of each bounded cell.
-  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
+  for (std::size_t id = 0; id < st.n_cells(); ++id) {
     poller.tick();
-    const CanonicalCell cell = canonical_cell(c);
-    Vec3 centre;
-    if (!usable_centre(cell, options, centre)) {
-      ++out.n_unreliable_centres;
-      continue;
-    }
+    if (!voronoi.usable[id]) continue;
+    const auto& c = voronoi.cell[id];
+    const Vec3& centre = voronoi.centre[id];
     for (int k = 0; k < 4; ++k) {
-      const std::int64_t s = cell.info[k];
+      const auto v = c->vertex(k);
+      const std::int64_t s = v->info();
       if (s >= ns || out.on_hull[s]) continue;
-      const Vec3 d = sub(centre, cell.point[k]);
+      const Vec3 d = sub(centre, xyz_of(v->point()));
       const double d2 = dot(d, d);
       if (better(d2, c, out.first_d2[s], first_of[s])) {
         out.first_d2[s] = d2;
@@ -111,22 +127,23 @@ SamplePoles compute_poles(const SampleTriangulation& st, const PoleOptions& opti
       out.vector[s] = len > 0.0 ? scaled(out.vector[s], 1.0 / len) : Vec3{0.0, 0.0, 0.0};
     } else if (first_of[s] != Delaunay::Cell_handle()) {
       out.first_cell[s] = first_of[s]->info();
-      const Point& p = v->point();
-      const Vec3 d = sub(out.first[s], Vec3{p.x(), p.y(), p.z()});
+      const Vec3 d = sub(out.first[s], xyz_of(v->point()));
       const double len = norm(d);
       out.vector[s] = len > 0.0 ? scaled(d, 1.0 / len) : Vec3{0.0, 0.0, 0.0};
     }
   }
+  if (!second) return out;
   // p-: the farthest Voronoi vertex on the other side of the pole vector (cos <= 0).
-  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
+  for (std::size_t id = 0; id < st.n_cells(); ++id) {
     poller.tick();
-    const CanonicalCell cell = canonical_cell(c);
-    Vec3 centre;
-    if (!usable_centre(cell, options, centre)) continue;
+    if (!voronoi.usable[id]) continue;
+    const auto& c = voronoi.cell[id];
+    const Vec3& centre = voronoi.centre[id];
     for (int k = 0; k < 4; ++k) {
-      const std::int64_t s = cell.info[k];
+      const auto v = c->vertex(k);
+      const std::int64_t s = v->info();
       if (s >= ns || out.vector[s] == Vec3{0.0, 0.0, 0.0}) continue;
-      const Vec3 d = sub(centre, cell.point[k]);
+      const Vec3 d = sub(centre, xyz_of(v->point()));
       if (dot(d, out.vector[s]) > 0.0) continue;
       const double d2 = dot(d, d);
       if (better(d2, c, out.second_d2[s], second_of[s])) {
@@ -142,24 +159,25 @@ SamplePoles compute_poles(const SampleTriangulation& st, const PoleOptions& opti
   return out;
 }
 
-std::vector<double> lfs_lower_bounds(const SampleTriangulation& st, const SamplePoles& poles,
-                                     double r, const PoleOptions& options) {
+std::vector<double> lfs_lower_bounds(const SampleTriangulation& st,
+                                     const VoronoiVertices& voronoi, const SamplePoles& poles,
+                                     double r) {
   const std::size_t n = st.n_samples();
   const auto ns = static_cast<std::int64_t>(n);
   std::vector<double> bound(n, 0.0);
   if (!(r < 1.0)) return bound;
   const double band = std::cos(2.0 * r);
-  const Delaunay& dt = st.dt();
   InterruptPoller poller;
-  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
+  for (std::size_t id = 0; id < st.n_cells(); ++id) {
     poller.tick();
-    const CanonicalCell cell = canonical_cell(c);
-    Vec3 centre;
-    if (!usable_centre(cell, options, centre)) continue;
+    if (!voronoi.usable[id]) continue;
+    const auto& c = voronoi.cell[id];
+    const Vec3& centre = voronoi.centre[id];
     for (int k = 0; k < 4; ++k) {
-      const std::int64_t s = cell.info[k];
+      const auto v = c->vertex(k);
+      const std::int64_t s = v->info();
       if (s >= ns) continue;
-      const Vec3 d = sub(centre, cell.point[k]);
+      const Vec3 d = sub(centre, xyz_of(v->point()));
       const double d2 = dot(d, d);
       if (!(d2 > 0.0)) continue;
       const double dist = std::sqrt(d2);

@@ -20,24 +20,36 @@ struct PoleOptions {
   Vec3 middle{0.0, 0.0, 0.0};
 };
 
+// The Voronoi vertices: the circumcentre of every finite cell (indexed by cell id), computed once
+// from the cell's canonical vertex order and read by every pass after.
+struct VoronoiVertices {
+  std::vector<Delaunay::Cell_handle> cell;  // (n_cells) the finite cells by id
+  std::vector<Vec3> centre;                 // (n_cells)
+  std::vector<std::uint8_t> usable;  // (n_cells) 0: exactly flat, or beyond options.far_limit
+  std::size_t n_unusable = 0;
+};
+VoronoiVertices voronoi_vertices(const SampleTriangulation& st, const PoleOptions& options = {});
+
 struct SamplePoles {
   std::vector<std::int64_t> first_cell, second_cell;  // cell id, -1 at infinity or absent
   std::vector<Vec3> first, second;                    // positions (undefined where cell < 0)
   std::vector<double> first_d2, second_d2;  // squared polar radii; inf for p+ at infinity, -1 absent
   std::vector<Vec3> vector;                 // unit pole vector (toward p+; outer hull normal)
   std::vector<std::uint8_t> on_hull;        // the sample's Voronoi cell is unbounded
-  std::size_t n_unreliable_centres = 0;     // cells with no usable Voronoi vertex
 };
 
 // Poles of every sample. On the convex hull p+ lies at infinity and the pole vector is the
 // normalised sum of the unit outer normals of the hull triangles around the sample.
-// Equally far candidates are decided by the sorted vertex infos of their cells.
-SamplePoles compute_poles(const SampleTriangulation& st, const PoleOptions& options = {});
+// Equally far candidates are decided by the sorted vertex infos of their cells. Without
+// `second`, only p+ and the pole vectors are computed (second_cell stays -1).
+SamplePoles compute_poles(const SampleTriangulation& st, const VoronoiVertices& voronoi,
+                          bool second = true);
 
 // Per sample, the largest |sv| (sqrt(1 - cos^2 phi) - r) / r over its Voronoi vertices v with
 // -cos 2r < cos phi < cos 2r (phi: angle between s->v and the pole vector), floored at 0; the
 // sample is bad when its second pole is nearer than this bound. All zeros for r >= 1.
-std::vector<double> lfs_lower_bounds(const SampleTriangulation& st, const SamplePoles& poles,
-                                     double r, const PoleOptions& options = {});
+std::vector<double> lfs_lower_bounds(const SampleTriangulation& st,
+                                     const VoronoiVertices& voronoi, const SamplePoles& poles,
+                                     double r);
 
 }  // namespace crustmesh

@@ -41,7 +41,6 @@ using Regular = CGAL::Regular_triangulation_3<Kernel, RegularTds>;
 
 using ExactKernel = CGAL::Exact_predicates_exact_constructions_kernel;
 
-inline Vec3 xyz_of(const Point& p) { return {p.x(), p.y(), p.z()}; }
 
 // Throws std::domain_error unless the n points (row-major) span 3D (exact predicates).
 void require_three_dimensions(const double* xyz, std::size_t n) {
@@ -719,10 +718,14 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
   PoleOptions pole_options;
   pole_options.far_limit = 16.0 * half_width;
   pole_options.middle = box.middle;
-  const SamplePoles poles = compute_poles(st, pole_options);
-  out.n_unreliable_centres = poles.n_unreliable_centres;
-  const std::vector<double> lfs =
-      lfs_lower_bounds(st, poles, options.bad_pole_threshold, pole_options);
+  std::vector<double> lfs;
+  SamplePoles poles;
+  {
+    const VoronoiVertices voronoi = voronoi_vertices(st, pole_options);
+    out.n_unreliable_centres = voronoi.n_unusable;
+    poles = compute_poles(st, voronoi);
+    lfs = lfs_lower_bounds(st, voronoi, poles, options.bad_pole_threshold);
+  }
   st.release();
   const PoleSet set = select_poles(st, poles, lfs, xyz, exclude, min_radius, options, out);
   watch.lap("poles");

@@ -50,6 +50,8 @@ class SampleTriangulation {
   std::unique_ptr<Delaunay> dt_;
 };
 
+inline Vec3 xyz_of(const Point& p) { return {p.x(), p.y(), p.z()}; }
+
 // A cell's four vertices in decreasing info order, with their positions: the circumcentre
 // computed from them does not depend on which vertex CGAL stores first. (Decreasing, not
 // increasing: measured, centres computed from the lowest-ranked vertex made the regular

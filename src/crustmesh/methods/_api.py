@@ -103,7 +103,8 @@ def reconstruct(
         "polar_radius" (N, 2), "pole_positive" and "pole_negative" (N, 3, NaN where a pole is
         at infinity or absent), "on_hull" (N,), "bad_pole" (N,), "lfs_bound" (N,) and, when
         filtered, "no_umbrella" (N,); ``diagnostics`` holds the counts, the topology of the
-        result and the timings per stage.
+        result and the timings per stage. The cocone's are the same, without "bad_pole" and
+        "lfs_bound", and with p- left out (it reads only the pole vectors).
 
     Raises
     ------
@@ -163,7 +164,7 @@ def reconstruct(
         tri = delaunay_tetrahedra(pts, backend=backend)
     n_tetrahedra = tri.n_tetrahedra
     with timer.stage("poles"):
-        poles = compute_poles(tri)
+        poles = compute_poles(tri, second=method != "cocone")
     counts: dict = {}
     if method == "cocone":
         from ._cocone import cocone_triangles

@@ -95,7 +95,7 @@ class PoleTable(NamedTuple):
     anchors: np.ndarray
 
 
-def compute_poles(triangulation: Triangulation) -> Poles:
+def compute_poles(triangulation: Triangulation, *, second: bool = True) -> Poles:
     """Compute the poles p+ and p- of every sample of a Delaunay triangulation.
 
     p+ is the Voronoi vertex of the sample's cell farthest from it; p- is the farthest one
@@ -107,6 +107,9 @@ def compute_poles(triangulation: Triangulation) -> Poles:
     ----------
     triangulation : Triangulation
         Delaunay triangulation of the samples.
+    second : bool
+        Find p- too. False finds only p+ and the pole vectors (what the cocone reads); then
+        `negative_index` is -1 and the second polar radius NaN everywhere. Default: True.
 
     Returns
     -------
@@ -125,7 +128,7 @@ def compute_poles(triangulation: Triangulation) -> Poles:
     algorithm", SIGGRAPH 1998.
     """
     if triangulation.native is not None:
-        return _native_poles(triangulation)
+        return _native_poles(triangulation, second)
     pts = triangulation.points
     tets = triangulation.tetrahedra
     n = len(pts)
@@ -143,9 +146,10 @@ def compute_poles(triangulation: Triangulation) -> Poles:
     vectors /= np.linalg.norm(vectors, axis=1, keepdims=True)
 
     negative = _Farthest(n)
-    for sample, tet, offset, dist2 in voronoi_incidences(pts, tets, centres):
-        side = np.einsum("ij,ij->i", offset, vectors[sample])
-        negative.update(sample, tet, dist2, side <= 0)
+    if second:
+        for sample, tet, offset, dist2 in voronoi_incidences(pts, tets, centres):
+            side = np.einsum("ij,ij->i", offset, vectors[sample])
+            negative.update(sample, tet, dist2, side <= 0)
     negative_index = negative.tet
 
     radii = np.full((n, 2), np.nan)
@@ -157,8 +161,8 @@ def compute_poles(triangulation: Triangulation) -> Poles:
                  _positions(centres, negative_index), vectors, radii, on_hull, centres)
 
 
-def _native_poles(triangulation: Triangulation) -> Poles:
-    out = triangulation.native.poles()
+def _native_poles(triangulation: Triangulation, second: bool) -> Poles:
+    out = triangulation.native.poles(second=second)
     return Poles(
         np.asarray(out["positive_index"]), np.asarray(out["negative_index"]),
         np.asarray(out["positive"]), np.asarray(out["negative"]), np.asarray(out["vectors"]),
