@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import signal
 import statistics
 import subprocess
 import sys
@@ -22,13 +23,13 @@ def median_time(func, repeats: int) -> float:
     return statistics.median(times)
 
 
-def run_child(code: str, memory_limit_gb: float = 16.0) -> dict:
+def run_child(code: str, memory_limit_gb: float = 16.0, timeout: float | None = None) -> dict:
     """Run Python `code` (which prints one JSON object last) in a fresh interpreter.
 
     The child runs in this folder, so it can import `_common` whatever the caller's working
     directory. Returns that object with the child's peak resident memory in GB (VmHWM) as
     "peak_gb", or {"error": reason} when the child fails, for example past `memory_limit_gb` of
-    address space.
+    address space, killed by a signal or still running after `timeout` seconds.
     """
     limit = int(memory_limit_gb * 1e9)
     wrapper = (
@@ -40,11 +41,15 @@ def run_child(code: str, memory_limit_gb: float = 16.0) -> dict:
             "print(_j.dumps({'peak_gb': int(_hwm.split()[1]) / 1e6}))\n"
         )
     )
-    done = subprocess.run(
-        [sys.executable, "-c", wrapper], capture_output=True, text=True, cwd=HERE
-    )
+    try:
+        done = subprocess.run(
+            [sys.executable, "-c", wrapper], capture_output=True, text=True, cwd=HERE,
+            timeout=timeout,
+        )
+    except subprocess.TimeoutExpired:
+        return {"error": f"timed out after {timeout:g} s"}
     if done.returncode != 0:
-        last = (done.stderr.strip().splitlines() or [f"exit status {done.returncode}"])[-1]
+        last = (done.stderr.strip().splitlines() or [exit_reason(done.returncode)])[-1]
         if "MemoryError" in done.stderr or "bad_alloc" in done.stderr:
             last = f"out of memory (limit {memory_limit_gb:g} GB of address space)"
         return {"error": last}
@@ -52,6 +57,16 @@ def run_child(code: str, memory_limit_gb: float = 16.0) -> dict:
     result = json.loads(out[-2])
     result.update(json.loads(out[-1]))
     return result
+
+
+def exit_reason(returncode: int) -> str:
+    """'killed by SIGSEGV' for a negative return code, else 'exit status N'."""
+    if returncode < 0:
+        try:
+            return f"killed by {signal.Signals(-returncode).name}"
+        except ValueError:
+            return f"killed by signal {-returncode}"
+    return f"exit status {returncode}"
 
 
 def parse_sizes(text: str) -> list[int]:
