@@ -10,7 +10,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .._validation import as_faces, as_points
+from ..delaunay import native_module
 from ._distance import DistanceReport, mesh_distance
+from ._self_intersections import self_intersections
 from ._topology import Topology, mesh_topology
 from ._triangles import face_normals, face_quality
 
@@ -81,6 +83,9 @@ class QualityReport:
         ``{"percentiles": {"min", "p1", "p5", "p50", "p95", "p99", "max"}, "mean": float,
         "histogram": {"edges": [...], "counts": [...]}}`` over the faces of non-zero area (the
         zero-area faces are counted apart). Empty values are None.
+    n_self_intersections : int or None
+        Pairs of faces that intersect (`self_intersections`, CGAL); None when the faces are not
+        an oriented manifold (the test needs one) or the native module is not built.
     pole_angle_deg : dict or None
         Unoriented angle between each face's normal and the pole vector at each of its corners:
         ``{"median", "p95", "mean", "max", "n"}`` in degrees; None without pole vectors.
@@ -96,6 +101,7 @@ class QualityReport:
     bbox_diagonal: float
     n_zero_area_faces: int
     triangles: dict[str, dict[str, Any]]
+    n_self_intersections: int | None = None
     pole_angle_deg: dict[str, float] | None = None
     distance: DistanceReport | None = None
 
@@ -113,6 +119,7 @@ class QualityReport:
             "volume": self.volume,
             "bbox_diagonal": self.bbox_diagonal,
             "n_zero_area_faces": self.n_zero_area_faces,
+            "n_self_intersections": self.n_self_intersections,
             "triangles": {
                 name: {
                     "percentiles": dict(m["percentiles"]),
@@ -167,6 +174,7 @@ class QualityReport:
             ("volume", "n/a (not watertight)" if self.volume is None else f"{self.volume:.6g}"),
             ("bbox diagonal", f"{self.bbox_diagonal:.6g}"),
             ("zero-area faces", str(self.n_zero_area_faces)),
+            ("self-intersecting face pairs", self._self_intersections_text()),
         ]
         keys = [_percentile_key(p) for p in PERCENTILES]
         tri = [("measure", "  ".join(k.rjust(8) for k in keys))]
@@ -193,6 +201,14 @@ class QualityReport:
             out.append(("Distance to reference", self.distance.rows()))
         return out
 
+    def _self_intersections_text(self) -> str:
+        if self.n_self_intersections is not None:
+            return str(self.n_self_intersections)
+        t = self.topology
+        if not (t.is_manifold and t.is_oriented):
+            return "n/a (not an oriented manifold)"
+        return "n/a (native module not built)"
+
     def to_table(self) -> str:
         """Return the report as an aligned plain-text table."""
         sections = self.sections()
@@ -217,6 +233,8 @@ class QualityReport:
         ]
         if self.volume is not None:
             parts.append(f"volume={self.volume:.6g}")
+        if self.n_self_intersections is not None:
+            parts.append(f"n_self_intersections={self.n_self_intersections}")
         ma = self.triangles["min_angle_deg"]["percentiles"]["min"]
         if ma is not None:
             parts.append(f"min_angle_deg={ma:.3g}")
@@ -255,7 +273,7 @@ def mesh_quality(
     n_samples: int = 100_000,
     rng: int | np.random.Generator | None = 0,
 ) -> QualityReport:
-    """Measure a triangle mesh: topology, area and volume, triangle shape, distances.
+    """Measure a triangle mesh: topology, area and volume, triangle shape, crossings, distances.
 
     Parameters
     ----------
@@ -285,7 +303,7 @@ def mesh_quality(
 
     See Also
     --------
-    mesh_topology, face_quality, mesh_distance
+    mesh_topology, face_quality, self_intersections, mesh_distance
 
     Examples
     --------
@@ -312,6 +330,9 @@ def mesh_quality(
         else 0.0
     )
     triangles = {name: _summary(per_face[name][~zero], HISTOGRAM_BINS[name]) for name in _MEASURES}
+    n_crossing = None
+    if topo.is_manifold and topo.is_oriented and native_module() is not None:
+        n_crossing = len(self_intersections(verts, tri))
     pole_stats = None
     if pole_vectors is not None:
         pv = np.asarray(pole_vectors, dtype=np.float64)
@@ -347,6 +368,7 @@ def mesh_quality(
         bbox_diagonal=bbox,
         n_zero_area_faces=int(zero.sum()),
         triangles=triangles,
+        n_self_intersections=n_crossing,
         pole_angle_deg=pole_stats,
         distance=dist,
     )
