@@ -6,6 +6,7 @@ import os
 from pathlib import Path
 
 import pytest
+from _mesh_checks import assert_no_self_intersections
 
 # The real test files live beside the repository (``<repo>/../shared/data``) and are never copied
 # into it. ``CRUSTMESH_DATA`` points somewhere else when set.
@@ -64,3 +65,13 @@ def native():
             pytest.fail("CRUSTMESH_REQUIRE_NATIVE=1 but crustmesh._native is not built")
         pytest.skip("the CGAL native module is not built")
     return module
+
+
+@pytest.fixture(scope="session")
+def no_self_intersections(native):
+    """Return ``check(vertices, faces, source=None)`` asserting that no two faces cross (CGAL).
+
+    For tests outside a package; modules inside one import
+    ``_mesh_checks.assert_no_self_intersections`` directly.
+    """
+    return assert_no_self_intersections

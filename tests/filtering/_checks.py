@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import numpy as np
+from _mesh_checks import assert_no_self_intersections
 
 from crustmesh.quality import mesh_topology, point_mesh_distance, sample_surface
 
 
-def assert_output_rules(points, faces):
-    """Every edge in <= 2 faces, one fan per vertex, no duplicate/degenerate faces, oriented."""
+def assert_output_rules(points, faces, source=None, *, input_faces_cross=False):
+    """Every edge in <= 2 faces, one fan per vertex, no duplicate/degenerate faces, oriented,
+    no two faces crossing (`source`: the FilterResult's, to say which crossings are patches;
+    `input_faces_cross`: the input's faces cross already, only the patches must not).
+    """
     faces = np.asarray(faces)
     assert faces.ndim == 2 and faces.shape[1] == 3 and faces.dtype == np.int64
     topo = mesh_topology(faces, len(points))
@@ -22,6 +26,7 @@ def assert_output_rules(points, faces):
         longest = np.max([np.linalg.norm(b - a, axis=1), np.linalg.norm(c - b, axis=1),
                           np.linalg.norm(a - c, axis=1)], axis=0)
         assert np.all(double_area > 1e-12 * longest**2)
+    assert_no_self_intersections(points, faces, source, patches_only=input_faces_cross)
     return topo
 
 

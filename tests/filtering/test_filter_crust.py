@@ -39,7 +39,7 @@ def shape_result(request):
 def test_shape_watertight_genus_outward(shape_result):
     name, genus, sample, points, result = shape_result
     assert isinstance(result, FilterResult)
-    topo = assert_output_rules(points, result.faces)
+    topo = assert_output_rules(points, result.faces, result.source)
     assert topo.is_watertight, (name, topo.n_boundary_edges)
     assert topo.genus == genus
     assert topo.n_components == 1
@@ -120,7 +120,7 @@ def _real_mesh_case(shared_file, name):
 )
 def test_real_mesh_watertight_and_close(shared_file, name):
     truth, points, result = _real_mesh_case(shared_file, name)
-    topo = assert_output_rules(points, result.faces)
+    topo = assert_output_rules(points, result.faces, result.source)
     assert topo.is_watertight, topo.n_boundary_edges
     assert topo.genus == MESHES[name]
     assert topo.n_components == 1
@@ -158,7 +158,7 @@ def test_mycrust_samples_watertight(shared_file, name):
 
     cloud = read_points(shared_file(name)).points
     points, result = run(cloud)
-    topo = assert_output_rules(points, result.faces)
+    topo = assert_output_rules(points, result.faces, result.source)
     assert topo.is_watertight, topo.n_boundary_edges
     assert topo.n_components == 1
     assert signed_volume(points, result.faces) > 0
@@ -183,7 +183,7 @@ def test_bunny_boundary_where_the_holes_are(shared_file):
 
     truth = read_mesh(shared_file("bunny.ply"))
     points, result = run(truth.vertices)
-    topo = assert_output_rules(points, result.faces)
+    topo = assert_output_rules(points, result.faces, result.source)
     true_topo = mesh_topology(truth.faces, len(truth.vertices))
     assert true_topo.n_boundary_loops == 5
     assert 1 <= topo.n_boundary_loops <= 5
@@ -237,7 +237,7 @@ HARD = {
 @pytest.mark.parametrize("case", sorted(HARD))
 def test_output_rules_on_hard_inputs(case):
     points, result = run(HARD[case]())
-    assert_output_rules(points, result.faces)
+    assert_output_rules(points, result.faces, result.source)
     assert len(result.faces) > 0
 
 
@@ -245,7 +245,7 @@ def test_output_rules_on_sparse_knot_pts(shared_file):
     from crustmesh.io import read_points
 
     points, result = run(read_points(shared_file("knot.pts")).points)
-    topo = assert_output_rules(points, result.faces)
+    topo = assert_output_rules(points, result.faces, result.source)
     # Measured: watertight, genus 1 (the knot tube), one component.
     assert topo.is_watertight and topo.genus == 1
 
@@ -259,7 +259,7 @@ def test_output_rules_on_garbage_faces():
                   & (faces[:, 0] != faces[:, 2])]
     normals = rng.normal(size=(300, 3))
     result = filter_crust(points, np.concatenate([faces, faces[:50]]), normals)
-    assert_output_rules(points, result.faces)
+    assert_output_rules(points, result.faces, result.source, input_faces_cross=True)
     assert result.removed["duplicate"] >= 50
 
 
