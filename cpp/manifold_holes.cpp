@@ -1,8 +1,18 @@
 // Hole filling: the boundary loops of an oriented, manifold triangle set, each closed by the
 // minimum-area triangulation of its polygon (dynamic programming, Barequet & Sharir 1995;
-// Liepa 2003) that adds no edge already in the mesh.
+// Liepa 2003) that adds no edge already in the mesh and crosses nothing: a candidate triangle
+// that intersects a mesh face or an earlier loop's patch (exact predicates; CGAL's definition of
+// a self-intersection, where a shared edge or vertex alone is no crossing) is not used, and a
+// triangulation whose own triangles cross is rejected: that loop stays open.
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
 #include <algorithm>
+#include <iterator>
 #include <limits>
+#include <memory>
 #include <unordered_set>
 
 #include "filtering.hpp"
@@ -23,6 +33,160 @@ double triangle_area(const double* p, Index a, Index b, Index c) {
   const double x = u[1] * v[2] - u[2] * v[1], y = u[2] * v[0] - u[0] * v[2],
                z = u[0] * v[1] - u[1] * v[0];
   return 0.5 * std::sqrt(x * x + y * y + z * z);
+}
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+using Triangle = Kernel::Triangle_3;
+using Segment = Kernel::Segment_3;
+using TriangleIter = std::vector<Triangle>::const_iterator;
+using Tree = CGAL::AABB_tree<
+    CGAL::AABB_traits<Kernel, CGAL::AABB_triangle_primitive<Kernel, TriangleIter>>>;
+
+Point point(const double* p, Index v) { return Point(p[3 * v], p[3 * v + 1], p[3 * v + 2]); }
+
+// Whether triangles a and b (vertex indices, neither with collinear corners) intersect beyond
+// what their shared vertices explain, as Polygon_mesh_processing::self_intersections decides.
+bool faces_cross(const double* p, const std::array<Index, 3>& a, const std::array<Index, 3>& b) {
+  int shared = 0, ia = -1, ib = -1;  // ia, ib: a corner of a and of b that is shared
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      if (a[i] == b[j]) {
+        ++shared;
+        ia = i;
+        ib = j;
+      }
+    }
+  }
+  const Triangle ta(point(p, a[0]), point(p, a[1]), point(p, a[2]));
+  const Triangle tb(point(p, b[0]), point(p, b[1]), point(p, b[2]));
+  if (shared == 3) return true;
+  if (shared == 2) {
+    // The corners off the common edge: the faces overlap only when coplanar and on one side.
+    Index u = -1, v = -1, pa = -1, pb = -1;
+    for (int i = 0; i < 3; ++i) {
+      if (std::find(b.begin(), b.end(), a[i]) == b.end()) pa = a[i];
+      else (u < 0 ? u : v) = a[i];
+      if (std::find(a.begin(), a.end(), b[i]) == a.end()) pb = b[i];
+    }
+    const Point pu = point(p, u), pv = point(p, v), qa = point(p, pa), qb = point(p, pb);
+    return CGAL::coplanar(pu, pv, qa, qb) &&
+           CGAL::coplanar_orientation(pu, pv, qa, qb) == CGAL::POSITIVE;
+  }
+  if (shared == 1) {
+    // Each face against the other's edge opposite the common vertex.
+    const Segment sa(point(p, a[(ia + 1) % 3]), point(p, a[(ia + 2) % 3]));
+    const Segment sb(point(p, b[(ib + 1) % 3]), point(p, b[(ib + 2) % 3]));
+    return CGAL::do_intersect(ta, sb) || CGAL::do_intersect(tb, sa);
+  }
+  return CGAL::do_intersect(ta, tb);
+}
+
+// The mesh's faces in an AABB tree, built on first use (most calls find no loop to fill).
+class CrossingTest {
+ public:
+  CrossingTest(const double* points, const Index* faces, std::size_t n_faces)
+      : points_(points), faces_(faces), n_faces_(n_faces) {}
+
+  // Whether triangle t crosses a mesh face or a patch triangle accepted before.
+  bool crosses(const std::array<Index, 3>& t) {
+    if (!tree_) build();
+    const Triangle query(point(points_, t[0]), point(points_, t[1]), point(points_, t[2]));
+    hits_.clear();
+    tree_->all_intersected_primitives(query, std::back_inserter(hits_));
+    for (const TriangleIter& hit : hits_) {
+      const Index f = ids_[hit - triangles_.begin()];
+      const std::array<Index, 3> face{faces_[3 * f], faces_[3 * f + 1], faces_[3 * f + 2]};
+      if (faces_cross(points_, t, face)) return true;
+    }
+    const CGAL::Bbox_3 box = query.bbox();
+    for (std::size_t i = 0; i < patches_.size(); ++i) {
+      if (CGAL::do_overlap(box, patch_boxes_[i]) && faces_cross(points_, t, patches_[i])) {
+        return true;
+      }
+    }
+    return false;
+  }
+
+  void accept(const std::array<Index, 3>& t) {
+    patches_.push_back(t);
+    patch_boxes_.push_back(
+        Triangle(point(points_, t[0]), point(points_, t[1]), point(points_, t[2])).bbox());
+  }
+
+ private:
+  void build() {
+    triangles_.reserve(n_faces_);
+    for (std::size_t f = 0; f < n_faces_; ++f) {
+      const Triangle t(point(points_, faces_[3 * f]), point(points_, faces_[3 * f + 1]),
+                       point(points_, faces_[3 * f + 2]));
+      if (t.is_degenerate()) continue;  // no interior to cross; CGAL's tests need none
+      triangles_.push_back(t);
+      ids_.push_back(static_cast<Index>(f));
+    }
+    tree_ = std::make_unique<Tree>(triangles_.cbegin(), triangles_.cend());
+  }
+
+  const double* points_;
+  const Index* faces_;
+  std::size_t n_faces_;
+  std::vector<Triangle> triangles_;
+  std::vector<Index> ids_;
+  std::unique_ptr<Tree> tree_;
+  std::vector<TriangleIter> hits_;
+  std::vector<std::array<Index, 3>> patches_;
+  std::vector<CGAL::Bbox_3> patch_boxes_;
+};
+
+// The minimum-area triangulation of the polygon `loop` into `patch` (triangles oriented against
+// the loop) that adds no edge in `undirected` and uses no triangle with collinear corners nor,
+// given `crossing`, one that crosses the mesh or an earlier patch. False when there is none. best and split are
+// scratch space.
+bool triangulate_loop(const double* points, const std::vector<Index>& loop,
+                      const std::unordered_set<std::uint64_t>& undirected,
+                      CrossingTest* crossing, std::vector<double>& best, std::vector<int>& split,
+                      std::vector<std::array<Index, 3>>& patch) {
+  const int L = static_cast<int>(loop.size());
+  // best[i][j]: cheapest triangulation of the polygon loop[i..j] (j > i + 1).
+  const double inf = std::numeric_limits<double>::infinity();
+  best.assign(static_cast<std::size_t>(L) * L, inf);
+  split.assign(static_cast<std::size_t>(L) * L, -1);
+  for (int i = 0; i + 1 < L; ++i) best[i * L + i + 1] = 0;
+  for (int len = 2; len < L; ++len) {
+    for (int i = 0; i + len < L; ++i) {
+      const int j = i + len;
+      // The chord (i, j) must be new, except the closing pair (0, L - 1) which is a loop edge.
+      if (!(i == 0 && j == L - 1) && undirected.count(edge_key(loop[i], loop[j]))) continue;
+      for (int k = i + 1; k < j; ++k) {
+        const double sub = best[i * L + k] + best[k * L + j];
+        if (!(sub < inf)) continue;
+        const double area = triangle_area(points, loop[i], loop[k], loop[j]);
+        if (!(area > 0) || !(sub + area < best[i * L + j])) continue;
+        // Each (i, k, j) comes up once and is tested only where it would win.
+        const std::array<Index, 3> t{loop[j], loop[k], loop[i]};
+        if (CGAL::collinear(point(points, t[0]), point(points, t[1]), point(points, t[2])) ||
+            (crossing && crossing->crosses(t))) {
+          continue;
+        }
+        best[i * L + j] = sub + area;
+        split[i * L + j] = k;
+      }
+    }
+  }
+  if (!(best[L - 1] < inf)) return false;
+  patch.clear();
+  std::vector<std::pair<int, int>> stack{{0, L - 1}};
+  while (!stack.empty()) {
+    const auto [i, j] = stack.back();
+    stack.pop_back();
+    if (j - i < 2) continue;
+    const int k = split[i * L + j];
+    // The loop runs as the faces traverse it; the fill traverses it backwards.
+    patch.push_back({loop[j], loop[k], loop[i]});
+    stack.emplace_back(i, k);
+    stack.emplace_back(k, j);
+  }
+  return true;
 }
 
 }  // namespace
@@ -47,6 +211,7 @@ HoleFill fill_holes(const double* points, std::size_t n_vertices, const Index* f
       undirected.insert(edge_key(a, b));
     }
   }
+  CrossingTest crossing(points, faces, n_faces);
   std::vector<Index> next(n_vertices, -1);
   std::vector<Index> starts;
   for (std::size_t f = 0; f < n_faces; ++f) {
@@ -66,6 +231,7 @@ HoleFill fill_holes(const double* points, std::size_t n_vertices, const Index* f
   std::vector<Index> loop;
   std::vector<double> best;
   std::vector<int> split;
+  std::vector<std::array<Index, 3>> patch;
   for (Index s : starts) {
     if (done[s] || next[s] < 0) continue;
     loop.clear();
@@ -91,44 +257,29 @@ HoleFill fill_holes(const double* points, std::size_t n_vertices, const Index* f
       continue;
     }
     ++out.n_loops;
-    const int L = static_cast<int>(loop.size());
-    if (L < 3) continue;
-    // best[i][j]: cheapest triangulation of the polygon loop[i..j] (j > i + 1).
-    const double inf = std::numeric_limits<double>::infinity();
-    best.assign(static_cast<std::size_t>(L) * L, inf);
-    split.assign(static_cast<std::size_t>(L) * L, -1);
-    for (int i = 0; i + 1 < L; ++i) best[i * L + i + 1] = 0;
-    for (int len = 2; len < L; ++len) {
-      for (int i = 0; i + len < L; ++i) {
-        const int j = i + len;
-        // The chord (i, j) must be new, except the closing pair (0, L - 1) which is a loop edge.
-        if (!(i == 0 && j == L - 1) && undirected.count(edge_key(loop[i], loop[j]))) continue;
-        for (int k = i + 1; k < j; ++k) {
-          const double sub = best[i * L + k] + best[k * L + j];
-          if (!(sub < inf)) continue;
-          const double area = triangle_area(points, loop[i], loop[k], loop[j]);
-          if (!(area > 0)) continue;
-          if (sub + area < best[i * L + j]) {
-            best[i * L + j] = sub + area;
-            split[i * L + j] = k;
-          }
-        }
+    if (loop.size() < 3) continue;
+    if (!triangulate_loop(points, loop, undirected, nullptr, best, split, patch)) continue;
+    // Most minimum-area patches miss the mesh and the earlier patches; where one does not, the
+    // dynamic programme runs again without the triangles that cross them.
+    const bool crosses_mesh = std::any_of(patch.begin(), patch.end(),
+                                          [&](const auto& t) { return crossing.crosses(t); });
+    if (crosses_mesh &&
+        !triangulate_loop(points, loop, undirected, &crossing, best, split, patch)) {
+      continue;
+    }
+    // Each triangle misses the mesh and the earlier patches; the patch must also miss itself (a
+    // twisted loop can make its triangles cross).
+    bool clean = true;
+    for (std::size_t a = 0; a < patch.size() && clean; ++a) {
+      for (std::size_t b = a + 1; b < patch.size() && clean; ++b) {
+        clean = !faces_cross(points, patch[a], patch[b]);
       }
     }
-    if (!(best[L - 1] < inf)) continue;
+    if (!clean) continue;
     ++out.n_filled;
-    std::vector<std::pair<int, int>> stack{{0, L - 1}};
-    while (!stack.empty()) {
-      const auto [i, j] = stack.back();
-      stack.pop_back();
-      if (j - i < 2) continue;
-      const int k = split[i * L + j];
-      // The loop runs as the faces traverse it; the fill traverses it backwards.
-      out.faces.push_back(loop[j]);
-      out.faces.push_back(loop[k]);
-      out.faces.push_back(loop[i]);
-      stack.emplace_back(i, k);
-      stack.emplace_back(k, j);
+    for (const auto& t : patch) {
+      crossing.accept(t);
+      out.faces.insert(out.faces.end(), t.begin(), t.end());
     }
   }
   return out;

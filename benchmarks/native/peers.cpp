@@ -1,4 +1,5 @@
-// Native peers for benchmarks/bench_peers.py, compiled by it at benchmark time with the system CGAL.
+// Native peers for benchmarks/bench_peers.py, which compiles this at benchmark time against the
+// system CGAL.
 //
 //   peers delaunay POINTS           one sequential Delaunay_triangulation_3 (EPICK) built from the
 //                                   whole point range (CGAL's default: spatial sort, then insert)
@@ -47,21 +48,27 @@ std::vector<Point> read_points(const std::string& path) {
     const unsigned major = static_cast<unsigned char>(data[6]);
     std::size_t header_len = 0;
     if (major == 1) {
-      header_len = static_cast<unsigned char>(data[8]) | (static_cast<unsigned char>(data[9]) << 8);
+      header_len =
+          static_cast<unsigned char>(data[8]) | (static_cast<unsigned char>(data[9]) << 8);
       offset = 10 + header_len;
     } else {
       if (data.size() < 12) throw std::runtime_error(path + ": truncated .npy header");
-      for (int k = 0; k < 4; ++k) header_len |= std::size_t(static_cast<unsigned char>(data[8 + k])) << (8 * k);
+      for (int k = 0; k < 4; ++k) {
+        header_len |= std::size_t(static_cast<unsigned char>(data[8 + k])) << (8 * k);
+      }
       offset = 12 + header_len;
     }
     const std::string header = data.substr(0, offset);
-    if (header.find("'<f8'") == std::string::npos || header.find("'fortran_order': False") == std::string::npos) {
-      throw std::runtime_error(path + ": expected a C-order float64 array, header " + header.substr(10));
+    if (header.find("'<f8'") == std::string::npos ||
+        header.find("'fortran_order': False") == std::string::npos) {
+      throw std::runtime_error(path + ": expected a C-order float64 array; header " +
+                               header.substr(10));
     }
   }
   const std::size_t bytes = data.size() - offset;
   if (bytes % (3 * sizeof(double)) != 0) {
-    throw std::runtime_error(path + ": " + std::to_string(bytes) + " data bytes are not float64 triples");
+    throw std::runtime_error(path + ": " + std::to_string(bytes) +
+                             " data bytes are not float64 triples");
   }
   std::vector<Point> points(bytes / (3 * sizeof(double)));
   const char* p = data.data() + offset;
@@ -100,8 +107,9 @@ int main(int argc, char** argv) {
     if (mode == "delaunay") {
       const CGAL::Delaunay_triangulation_3<Kernel> dt(points.begin(), points.end());
       const double seconds = seconds_since(start);
-      std::printf("{\"seconds\": %.6f, \"vertices\": %zu, \"tetrahedra\": %zu, \"peak_gb\": %.4f}\n",
-                  seconds, dt.number_of_vertices(), dt.number_of_finite_cells(), peak_gb());
+      std::printf(
+          "{\"seconds\": %.6f, \"vertices\": %zu, \"tetrahedra\": %zu, \"peak_gb\": %.4f}\n",
+          seconds, dt.number_of_vertices(), dt.number_of_finite_cells(), peak_gb());
       return 0;
     }
     std::vector<std::array<std::size_t, 3>> facets;

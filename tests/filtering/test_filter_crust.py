@@ -138,8 +138,9 @@ def test_real_mesh_watertight_and_close(shared_file, name):
             "hippo.mat",
             marks=[pytest.mark.slow, pytest.mark.xfail(
                 strict=True,
-                reason="measured: 11 boundary loops (436 edges) and 17 components: thin parts "
-                "(ears, legs) are sampled below the crust's density needs",
+                reason="measured: 14 boundary loops (565 edges; 436 while hole patches could "
+                "cross the mesh) and 17 components: thin parts (ears, legs) are sampled below "
+                "the crust's density needs",
             )],
         ),
         pytest.param(
