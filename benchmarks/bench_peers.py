@@ -9,7 +9,7 @@ Peers (compiled at benchmark time from ``benchmarks/native/peers.cpp`` with the 
 - ``cgal-afsr``: CGAL's ``advancing_front_surface_reconstruction`` with its default parameters.
 
 crustmesh: ``crustmesh.reconstruct(points, method=M)`` for every M in
-``crustmesh.reconstruct.METHODS``, read at run time.
+``crustmesh.methods.METHODS``, read at run time.
 
 Every run is its own process (a crash or a run past ``--timeout`` becomes a "failed: ..." row).
 Columns: time = median of ``--repeats`` wall-clock seconds of the call alone (imports, reading
@@ -64,7 +64,7 @@ def crustmesh_methods() -> tuple[str, ...]:
     """The methods `crustmesh.reconstruct` accepts, as the installed package lists them."""
     import importlib
 
-    return tuple(importlib.import_module("crustmesh.reconstruct").METHODS)
+    return tuple(importlib.import_module("crustmesh.methods").METHODS)
 
 
 def build_peers(cache: Path) -> Path:

@@ -94,6 +94,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .._spatial import spatial_order
 from .._validation import as_faces, as_points
 from ..delaunay import native_module
 from ..errors import BackendUnavailableError
@@ -257,11 +258,20 @@ def filter_crust(
     removed = dict.fromkeys(RULES[1:], 0)
     removed = {"degenerate": 0, **removed}
 
-    # 1-2. Per-triangle geometry, vectorised: degenerate faces, normal test, cost.
+    # The kernels chase vertex and face ids through their adjacency: number the vertices along
+    # a space-filling curve and the faces by their first vertex, so that neighbours are near in
+    # memory (the results are mapped back at the end).
     t0 = time.perf_counter()
-    keep_rows = (tri[:, 0] != tri[:, 1]) & (tri[:, 1] != tri[:, 2]) & (tri[:, 0] != tri[:, 2])
-    rows = np.flatnonzero(keep_rows)
+    perm = spatial_order(pts)
+    inv = np.empty_like(perm)
+    inv[perm] = np.arange(n)
+    pts, normals, tri = pts[perm], normals[perm], inv[tri]
+    rows = np.argsort(tri.min(axis=1), kind="stable")
     tri = tri[rows]
+
+    # 1-2. Per-triangle geometry, vectorised: degenerate faces, normal test, cost.
+    keep_rows = (tri[:, 0] != tri[:, 1]) & (tri[:, 1] != tri[:, 2]) & (tri[:, 0] != tri[:, 2])
+    rows, tri = rows[keep_rows], tri[keep_rows]
     a, b, c = pts[tri[:, 0]], pts[tri[:, 1]], pts[tri[:, 2]]
     ab, bc, ca = b - a, c - b, a - c
     cross = np.cross(ab, -ca)
@@ -335,7 +345,12 @@ def filter_crust(
             n_faces_filled += int((keep2 >= len(kept)).sum())
         timings["hole_filling"] = time.perf_counter() - t0
 
-    no_umbrella = ~np.asarray(out["has_umbrella"]).astype(bool)
+    no_umbrella = ~np.asarray(out["has_umbrella"]).astype(bool)[inv]
+    # Back to the input's numbering; candidates in input order, then the hole patches.
+    source = np.asarray(source)
+    last = np.where(source < 0, np.iinfo(np.int64).max, source)
+    order = np.lexsort((np.arange(len(source)), last))
+    oriented, source = perm[oriented[order]], source[order]
     timings["total"] = time.perf_counter() - started
     logger.info("filter_crust: %d faces from %d candidates in %.2f s", len(oriented), len(tri),
                 timings["total"])

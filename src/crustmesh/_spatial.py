@@ -1,0 +1,46 @@
+"""A spatial (Morton, Z-order) ordering of points, for memory locality in the graph kernels."""
+
+from __future__ import annotations
+
+import numpy as np
+
+_BITS = 21  # per axis: 63 bits in a uint64 key
+
+
+def spatial_order(points: np.ndarray) -> np.ndarray:
+    """Return the permutation that sorts points along a Morton (Z-order) curve.
+
+    Parameters
+    ----------
+    points : (N, 3) ndarray of float64
+        Finite coordinates.
+
+    Returns
+    -------
+    (N,) ndarray of int64
+        ``points[order]`` visits space cell by cell, so that points close in the order are close
+        in space (ties keep their input order).
+
+    Examples
+    --------
+    >>> spatial_order(np.array([[1.0, 1, 1], [0, 0, 0], [1, 0, 0]])).tolist()
+    [1, 2, 0]
+    """
+    if len(points) == 0:
+        return np.empty(0, dtype=np.int64)
+    lo = points.min(axis=0)
+    span = float(np.ptp(points, axis=0).max()) or 1.0
+    scale = ((1 << _BITS) - 1) / span
+    cells = np.clip((points - lo) * scale, 0, (1 << _BITS) - 1).astype(np.uint64)
+    key = _spread(cells[:, 0]) | (_spread(cells[:, 1]) << np.uint64(1)) | (
+        _spread(cells[:, 2]) << np.uint64(2))
+    return np.argsort(key, kind="stable").astype(np.int64)
+
+
+def _spread(x: np.ndarray) -> np.ndarray:
+    """Insert two zero bits between the low 21 bits of each value."""
+    x = x & np.uint64(0x1FFFFF)
+    for shift, mask in ((32, 0x1F00000000FFFF), (16, 0x1F0000FF0000FF), (8, 0x100F00F00F00F00F),
+                        (4, 0x10C30C30C30C30C3), (2, 0x1249249249249249)):
+        x = (x | (x << np.uint64(shift))) & np.uint64(mask)
+    return x
