@@ -8,55 +8,12 @@ import pytest
 from crustmesh import Mesh
 
 
-def lzf_compress(data: bytes) -> bytes:
-    """A small greedy LZF compressor (test helper; the library only decompresses).
-
-    Emits back references (including overlapping ones for runs) wherever a 3-byte prefix was
-    seen within the last 8192 bytes, literal runs of up to 32 bytes otherwise.
-    """
-    out = bytearray()
-    literal = bytearray()
-    table: dict[bytes, int] = {}
-    i = 0
-    n = len(data)
-
-    def flush() -> None:
-        for start in range(0, len(literal), 32):
-            chunk = literal[start:start + 32]
-            out.append(len(chunk) - 1)
-            out.extend(chunk)
-        literal.clear()
-
-    while i < n:
-        key = data[i:i + 3]
-        ref = table.get(key) if len(key) == 3 else None
-        table[key] = i
-        if ref is not None and 0 < i - ref <= 8192:
-            length = 0
-            while i + length < n and length < 264 and data[ref + length] == data[i + length]:
-                length += 1
-            if length >= 3:
-                flush()
-                distance = i - ref - 1
-                code = length - 2
-                if code < 7:
-                    out.append((code << 5) | (distance >> 8))
-                else:
-                    out.append((7 << 5) | (distance >> 8))
-                    out.append(code - 7)
-                out.append(distance & 0xFF)
-                i += length
-                continue
-        literal.append(data[i])
-        i += 1
-    flush()
-    return bytes(out)
-
-
 @pytest.fixture(scope="session")
 def lzf():
-    """The test LZF compressor ``bytes -> bytes``."""
-    return lzf_compress
+    """liblzf's compressor ``bytes -> bytes`` (python-lzf), as PCL writes binary_compressed."""
+    import lzf
+
+    return lambda data: lzf.compress(data, 2 * len(data) + 16)
 
 
 @pytest.fixture

@@ -202,7 +202,7 @@ def test_unsupported_property_type(tmp_path):
     path = tmp_path / "t.ply"
     path.write_bytes(header + b"1 2 3 4\n")
     with pytest.raises(
-        ReadError, match=r"header line 7: unsupported PLY property type 'int128' for property 'w'"
+        ReadError, match=r"header line 7: field type 'int128'.*\(got 'property int128 w'\)"
     ):
         read_points(path)
 
@@ -221,8 +221,9 @@ def test_float_list_count_type(tmp_path):
         (b"", "empty file"),
         (b"plx\nformat ascii 1.0\nend_header\n", "not a PLY file"),
         (b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n", "no 'end_header'"),
-        (b"ply\nformat utf8 1.0\nend_header\n", "unknown PLY format 'utf8'"),
-        (b"ply\nelement vertex 1\nproperty float x\nend_header\n", "no 'format' line"),
+        (b"ply\nformat utf8 1.0\nend_header\n", "header line 2: don't understand format 'utf8'"),
+        (b"ply\nelement vertex 1\nproperty float x\nend_header\n",
+         r"header line 2: expected one of \{format.*got 'element vertex 1'"),
         (b"ply\nformat ascii 1.0\nelement face 0\nend_header\n", "no 'vertex' element"),
         (b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float z\n"
          b"end_header\n1 2\n", "no property 'y'"),
@@ -268,7 +269,7 @@ def test_ascii_truncated(tmp_path):
     header = ply_header("ascii", ("vertex", 4, XYZ))
     path = tmp_path / "short.ply"
     path.write_bytes(header + b"1 2 3\n4 5 6\n")
-    with pytest.raises(ReadError, match=r"file ends in element 'vertex' record 2 of 4"):
+    with pytest.raises(ReadError, match=r"truncated ASCII PLY: element 'vertex' declares 4 rec"):
         read_points(path)
 
 

@@ -1,14 +1,15 @@
 """Point Cloud Library ``.pcd`` (v0.5 - v0.7): DATA ascii, binary and binary_compressed.
 
 The header names the fields (``FIELDS x y z rgba``) with their byte ``SIZE``, ``TYPE`` (F float,
-I signed, U unsigned) and ``COUNT``. Fields may come in any order; x, y and z are required, every
-other field is skipped whatever its size, type or count. Organised clouds (``HEIGHT`` > 1) mark
-cells with no measurement by NaN: such points are dropped and counted in
-``PointCloud.n_dropped``.
+I signed, U unsigned) and ``COUNT``. Fields may come in any order; x, y and z are required; other
+fields of a type NumPy decodes become ``PointCloud.point_data``, the rest are skipped by size.
+Organised clouds (``HEIGHT`` > 1) mark cells with no measurement by NaN: such points (and their
+other fields) are dropped and counted in ``PointCloud.n_dropped``.
 
 ``binary`` data is an array of records. ``binary_compressed`` data starts with two little-endian
-uint32 (compressed size, uncompressed size) followed by an LZF stream that decodes to the fields
-one after the other (structure of arrays: all x, then all y, ...).
+uint32 (compressed size, uncompressed size) followed by an LZF stream (decoded by the compiled
+``python-lzf``) that decodes to the fields one after the other (structure of arrays: all x, then
+all y, ...). Fields besides x, y, z become ``PointCloud.point_data``.
 """
 
 from __future__ import annotations
@@ -20,8 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ReadError
-from ._common import loadtxt_fast, parse_number, read_bytes
-from ._lzf import LZFError, lzf_decompress
+from ._common import loadtxt_fast, read_bytes
 from ._pointcloud import PointCloud
 from ._registry import register_reader
 
@@ -148,24 +148,14 @@ def _parse_header(raw: bytes, path: Path) -> _Header:
     return _Header(fields, n_points, data, pos, lineno)
 
 
-def _xyz_dtype(fields: list[_Field], itemsize: int) -> np.dtype:
-    offsets = np.cumsum([0] + [f.nbytes for f in fields])[:-1]
-    chosen = {
-        f.name: (f, int(o))
-        for f, o in zip(fields, offsets, strict=True)
-        if f.name in ("x", "y", "z")
-    }
-    return np.dtype(
-        {
-            "names": list("xyz"),
-            "formats": ["<" + _TYPES[(chosen[a][0].type, chosen[a][0].size)] for a in "xyz"],
-            "offsets": [chosen[a][1] for a in "xyz"],
-            "itemsize": itemsize,
-        }
-    )
+def _field_dtype(field: _Field) -> np.dtype:
+    """Return the field's little-endian dtype; opaque bytes for types we do not decode."""
+    code = _TYPES.get((field.type, field.size))
+    base = np.dtype("<" + code) if code else np.dtype(f"V{field.size}")
+    return np.dtype((base, (field.count,))) if field.count > 1 else base
 
 
-def _read_binary(raw: bytes, header: _Header, path: Path) -> np.ndarray:
+def _read_binary(raw: bytes, header: _Header, path: Path) -> dict[str, np.ndarray]:
     itemsize = sum(f.nbytes for f in header.fields)
     need = header.n_points * itemsize
     have = len(raw) - header.data_offset
@@ -174,13 +164,17 @@ def _read_binary(raw: bytes, header: _Header, path: Path) -> np.ndarray:
             f"{path}: truncated PCD: DATA binary declares {header.n_points} points of "
             f"{itemsize} bytes ({need} bytes) but only {have} bytes follow the header"
         )
-    records = np.frombuffer(
-        raw, _xyz_dtype(header.fields, itemsize), header.n_points, header.data_offset
-    )
-    return np.column_stack([records[a].astype(np.float64) for a in "xyz"])
+    names = [f"f{i}" for i in range(len(header.fields))]
+    dtype = np.dtype(list(zip(names, [_field_dtype(f) for f in header.fields], strict=True)))
+    records = np.frombuffer(raw, dtype, header.n_points, header.data_offset)
+    return {f.name: records[n] for f, n in zip(header.fields, names, strict=True)}
 
 
-def _read_compressed(raw: bytes, header: _Header, path: Path) -> np.ndarray:
+# One LZF token of 3 bytes expands to at most 264 bytes; a literal never expands.
+_LZF_MAX_RATIO = 88
+
+
+def _read_compressed(raw: bytes, header: _Header, path: Path) -> dict[str, np.ndarray]:
     start = header.data_offset
     if len(raw) - start < 8:
         raise ReadError(
@@ -200,40 +194,57 @@ def _read_compressed(raw: bytes, header: _Header, path: Path) -> np.ndarray:
             f"{path}: PCD binary_compressed block decodes to {uncompressed} bytes but "
             f"{header.n_points} points of {itemsize} bytes need {header.n_points * itemsize}"
         )
-    try:
-        plain = lzf_decompress(memoryview(raw)[start + 8 : start + 8 + compressed], uncompressed)
-    except LZFError as exc:
-        raise ReadError(f"{path}: corrupt PCD binary_compressed data: {exc}") from exc
-    columns = {}
-    offset = 0
-    for field in header.fields:
-        if field.name in ("x", "y", "z"):
-            dtype = "<" + _TYPES[(field.type, field.size)]
-            columns[field.name] = np.frombuffer(plain, dtype, header.n_points, offset)
+    import lzf  # python-lzf, compiled; only binary_compressed needs it
+
+    plain = None
+    if uncompressed <= _LZF_MAX_RATIO * compressed:  # else the size is a lie: allocate nothing
+        try:
+            plain = lzf.decompress(raw[start + 8 : start + 8 + compressed], uncompressed)
+        except ValueError:
+            plain = None
+    if plain is None or len(plain) != uncompressed:
+        raise ReadError(
+            f"{path}: corrupt PCD binary_compressed data: {compressed} LZF bytes do not decode "
+            f"to the {uncompressed} bytes declared"
+        )
+    columns, offset = {}, 0
+    for field in header.fields:  # structure of arrays: every x, then every y, ...
+        columns[field.name] = np.frombuffer(plain, _field_dtype(field), header.n_points, offset)
         offset += field.nbytes * header.n_points
-    return np.column_stack([columns[a].astype(np.float64) for a in "xyz"])
+    return columns
 
 
-def _read_ascii(raw: bytes, header: _Header, path: Path) -> np.ndarray:
-    starts = np.cumsum([0] + [f.count for f in header.fields])[:-1]
-    cols = [int(s) for f, s in zip(header.fields, starts, strict=True) if f.name in ("x", "y", "z")]
-    order = [f.name for f in header.fields if f.name in ("x", "y", "z")]
-    usecols = [cols[order.index(a)] for a in "xyz"]
+def _ascii_columns(header: _Header) -> list[tuple[str, int, int]]:
+    """(field name, first column, count) of each field of an ASCII line."""
+    starts = np.cumsum([0] + [f.count for f in header.fields])
+    return [(f.name, int(s), f.count) for f, s in zip(header.fields, starts, strict=False)]
+
+
+def _read_ascii(raw: bytes, header: _Header, path: Path) -> dict[str, np.ndarray]:
     table = loadtxt_fast(
-        raw, usecols=usecols, comments="#", skiprows=header.n_lines, max_rows=header.n_points
+        raw, usecols=None, comments="#", skiprows=header.n_lines, max_rows=header.n_points
     )
-    if table is None:
-        table = _ascii_slow(raw, header, path, usecols)
+    width = sum(f.count for f in header.fields)
+    if table is None or (len(table) and table.shape[1] != width):
+        table = _ascii_slow(raw, header, path, width)
     if len(table) < header.n_points:
         raise ReadError(
             f"{path}: truncated PCD: DATA ascii declares {header.n_points} points but only "
             f"{len(table)} rows follow the header"
         )
-    return table
+    columns = {}
+    for (name, first, count), field in zip(_ascii_columns(header), header.fields, strict=True):
+        values = table[:, first] if count == 1 else table[:, first : first + count]
+        code = _TYPES.get((field.type, field.size))
+        if code is not None and code[0] != "f" and np.isfinite(values).all():
+            values = values.astype(code)
+        columns[name] = values
+    return columns
 
 
-def _ascii_slow(raw: bytes, header: _Header, path: Path, usecols: list[int]) -> np.ndarray:
+def _ascii_slow(raw: bytes, header: _Header, path: Path, width: int) -> np.ndarray:
     rows = []
+    names = [name for name, _, count in _ascii_columns(header) for _ in range(count)]
     text = raw.decode("utf-8", errors="replace").splitlines()
     for lineno, line in enumerate(text[header.n_lines :], start=header.n_lines + 1):
         words = line.split("#", 1)[0].split()
@@ -241,24 +252,47 @@ def _ascii_slow(raw: bytes, header: _Header, path: Path, usecols: list[int]) -> 
             continue
         if len(rows) == header.n_points:
             break
-        if len(words) <= max(usecols):
+        if len(words) != width:
             raise ReadError(
-                f"{path}: line {lineno}: expected {max(usecols) + 1} or more fields, found "
+                f"{path}: line {lineno}: expected {width} fields ({' '.join(names)}), found "
                 f"{len(words)}: {line.strip()!r}"
             )
         row = []
-        for axis, c in zip("xyz", usecols, strict=True):
-            token = words[c]
+        for name, token in zip(names, words, strict=True):
             try:
                 row.append(float(token))
             except ValueError:
-                parse_number(token, path, f"line {lineno}, field {axis!r}")
+                raise ReadError(
+                    f"{path}: line {lineno}, field {name!r}: {token!r} is not a number"
+                ) from None
         rows.append(row)
-    return np.array(rows, dtype=np.float64).reshape(-1, 3)
+    return np.array(rows, dtype=np.float64).reshape(-1, width)
+
+
+def _point_data(columns: dict[str, np.ndarray], header: _Header) -> dict[str, np.ndarray]:
+    """Every decodable field but x, y, z; packed ``rgb``/``rgba`` as uint8 ``"color"``."""
+    data: dict[str, np.ndarray] = {}
+    for field in header.fields:
+        name, values = field.name, columns[field.name]
+        if name in ("x", "y", "z", "_") or values.dtype.kind == "V":
+            continue
+        if name in ("rgb", "rgba") and field.size == 4 and field.count == 1:
+            if values.dtype.kind == "f" and values.dtype.itemsize == 8:  # ASCII: float32 text
+                values = values.astype(np.float32)
+            packed = np.ascontiguousarray(values).view(np.uint32)
+            shifts = [16, 8, 0, 24][: 3 if name == "rgb" else 4]
+            data["color"] = np.stack([(packed >> s) & 0xFF for s in shifts], axis=1).astype(
+                np.uint8)
+        else:
+            data[name] = values
+    normal = [f"normal_{a}" for a in "xyz"]
+    if all(n in data for n in normal):
+        data["normal"] = np.column_stack([data.pop(n) for n in normal])
+    return data
 
 
 def read_pcd(path: Path) -> PointCloud:
-    """Read the x, y, z of a PCD file, dropping points with a NaN or infinite coordinate.
+    """Read a PCD file, dropping points with a NaN or infinite coordinate.
 
     Parameters
     ----------
@@ -268,7 +302,9 @@ def read_pcd(path: Path) -> PointCloud:
     Returns
     -------
     PointCloud
-        ``n_rows`` is the declared number of points and ``n_dropped`` the non-finite ones.
+        ``n_rows`` is the declared number of points and ``n_dropped`` the non-finite ones;
+        ``point_data`` holds the other fields (``rgb``/``rgba`` as ``"color"`` (N, 3 or 4)
+        uint8, ``normal_x .. normal_z`` as ``"normal"``, the rest under their names).
 
     Raises
     ------
@@ -278,12 +314,9 @@ def read_pcd(path: Path) -> PointCloud:
     """
     raw = read_bytes(path)
     header = _parse_header(raw, path)
-    if header.data == "ascii":
-        table = _read_ascii(raw, header, path)
-    elif header.data == "binary":
-        table = _read_binary(raw, header, path)
-    else:
-        table = _read_compressed(raw, header, path)
+    read = {"ascii": _read_ascii, "binary": _read_binary}.get(header.data, _read_compressed)
+    columns = read(raw, header, path)
+    table = np.column_stack([np.asarray(columns[a], dtype=np.float64) for a in "xyz"])
     finite = np.isfinite(table).all(axis=1)
     points = np.ascontiguousarray(table[finite], dtype=np.float64)
     n_dropped = int(len(table) - len(points))
@@ -295,9 +328,10 @@ def read_pcd(path: Path) -> PointCloud:
         logger.info(
             "%s: dropped %d of %d points with NaN/inf coordinates", path, n_dropped, len(table)
         )
-    return PointCloud(
-        points, source=str(path), format="pcd", n_dropped=n_dropped, n_rows=len(table)
-    )
+    extra = _point_data(columns, header)
+    point_data = {k: np.ascontiguousarray(v[finite]) for k, v in extra.items()}
+    return PointCloud(points, source=str(path), format="pcd", n_dropped=n_dropped,
+                      n_rows=len(table), point_data=point_data)
 
 
 register_reader(".pcd", name="pcd", points=read_pcd)

@@ -1,27 +1,31 @@
-"""Stanford PLY: ASCII, binary_little_endian and binary_big_endian.
+"""Stanford PLY: ASCII, binary_little_endian and binary_big_endian; the header through `plyfile`.
 
 Reading takes the ``vertex`` element's x, y, z (from any PLY: meshes, point clouds, range scans
 with extra elements such as ``range_grid``), and for meshes the ``face`` element's vertex index
-lists, fan-triangulated. Other vertex properties become ``Mesh.vertex_data`` (``nx ny nz`` as
-``"normal"``, ``red green blue [alpha]`` as ``"color"``, ``name_0 .. name_{k-1}`` as one (N, k)
-array ``"name"``); other scalar face properties become ``Mesh.face_data``.
+lists, fan-triangulated, and an ``edge`` element's vertex1, vertex2. Other vertex properties
+become ``vertex_data`` (``nx ny nz`` as ``"normal"``, ``red green blue [alpha]`` as ``"color"``,
+``name_0 .. name_{k-1}`` as one (N, k) array ``"name"``); other scalar face properties become
+``Mesh.face_data``.
 
-Binary elements whose properties are all scalars are read with one `numpy.frombuffer`; list
-properties of fixed length (triangles) too, after a check that every count agrees; only
-variable-length lists are walked record by record. ASCII elements are parsed by `numpy.loadtxt`
-when each record is on its own line, and token by token (to report the line) otherwise.
+plyfile parses the header and decodes whatever is irregular (lists of varying length, records
+spread over lines), with errors that name the element, record and property. Regular bodies
+take a vectorised path first, because plyfile loops in Python over ASCII records and over
+binary lists: binary elements whose lists all have one length are one `numpy.frombuffer`
+(plyfile's own memory-mapped read), and ASCII elements are one `numpy.loadtxt` each. Element
+counts are checked against the file size before anything is allocated.
 """
 
 from __future__ import annotations
 
+import io
 import logging
 import re
 import warnings
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import BinaryIO
+from typing import BinaryIO, NamedTuple
 
 import numpy as np
+import plyfile
 
 from .._mesh import Mesh
 from ..errors import CrustmeshWarning, ReadError
@@ -38,489 +42,267 @@ from ._registry import register_reader, register_writer
 
 logger = logging.getLogger(__name__)
 
-_TYPES = {
-    "char": "i1",
-    "int8": "i1",
-    "uchar": "u1",
-    "uint8": "u1",
-    "short": "i2",
-    "int16": "i2",
-    "ushort": "u2",
-    "uint16": "u2",
-    "int": "i4",
-    "int32": "i4",
-    "uint": "u4",
-    "uint32": "u4",
-    "float": "f4",
-    "float32": "f4",
-    "double": "f8",
-    "float64": "f8",
-}
-_FORMATS = {"ascii": "", "binary_little_endian": "<", "binary_big_endian": ">"}
 _END_HEADER = re.compile(rb"^end_header[ \t]*(\r\n|\n|\r|$)", re.MULTILINE)
 
 
-@dataclass
-class _Property:
-    name: str
-    code: str  # numpy type code without byte order, e.g. "f4"
-    count_code: str | None = None  # list properties: the type of the count
-
-    @property
-    def is_list(self) -> bool:
-        return self.count_code is not None
-
-
-@dataclass
-class _Element:
-    name: str
-    count: int
-    properties: list[_Property] = field(default_factory=list)
-
-    @property
-    def scalar_only(self) -> bool:
-        return not any(p.is_list for p in self.properties)
-
-
-@dataclass
-class _Header:
-    format: str
-    elements: list[_Element]
-    data_offset: int
-    n_lines: int
-
-
-@dataclass
-class _ListData:
+class _ListData(NamedTuple):
     """A list property of one element: `counts` items per record, concatenated in `flat`."""
 
     counts: np.ndarray
     flat: np.ndarray
 
 
-def _type_code(token: str, path: Path, lineno: int, prop: str, element: str) -> str:
-    code = _TYPES.get(token)
-    if code is None:
-        names = ", ".join(sorted(_TYPES))
-        raise ReadError(
-            f"{path}: header line {lineno}: unsupported PLY property type {token!r} for "
-            f"property {prop!r} of element {element!r}; supported types: {names}"
-        )
-    return code
+def _is_list(prop: plyfile.PlyProperty) -> bool:
+    return isinstance(prop, plyfile.PlyListProperty)
 
 
-def _parse_header(data: bytes, path: Path) -> _Header:
+def _parse_header(data: bytes, path: Path) -> tuple[plyfile.PlyData, int, int]:
+    """Return plyfile's header, the body's byte offset and the number of header lines."""
     if not data.strip():
         raise ReadError(f"{path}: empty file, no points")
     if not data.startswith(b"ply"):
-        raise ReadError(f"{path}: not a PLY file: it does not start with 'ply' (got {data[:16]!r})")
-    match = _END_HEADER.search(data)
-    if match is None:
+        raise ReadError(f"{path}: not a PLY file: it does not start with 'ply' ({data[:16]!r})")
+    if _END_HEADER.search(data) is None:
         raise ReadError(f"{path}: PLY header has no 'end_header' line")
-    header_text = data[: match.start()].decode("ascii", errors="replace")
-    lines = header_text.splitlines()
-    fmt: str | None = None
-    elements: list[_Element] = []
-    for lineno, line in enumerate(lines, start=1):
-        words = line.split()
-        if not words or words[0] in ("ply", "comment", "obj_info"):
-            continue
-        key = words[0]
-        if key == "format":
-            if len(words) < 2 or words[1] not in _FORMATS:
-                got = words[1] if len(words) > 1 else ""
+    stream = io.BytesIO(data)
+    try:
+        # PlyData.read's first step; the body is decoded below.
+        ply = plyfile.PlyData._parse_header(stream)
+    except plyfile.PlyHeaderParseError as exc:
+        lines = data[: stream.tell()].decode("ascii", errors="replace").splitlines()
+        got = lines[exc.line - 1].strip() if exc.line and exc.line <= len(lines) else ""
+        raise ReadError(f"{path}: header line {exc.line}: {exc.message} (got {got!r})") from None
+    except UnicodeDecodeError as exc:
+        raise ReadError(f"{path}: PLY header is not ASCII: {exc}") from None
+    n_lines = data[: stream.tell()].count(b"\n") or 1
+    for element in ply.elements:
+        if element.count < 0:
+            raise ReadError(f"{path}: PLY element {element.name!r} has count {element.count}")
+        for prop in element.properties:
+            if _is_list(prop) and prop.len_dtype[0] == "f":
                 raise ReadError(
-                    f"{path}: header line {lineno}: unknown PLY format {got!r}; expected one of "
-                    f"{', '.join(_FORMATS)}"
+                    f"{path}: list count type {str(prop).split()[2]!r} of property "
+                    f"{prop.name!r} of element {element.name!r} must be an integer type"
                 )
-            fmt = words[1]
-        elif key == "element":
-            if len(words) != 3 or not words[2].isdigit():
-                raise ReadError(
-                    f"{path}: header line {lineno}: expected 'element <name> <count>', got "
-                    f"{line.strip()!r}"
-                )
-            elements.append(_Element(words[1], int(words[2])))
-        elif key == "property":
-            if not elements:
-                raise ReadError(
-                    f"{path}: header line {lineno}: property {line.strip()!r} before any element"
-                )
-            element = elements[-1]
-            if len(words) >= 2 and words[1] == "list":
-                if len(words) != 5:
-                    raise ReadError(
-                        f"{path}: header line {lineno}: expected 'property list <count type> "
-                        f"<item type> <name>', got {line.strip()!r}"
-                    )
-                count_code = _type_code(words[2], path, lineno, words[4], element.name)
-                if count_code[0] == "f":
-                    raise ReadError(
-                        f"{path}: header line {lineno}: list count type {words[2]!r} of property "
-                        f"{words[4]!r} must be an integer type"
-                    )
-                code = _type_code(words[3], path, lineno, words[4], element.name)
-                element.properties.append(_Property(words[4], code, count_code))
+    return ply, stream.tell(), n_lines
+
+
+def _check_sizes(ply: plyfile.PlyData, available: int, path: Path) -> None:
+    """Refuse element counts the body cannot hold, before anything is allocated for them."""
+    remaining = available + 1 if ply.text else available  # the last line may lack its newline
+    for element in ply.elements:
+        has_lists = any(_is_list(p) for p in element.properties)
+        if ply.text:  # a value and its separator take two characters at least
+            size = 2 * len(element.properties)
+        else:
+            size = sum(
+                np.dtype(p.len_dtype if _is_list(p) else p.val_dtype).itemsize
+                for p in element.properties
+            )
+        need = element.count * size
+        if need > remaining:
+            least = "at least " if ply.text or has_lists else ""
+            raise ReadError(
+                f"{path}: truncated {'ASCII' if ply.text else 'binary'} PLY: element "
+                f"{element.name!r} declares {element.count} records of {least}{size} bytes "
+                f"({need} bytes) but only {max(remaining, 0)} bytes remain"
+            )
+        remaining -= need
+
+
+def _binary_fast(data: bytes, ply: plyfile.PlyData, offset: int, path: Path, upto: int):
+    """Decode elements ``0 .. upto`` when their lists each have one length; else None."""
+    order = ply.byte_order
+    result = {}
+    for element in ply.elements[: upto + 1]:
+        fields, pos = [], offset
+        for prop in element.properties:
+            if _is_list(prop):
+                len_dtype = np.dtype(order + prop.len_dtype)
+                if element.count == 0 or pos + len_dtype.itemsize > len(data):
+                    return None
+                n = int(np.frombuffer(data, len_dtype, 1, pos)[0])
+                item = np.dtype(order + prop.val_dtype)
+                fields += [(prop.name + "\nlen", len_dtype), (prop.name, item, (max(n, 0),))]
+                pos += len_dtype.itemsize + max(n, 0) * item.itemsize
             else:
-                if len(words) != 3:
-                    raise ReadError(
-                        f"{path}: header line {lineno}: expected 'property <type> <name>', got "
-                        f"{line.strip()!r}"
-                    )
-                code = _type_code(words[1], path, lineno, words[2], element.name)
-                element.properties.append(_Property(words[2], code))
-        else:
-            raise ReadError(f"{path}: header line {lineno}: unknown PLY keyword {key!r}")
-    if fmt is None:
-        raise ReadError(f"{path}: PLY header has no 'format' line")
-    return _Header(fmt, elements, match.end(), len(lines) + 1)
-
-
-def _element_index(header: _Header, name: str) -> int | None:
-    for i, element in enumerate(header.elements):
-        if element.name == name:
-            return i
-    return None
-
-
-# ----------------------------------------------------------------------------- binary
-
-
-def _read_binary(
-    data: bytes, header: _Header, path: Path, upto: int
-) -> dict[str, dict[str, np.ndarray | _ListData]]:
-    """Decode the elements ``0 .. upto`` of a binary PLY body."""
-    order = _FORMATS[header.format]
-    offset = header.data_offset
-    result: dict[str, dict[str, np.ndarray | _ListData]] = {}
-    for element in header.elements[: upto + 1]:
-        if element.scalar_only:
-            values, offset = _binary_scalars(data, offset, element, order, path)
-        else:
-            values, offset = _binary_lists(data, offset, element, order, path)
+                fields.append((prop.name, order + prop.val_dtype))
+                pos += np.dtype(fields[-1][1]).itemsize
+        dtype = np.dtype(fields)
+        if element.count * dtype.itemsize > len(data) - offset:
+            return None  # lists of varying lengths may still fit: plyfile decides
+        records = np.frombuffer(data, dtype, element.count, offset)
+        values = {}
+        for prop in element.properties:
+            if _is_list(prop):
+                counts = records[prop.name + "\nlen"]
+                if (counts != counts[0]).any():
+                    return None
+                flat = records[prop.name].reshape(-1)
+                values[prop.name] = _ListData(counts.astype(np.int64), flat)
+            else:
+                values[prop.name] = records[prop.name]
         result[element.name] = values
+        offset += element.count * dtype.itemsize
     return result
 
 
-def _truncated(path: Path, element: _Element, detail: str) -> ReadError:
-    return ReadError(f"{path}: truncated binary PLY: element {element.name!r} {detail}")
+def _ascii_fast(data: bytes, ply: plyfile.PlyData, offset: int, upto: int):
+    """Decode elements ``0 .. upto`` when each record is one line of one shape; else None."""
+    body = data[offset:]
+    if re.search(rb"(?:^|\n)[ \t\r]*\n", body.rstrip()):
+        return None  # blank lines: records and lines do not correspond
+    result, line = {}, 0
+    for element in ply.elements[: upto + 1]:
+        if element.count == 0:
+            result[element.name] = {
+                p.name: _ListData(np.zeros(0, np.int64), np.zeros(0, p.val_dtype))
+                if _is_list(p) else np.zeros(0, p.val_dtype)
+                for p in element.properties
+            }
+            continue
+        table = loadtxt_fast(body, usecols=None, comments=None, skiprows=line,
+                             max_rows=element.count)
+        if table is None or table.shape[0] != element.count:
+            return None
+        values = _split_table(table, element)
+        if values is None:
+            return None
+        result[element.name] = values
+        line += element.count
+    return result
 
 
-def _binary_scalars(data: bytes, offset: int, element: _Element, order: str, path: Path):
-    dtype = np.dtype([(f"p{i}", order + p.code) for i, p in enumerate(element.properties)])
-    need = element.count * dtype.itemsize
-    have = len(data) - offset
-    if need > have:
-        raise _truncated(
-            path,
-            element,
-            f"declares {element.count} records of {dtype.itemsize} bytes ({need} bytes) but only "
-            f"{have} bytes remain in the file",
-        )
-    records = np.frombuffer(data, dtype=dtype, count=element.count, offset=offset)
-    values = {p.name: records[f"p{i}"] for i, p in enumerate(element.properties)}
-    return values, offset + need
-
-
-def _binary_lists(data: bytes, offset: int, element: _Element, order: str, path: Path):
-    # Fast path: every list in every record has the length it has in the first record.
-    if element.count == 0:
-        return {
-            p.name: _ListData(np.zeros(0, np.int64), np.zeros(0, p.code))
-            if p.is_list
-            else np.zeros(0, p.code)
-            for p in element.properties
-        }, offset
-    fields = []
-    pos = offset
-    for i, prop in enumerate(element.properties):
-        if prop.is_list:
-            count_dtype = np.dtype(order + prop.count_code)
-            if pos + count_dtype.itemsize > len(data):
-                raise _truncated(path, element, "record 0 is cut off")
-            n = int(np.frombuffer(data, count_dtype, 1, pos)[0])
-            item = np.dtype(order + prop.code)
-            fields.append((f"c{i}", count_dtype))
-            if n > 0:
-                fields.append((f"p{i}", item, (n,)))
-            pos += count_dtype.itemsize + max(n, 0) * item.itemsize
-        else:
-            dtype = np.dtype(order + prop.code)
-            fields.append((f"p{i}", dtype))
-            pos += dtype.itemsize
-    dtype = np.dtype(fields)
-    need = element.count * dtype.itemsize
-    if need <= len(data) - offset:
-        records = np.frombuffer(data, dtype=dtype, count=element.count, offset=offset)
-        uniform = all(
-            (records[f"c{i}"] == records[f"c{i}"][0]).all()
-            for i, p in enumerate(element.properties)
-            if p.is_list
-        )
-        if uniform:
-            values: dict[str, np.ndarray | _ListData] = {}
-            for i, prop in enumerate(element.properties):
-                if prop.is_list:
-                    counts = records[f"c{i}"].astype(np.int64)
-                    if f"p{i}" in records.dtype.names:
-                        flat = records[f"p{i}"].reshape(-1)
-                    else:
-                        flat = np.zeros(0, prop.code)
-                    values[prop.name] = _ListData(counts, flat)
-                else:
-                    values[prop.name] = records[f"p{i}"]
-            return values, offset + need
-    return _binary_lists_walk(data, offset, element, order, path)
-
-
-def _binary_lists_walk(data: bytes, offset: int, element: _Element, order: str, path: Path):
-    """Variable-length lists: find each record's offsets in a loop, then gather vectorised."""
-    byteorder = "big" if order == ">" else "little"
-    size = len(data)
-    props = element.properties
-    plan = []  # per property: (is_list, count size, signed count, item size)
-    for prop in props:
-        if prop.is_list:
-            cd = np.dtype(prop.count_code)
-            plan.append((True, cd.itemsize, cd.kind == "i", np.dtype(prop.code).itemsize))
-        else:
-            plan.append((False, np.dtype(prop.code).itemsize, False, 0))
-    starts = [[] for _ in props]
-    counts = [[] for _ in props]
-    pos = offset
-    for record in range(element.count):
-        for j, (is_list, csize, signed, isize) in enumerate(plan):
-            if is_list:
-                if pos + csize > size:
-                    raise _truncated(
-                        path,
-                        element,
-                        f"declares {element.count} records but the file ends in record {record}",
-                    )
-                n = int.from_bytes(data[pos : pos + csize], byteorder, signed=signed)
-                if n < 0:
-                    raise ReadError(
-                        f"{path}: element {element.name!r} record {record}: list "
-                        f"{props[j].name!r} has negative length {n}"
-                    )
-                pos += csize
-                starts[j].append(pos)
-                counts[j].append(n)
-                pos += n * isize
-            else:
-                starts[j].append(pos)
-                pos += csize
-        if pos > size:
-            raise _truncated(
-                path,
-                element,
-                f"declares {element.count} records but the file ends in record {record}",
-            )
-    raw = np.frombuffer(data, dtype=np.uint8)
-    values: dict[str, np.ndarray | _ListData] = {}
-    for j, prop in enumerate(props):
-        item = np.dtype(order + prop.code)
-        begin = np.asarray(starts[j], dtype=np.int64)
-        if prop.is_list:
-            n = np.asarray(counts[j], dtype=np.int64)
-            total = int(n.sum())
-            first = np.repeat(begin, n)
-            within = np.arange(total, dtype=np.int64) - np.repeat(np.cumsum(n) - n, n)
-            item_starts = first + within * item.itemsize
-        else:
-            n = None
-            item_starts = begin
-        gather = item_starts[:, None] + np.arange(item.itemsize)
-        flat = raw[gather].reshape(-1).view(item) if len(item_starts) else np.zeros(0, item)
-        values[prop.name] = _ListData(n, flat) if n is not None else flat
-    return values, pos
-
-
-# ----------------------------------------------------------------------------- ascii
-
-
-def _read_ascii(
-    data: bytes, header: _Header, path: Path, upto: int
-) -> dict[str, dict[str, np.ndarray | _ListData]]:
-    """Decode elements ``0 .. upto`` of an ASCII PLY body."""
-    body = data[header.data_offset :]
-    # The fast path assumes one record per line, with no blank lines in between.
-    if not re.search(rb"(?:^|\n)[ \t\r]*\n", body.rstrip()):
-        result = {}
-        line = 0
-        for element in header.elements[: upto + 1]:
-            values = _ascii_fast(body, line, element)
-            if values is None:
-                break
-            result[element.name] = values
-            line += element.count
-        else:
-            return result
-    return _ascii_slow(body, header, path, upto)
-
-
-def _ascii_fast(body: bytes, first_line: int, element: _Element):
-    if element.count == 0:
-        return {
-            p.name: _ListData(np.zeros(0, np.int64), np.zeros(0, p.code))
-            if p.is_list
-            else np.zeros(0, p.code)
-            for p in element.properties
-        }
-    table = loadtxt_fast(
-        body, usecols=None, comments=None, skiprows=first_line, max_rows=element.count
-    )
-    if table is None or table.shape[0] != element.count:
-        return None
-    try:
-        return _split_table(table, element)
-    except ValueError:  # a non-integer where an integer belongs: let the slow path say where
-        return None
-
-
-def _split_table(table: np.ndarray, element: _Element):
+def _split_table(table: np.ndarray, element: plyfile.PlyElement):
     values: dict[str, np.ndarray | _ListData] = {}
     col = 0
     for prop in element.properties:
         if col >= table.shape[1]:
             return None
-        if prop.is_list:
+        if _is_list(prop):
             counts = table[:, col]
             n = counts[0]
             if not (counts == n).all() or n < 0 or n != int(n):
                 return None
-            n = int(n)
-            items = table[:, col + 1 : col + 1 + n]
+            items = table[:, col + 1 : col + 1 + int(n)]
             if items.shape[1] != n:
                 return None
-            values[prop.name] = _ListData(
-                counts.astype(np.int64), _cast(items.reshape(-1), prop.code)
-            )
-            col += 1 + n
+            flat = _cast(items.reshape(-1), prop.val_dtype)
+            values[prop.name] = None if flat is None else _ListData(counts.astype(np.int64), flat)
+            col += 1 + int(n)
         else:
-            values[prop.name] = _cast(table[:, col], prop.code)
+            values[prop.name] = _cast(table[:, col], prop.val_dtype)
             col += 1
-    if col != table.shape[1]:
+    if col != table.shape[1] or any(v is None for v in values.values()):
         return None
     return values
 
 
-def _cast(values: np.ndarray, code: str) -> np.ndarray:
-    if code[0] == "f":
-        return values.astype(code)
-    if not np.isfinite(values).all() or (values != np.round(values)).any():
-        raise ValueError("non-integer value for an integer property")
+def _cast(values: np.ndarray, code: str) -> np.ndarray | None:
+    """`values` as `code`; None where an integer property holds a non-integer or too big value."""
+    if code[0] != "f":
+        info = np.iinfo(code)
+        if not (np.isfinite(values).all() and (values == np.round(values)).all()
+                and values.min(initial=0) >= info.min and values.max(initial=0) <= info.max):
+            return None
     return values.astype(code)
 
 
-def _tokens(body: bytes, first_lineno: int):
-    for lineno, line in enumerate(
-        body.decode("ascii", errors="replace").splitlines(), start=first_lineno
-    ):
-        for token in line.split():
-            yield lineno, token
-
-
-def _ascii_slow(body: bytes, header: _Header, path: Path, upto: int):
-    stream = _tokens(body, header.n_lines + 1)
+def _plyfile_read(data: bytes, ply: plyfile.PlyData, path: Path, n_lines: int):
+    """Decode the whole body with plyfile; translate its errors into ReadErrors."""
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # integer overflow in a bad value
+            full = plyfile.PlyData.read(io.BytesIO(data), mmap=False)
+    except plyfile.PlyElementParseError as exc:
+        raise _element_error(exc, data, ply, path, n_lines) from None
+    except (ValueError, TypeError, OverflowError) as exc:
+        raise ReadError(f"{path}: not a readable PLY body: {exc}") from None
     result = {}
-    for element in header.elements[: upto + 1]:
-        columns: list[list] = [[] for _ in element.properties]
-        list_counts: list[list[int]] = [[] for _ in element.properties]
-        for record in range(element.count):
-            for j, prop in enumerate(element.properties):
-                where = f"element {element.name!r} record {record} property {prop.name!r}"
-                if prop.is_list:
-                    lineno, token = _next(stream, path, element, record)
-                    n = _ascii_int(token, path, lineno, where + " (list length)")
-                    if n < 0:
-                        raise ReadError(f"{path}: line {lineno}: {where}: negative list length {n}")
-                    list_counts[j].append(n)
-                    for _ in range(n):
-                        lineno, token = _next(stream, path, element, record)
-                        columns[j].append(_ascii_value(token, prop.code, path, lineno, where))
-                else:
-                    lineno, token = _next(stream, path, element, record)
-                    columns[j].append(_ascii_value(token, prop.code, path, lineno, where))
-        values: dict[str, np.ndarray | _ListData] = {}
-        for j, prop in enumerate(element.properties):
-            flat = np.array(columns[j], dtype=prop.code)
-            if prop.is_list:
-                values[prop.name] = _ListData(np.array(list_counts[j], dtype=np.int64), flat)
+    for element in full.elements:
+        values = {}
+        for prop in element.properties:
+            column = element.data[prop.name]
+            if _is_list(prop):
+                counts = np.fromiter((len(v) for v in column), np.int64, len(column))
+                flat = (np.concatenate(list(column)) if len(column) else np.zeros(0))
+                values[prop.name] = _ListData(counts, flat.astype(prop.val_dtype))
             else:
-                values[prop.name] = flat
+                values[prop.name] = np.asarray(column)
         result[element.name] = values
     return result
 
 
-def _next(stream, path: Path, element: _Element, record: int):
-    try:
-        return next(stream)
-    except StopIteration:
-        raise ReadError(
-            f"{path}: file ends in element {element.name!r} record {record} of "
-            f"{element.count} declared"
-        ) from None
-
-
-def _ascii_int(token: str, path: Path, lineno: int, where: str) -> int:
-    try:
-        return int(token)
-    except ValueError:
-        raise ReadError(f"{path}: line {lineno}: {where}: {token!r} is not an integer") from None
-
-
-def _ascii_value(token: str, code: str, path: Path, lineno: int, where: str):
-    if code[0] == "f":
-        try:
-            return float(token)
-        except ValueError:
-            raise ReadError(f"{path}: line {lineno}: {where}: {token!r} is not a number") from None
-    return _ascii_int(token, path, lineno, where)
-
-
-# ----------------------------------------------------------------------------- reading
+def _element_error(exc, data: bytes, ply: plyfile.PlyData, path: Path, n_lines: int):
+    """Build a ReadError naming the element, record, property and (ASCII) the line and value."""
+    element, row, prop = exc.element, exc.row, exc.prop
+    if element is None or row is None:
+        return ReadError(f"{path}: {exc}")
+    if exc.message == "early end-of-file":
+        return ReadError(
+            f"{path}: truncated {'ASCII' if ply.text else 'binary'} PLY: element "
+            f"{element.name!r} declares {element.count} records but the file ends in record {row}"
+        )
+    where = f"element {element.name!r} record {row}" + (
+        f" property {prop.name!r}" if prop is not None else "")
+    if not ply.text:
+        return ReadError(f"{path}: {where}: {exc.message}")
+    names = [e.name for e in ply.elements]
+    lineno = n_lines + sum(e.count for e in ply.elements[: names.index(element.name)]) + row + 1
+    lines = data.decode("ascii", errors="replace").splitlines()
+    text = lines[lineno - 1].strip() if lineno <= len(lines) else ""
+    scalars = [p.name for p in element.properties if not _is_list(p)]
+    if exc.message == "malformed input" and prop is not None and scalars == [
+        p.name for p in element.properties
+    ]:
+        tokens = text.split()
+        column = scalars.index(prop.name)
+        if column < len(tokens):
+            return ReadError(f"{path}: line {lineno}: {where}: {tokens[column]!r} is not a number")
+    return ReadError(f"{path}: line {lineno}: {where}: {exc.message}: {text!r}")
 
 
 def _load(path: Path, need_faces: bool):
     data = read_bytes(path)
-    header = _parse_header(data, path)
-    vi = _element_index(header, "vertex")
-    if vi is None:
-        names = ", ".join(e.name for e in header.elements) or "none"
-        raise ReadError(f"{path}: PLY file has no 'vertex' element (elements: {names})")
-    vertex = header.elements[vi]
-    present = {p.name for p in vertex.properties}
+    ply, offset, n_lines = _parse_header(data, path)
+    names = [e.name for e in ply.elements]
+    if "vertex" not in names:
+        raise ReadError(
+            f"{path}: PLY file has no 'vertex' element (elements: {', '.join(names) or 'none'})"
+        )
+    vi = names.index("vertex")
+    vertex = ply.elements[vi]
     for axis in "xyz":
-        if axis not in present:
+        prop = next((p for p in vertex.properties if p.name == axis), None)
+        if prop is None:
             raise ReadError(
                 f"{path}: PLY element 'vertex' has no property {axis!r} "
                 f"(properties: {', '.join(p.name for p in vertex.properties)})"
             )
-        prop = next(p for p in vertex.properties if p.name == axis)
-        if prop.is_list:
+        if _is_list(prop):
             raise ReadError(f"{path}: PLY vertex property {axis!r} is a list, expected a scalar")
     if vertex.count == 0:
         raise ReadError(f"{path}: PLY element 'vertex' has 0 records, no points")
-    fi = _element_index(header, "face") if need_faces else None
-    ei = _element_index(header, "edge") if need_faces else None
-    upto = max(vi, fi if fi is not None else -1, ei if ei is not None else -1)
-    if header.format == "ascii":
-        elements = _read_ascii(data, header, path, upto)
-    else:
-        elements = _read_binary(data, header, path, upto)
+    _check_sizes(ply, len(data) - offset, path)
+    wanted = [vi] + [names.index(n) for n in ("face", "edge") if need_faces and n in names]
+    fast = _ascii_fast if ply.text else _binary_fast
+    args = (data, ply, offset, max(wanted)) if ply.text else (data, ply, offset, path, max(wanted))
+    elements = fast(*args)
+    if elements is None:
+        elements = _plyfile_read(data, ply, path, n_lines)
     values = elements["vertex"]
     points = np.column_stack([np.asarray(values[a], dtype=np.float64) for a in "xyz"])
-    if header.format == "ascii":
-        first = header.n_lines + 1 + sum(e.count for e in header.elements[:vi])
+    if ply.text:
+        first = n_lines + 1 + sum(e.count for e in ply.elements[:vi])
         check_finite(points, path, lambda row: f"vertex {row} (line {first + row})")
     else:
         check_finite(points, path, lambda row: f"vertex {row}")
-    return header, elements, np.ascontiguousarray(points), fi
+    fmt = "ascii" if ply.text else "binary"
+    return fmt, elements, np.ascontiguousarray(points), "face" in names and need_faces
 
 
 def read_ply_points(path: Path) -> PointCloud:
-    """Read the x, y, z of the ``vertex`` element of a PLY file.
+    """Read the x, y, z of the ``vertex`` element of a PLY file, and its other properties.
 
     Parameters
     ----------
@@ -530,10 +312,13 @@ def read_ply_points(path: Path) -> PointCloud:
     Returns
     -------
     PointCloud
+        ``point_data`` holds the other vertex properties (``"color"`` (N, 3 or 4) uint8,
+        ``"normal"`` (N, 3), scalars such as ``"intensity"`` (N,)).
     """
-    header, _, points, _ = _load(path, need_faces=False)
-    logger.debug("%s: %s PLY, %d vertices", path, header.format, len(points))
-    return PointCloud(points, source=str(path), format="ply", n_rows=len(points))
+    fmt, elements, points, _ = _load(path, need_faces=False)
+    logger.debug("%s: %s PLY, %d vertices", path, fmt, len(points))
+    return PointCloud(points, source=str(path), format="ply", n_rows=len(points),
+                      point_data=_group_vertex_data(elements["vertex"]))
 
 
 def _group_vertex_data(values: dict) -> dict[str, np.ndarray]:
@@ -580,11 +365,11 @@ def read_ply_mesh(path: Path) -> Mesh:
         ``faces`` is (0, 3) when the file has no ``face`` element; ``edges`` holds an ``edge``
         element's vertex1, vertex2.
     """
-    header, elements, points, fi = _load(path, need_faces=True)
+    fmt, elements, points, has_faces = _load(path, need_faces=True)
     vertex_data = _group_vertex_data(elements["vertex"])
     face_data: dict[str, np.ndarray] = {}
     faces = np.zeros((0, 3), dtype=np.int64)
-    if fi is not None:
+    if has_faces:
         face_values = elements["face"]
         lists = [n for n, v in face_values.items() if isinstance(v, _ListData)]
         key = next((n for n in ("vertex_indices", "vertex_index") if n in lists), None)
@@ -619,7 +404,7 @@ def read_ply_mesh(path: Path) -> Mesh:
             if isinstance(v, np.ndarray):
                 face_data[n] = np.repeat(v, per_triangle)
     edges = _edges(elements.get("edge"), len(points), path)
-    logger.debug("%s: %s PLY, %d vertices, %d faces, %d edges", path, header.format, len(points),
+    logger.debug("%s: %s PLY, %d vertices, %d faces, %d edges", path, fmt, len(points),
                  len(faces), len(edges))
     return Mesh(points, faces, vertex_data=vertex_data, face_data=face_data, edges=edges)
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -28,6 +28,11 @@ class PointCloud:
     n_rows : int
         Points (rows, vertices, cells) the file declared or held, ``N + n_dropped``.
         Default (or any negative value): computed as ``N + n_dropped``.
+    point_data : dict of str to (N, ...) ndarray
+        Per-point attributes the file holds besides x, y, z, one row per kept point: colours
+        as ``"color"`` (N, 3) or (N, 4) uint8 (red, green, blue[, alpha]), ``"normal"`` (N, 3),
+        and scalar fields under their own names (``"intensity"``, ``"classification"``, ...).
+        Read from PLY, PCD and LAS; empty for the other formats. Default: empty.
 
     Notes
     -----
@@ -40,10 +45,16 @@ class PointCloud:
     format: str
     n_dropped: int = 0
     n_rows: int = -1
+    point_data: dict[str, np.ndarray] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if self.n_rows < 0:
             object.__setattr__(self, "n_rows", len(self.points) + self.n_dropped)
+        for name, values in self.point_data.items():
+            if len(values) != len(self.points):
+                raise ValueError(
+                    f"point_data[{name!r}] must have {len(self.points)} rows; got {len(values)}"
+                )
 
     @property
     def n_points(self) -> int:
@@ -65,5 +76,7 @@ class PointCloud:
     def __repr__(self) -> str:
         return (
             f"PointCloud(n_points={self.n_points}, format={self.format!r}, "
-            f"source={self.source!r}, n_dropped={self.n_dropped}, n_rows={self.n_rows})"
+            f"source={self.source!r}, n_dropped={self.n_dropped}, n_rows={self.n_rows}"
+            + (f", point_data={sorted(self.point_data)}" if self.point_data else "")
+            + ")"
         )

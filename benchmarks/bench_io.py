@@ -1,0 +1,105 @@
+"""Reading and writing large files: today's `crustmesh.io` against an earlier revision of it.
+
+Usage: python benchmarks/bench_io.py [--size 1M] [--baseline REV] [--repeats 1]
+
+Writes, in a temporary folder, a mesh of N random vertices and 2 N triangles as binary PLY,
+ASCII PLY, OBJ and OFF, and the N points as XYZ, with the io package of git revision REV
+(default: c0c85b7, the io package before it moved to plyfile and python-lzf) and with the
+current one, then reads the files back with both. Prints the median seconds of each side by
+side with their ratio (current / baseline; below 1 is faster), and checks that both read the
+same vertices.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+from _common import median_time, parse_sizes
+
+import crustmesh
+import crustmesh.io as current
+from crustmesh import Mesh
+
+ROOT = Path(__file__).resolve().parents[1]
+CASES = [  # label, extension, binary, mesh (else points only)
+    ("PLY binary", ".ply", True, True),
+    ("PLY ASCII", ".ply", False, True),
+    ("OBJ", ".obj", False, True),
+    ("OFF", ".off", False, True),
+    ("XYZ", ".xyz", False, False),
+]
+
+
+def load_baseline(rev: str, folder: Path):
+    """Import `crustmesh/io` as it was at `rev`, as the package ``crustmesh._io_baseline``."""
+    names = subprocess.run(
+        ["git", "-C", str(ROOT), "ls-tree", "--name-only", f"{rev}:src/crustmesh/io"],
+        check=True, capture_output=True, text=True,
+    ).stdout.split()
+    target = folder / "io_baseline"
+    target.mkdir()
+    for name in names:
+        text = subprocess.run(
+            ["git", "-C", str(ROOT), "show", f"{rev}:src/crustmesh/io/{name}"],
+            check=True, capture_output=True, text=True,
+        ).stdout
+        (target / name).write_text(text)
+    name = "crustmesh._io_baseline"
+    spec = importlib.util.spec_from_file_location(
+        name, target / "__init__.py", submodule_search_locations=[str(target)]
+    )
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--size", default="1M")
+    parser.add_argument("--baseline", default="c0c85b7")
+    parser.add_argument("--repeats", type=int, default=1)
+    args = parser.parse_args()
+    (n,) = parse_sizes(args.size)
+    rng = np.random.default_rng(0)
+    mesh = Mesh(rng.random((n, 3)), rng.integers(0, n, (2 * n, 3)))
+    print(f"crustmesh {crustmesh.__version__}: {n} vertices, {2 * n} triangles; baseline "
+          f"{args.baseline}; median of {args.repeats}")
+    print(f"{'format':<11} {'op':<6} {'baseline s':>10} {'current s':>10} {'ratio':>6}")
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        old = load_baseline(args.baseline, folder)
+        for label, ext, binary, is_mesh in CASES:
+            paths = {side: folder / f"{side}{ext}" for side in ("old", "new")}
+            row = {}
+            for side, io in (("old", old), ("new", current)):
+                if is_mesh:
+                    row[side, "write"] = median_time(
+                        lambda io=io, side=side: io.write_mesh(paths[side], mesh, binary=binary),
+                        args.repeats)
+                else:
+                    row[side, "write"] = median_time(
+                        lambda io=io, side=side: io.write_points(paths[side], mesh.vertices),
+                        args.repeats)
+            vertices = {}
+            for side, io in (("old", old), ("new", current)):  # both read the baseline's file
+                read = io.read_mesh if is_mesh else io.read_points
+                row[side, "read"] = median_time(lambda read=read: read(paths["old"]),
+                                                args.repeats)
+                result = read(paths["old"])
+                vertices[side] = result.vertices if is_mesh else result.points
+            if not np.array_equal(vertices["old"], vertices["new"]):
+                raise SystemExit(f"{label}: the two readers disagree")
+            for op in ("write", "read"):
+                before, after = row["old", op], row["new", op]
+                print(f"{label:<11} {op:<6} {before:>10.2f} {after:>10.2f} {after / before:>6.2f}")
+
+
+if __name__ == "__main__":
+    main()
