@@ -17,6 +17,7 @@ import importlib.util
 import subprocess
 import sys
 import tempfile
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -79,20 +80,14 @@ def main() -> None:
             paths = {side: folder / f"{side}{ext}" for side in ("old", "new")}
             row = {}
             for side, io in (("old", old), ("new", current)):
-                if is_mesh:
-                    row[side, "write"] = median_time(
-                        lambda io=io, side=side: io.write_mesh(paths[side], mesh, binary=binary),
-                        args.repeats)
-                else:
-                    row[side, "write"] = median_time(
-                        lambda io=io, side=side: io.write_points(paths[side], mesh.vertices),
-                        args.repeats)
+                write = (partial(io.write_mesh, paths[side], mesh, binary=binary) if is_mesh
+                         else partial(io.write_points, paths[side], mesh.vertices))
+                row[side, "write"] = median_time(write, args.repeats)
             vertices = {}
             for side, io in (("old", old), ("new", current)):  # both read the baseline's file
-                read = io.read_mesh if is_mesh else io.read_points
-                row[side, "read"] = median_time(lambda read=read: read(paths["old"]),
-                                                args.repeats)
-                result = read(paths["old"])
+                read = partial(io.read_mesh if is_mesh else io.read_points, paths["old"])
+                row[side, "read"] = median_time(read, args.repeats)
+                result = read()
                 vertices[side] = result.vertices if is_mesh else result.points
             if not np.array_equal(vertices["old"], vertices["new"]):
                 raise SystemExit(f"{label}: the two readers disagree")

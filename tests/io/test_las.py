@@ -28,11 +28,21 @@ def test_las_round_trip(tmp_path, rng):
     header.scales = [0.001, 0.001, 0.001]
     las = laspy.LasData(header)
     las.x, las.y, las.z = xyz[:, 0], xyz[:, 1], xyz[:, 2]
+    color16 = rng.integers(0, 2**16, (300, 3)).astype(np.uint16)
+    las.red, las.green, las.blue = color16.T
+    intensity = rng.integers(0, 2**16, 300).astype(np.uint16)
+    las.intensity = intensity
+    las.classification = np.full(300, 2, np.uint8)  # ground
     path = tmp_path / "scan.las"
     las.write(str(path))
     cloud = read_points(path)
     np.testing.assert_allclose(cloud.points, xyz, atol=1e-9)
     assert cloud.format == "las" and cloud.n_rows == 300
+    np.testing.assert_array_equal(cloud.point_data["color"], (color16 >> 8).astype(np.uint8))
+    assert cloud.point_data["color"].dtype == np.uint8
+    np.testing.assert_array_equal(cloud.point_data["intensity"], intensity)
+    np.testing.assert_array_equal(cloud.point_data["classification"], 2)
+    assert not {"X", "Y", "Z", "red"} & set(cloud.point_data)
 
 
 def test_not_a_las_file(tmp_path):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ._reconstruct_cmd import add_reconstruction_options, reconstruct_and_write
+from ._reconstruct_cmd import add_reconstruction_options, check_outputs, reconstruct_and_write
 
 
 def register(subparsers) -> None:
@@ -31,6 +31,7 @@ def run(args) -> int:
     """Sample the knot and reconstruct it."""
     from ..datasets import knot
 
+    check_outputs(args)
     sample = knot(args.points, rng=0)
     return reconstruct_and_write(
         sample.points, args, source=f"built-in knot ({args.points} points)"

@@ -66,8 +66,12 @@ def register(subparsers) -> None:
 def run(args) -> int:
     """Read the points, sweep, print the table and write the requested files."""
     from ..analysis import SEED_TABLE_1, pole_sweep
-    from ..io import read_points
+    from ..io import check_writable, read_points
     from ..poles._bad_poles import check_threshold
+
+    for path in (args.csv, args.json, args.plot and f"{args.plot}_bad_poles.png"):
+        if path and path != "-":
+            check_writable(path, "file")
 
     if args.sweep:
         thresholds = parse_thresholds(args.sweep)

@@ -90,8 +90,11 @@ def resolve_reference(spec: str | None) -> Any:
 
 def run(args) -> int:
     """Measure the mesh and print the table (and the JSON when asked)."""
-    from crustmesh.io import read_mesh
+    from crustmesh.io import check_writable, read_mesh
     from crustmesh.quality import mesh_quality
+
+    if args.json and args.json != "-":
+        check_writable(args.json, "file")
 
     if args.samples < 0:
         raise ValueError(f"--samples must be >= 0; got {args.samples}")

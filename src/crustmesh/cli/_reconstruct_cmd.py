@@ -94,19 +94,34 @@ def run(args) -> int:
     """Read, reconstruct, write, summarise."""
     from ..io import read_points
 
+    check_outputs(args)
     cloud = read_points(args.input)
-    return reconstruct_and_write(
-        cloud.points, args, source=str(args.input), n_dropped=cloud.n_dropped
-    )
+    return reconstruct_and_write(cloud.points, args, source=str(args.input),
+                                 n_dropped=cloud.n_dropped, point_data=cloud.point_data)
 
 
-def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> int:
-    """Reconstruct `points` with the options in `args`, write `args.output`, print a summary."""
-    from .. import reconstruct
-    from ..io import write_mesh
+def check_outputs(args) -> None:
+    """Refuse unwritable output paths and formats before any work (the report makes its folder)."""
+    from ..io import check_writable
 
     if args.medial_axis is not None and args.method != "powercrust":
         raise ValueError("--medial-axis needs --method powercrust")
+    for path, kind in ((args.output, "mesh"), (args.medial_axis, "mesh"),
+                       (None if args.json in (None, "-") else args.json, "file")):
+        if path is not None:
+            check_writable(path, kind)
+
+
+def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0,
+                          point_data: dict | None = None) -> int:
+    """Reconstruct `points` with the options in `args`, write `args.output`, print a summary.
+
+    `point_data` (per-point attributes read with the points) is written with the mesh where
+    its vertices are the input points (the crust; not the power crust).
+    """
+    from .. import reconstruct
+    from ..io import write_mesh
+
     start = time.perf_counter()
     mesh = reconstruct(
         points,
@@ -119,6 +134,8 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
         denoise=args.denoise,
         backend=args.backend,
     )
+    if point_data and args.method != "powercrust":
+        mesh.vertex_data.update({k: v for k, v in point_data.items() if k not in mesh.vertex_data})
     write_mesh(args.output, mesh)
     medial_axis = getattr(mesh, "medial_axis", None)
     if args.medial_axis is not None:

@@ -9,7 +9,8 @@ One registry maps file extensions to reader and writer functions (one module per
 - `write_points`: ``.ply`` ``.xyz`` ``.pts`` ``.npy``
 
 Writes are atomic: a temporary file in the destination folder is renamed into place when
-complete. New formats can be added with `register_reader` / `register_writer`.
+complete. `check_writable` refuses an output path before any work is done for it. New formats
+can be added with `register_reader` / `register_writer`.
 """
 
 from __future__ import annotations
@@ -19,12 +20,13 @@ from . import _las, _mat, _npy, _obj, _off, _pcd, _ply, _pts, _stl, _xyz  # noqa
 from ._api import MeshArrays, read_mesh, read_points, write_mesh, write_points
 from ._las import LasBackendError
 from ._pointcloud import PointCloud
-from ._registry import register_reader, register_writer, supported_extensions
+from ._registry import check_writable, register_reader, register_writer, supported_extensions
 
 __all__ = [
     "LasBackendError",
     "MeshArrays",
     "PointCloud",
+    "check_writable",
     "read_mesh",
     "read_points",
     "register_reader",

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import logging
 import os
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -13,7 +14,7 @@ from numpy.typing import ArrayLike
 
 from .._mesh import Mesh
 from .._validation import as_faces, as_points
-from ..errors import WriteError
+from ..errors import CrustmeshWarning, WriteError
 from ._atomic import atomic_output
 from ._pointcloud import PointCloud
 from ._registry import lookup
@@ -229,7 +230,9 @@ def write_mesh(path: PathLike, mesh: Any, *, binary: bool = True) -> None:
     )
 
 
-def write_points(path: PathLike, points: ArrayLike, *, binary: bool = True) -> None:
+def write_points(
+    path: PathLike, points: ArrayLike, *, binary: bool = True, point_data: dict | None = None
+) -> None:
     """Write points, choosing the format by extension; atomically.
 
     Parameters
@@ -237,27 +240,51 @@ def write_points(path: PathLike, points: ArrayLike, *, binary: bool = True) -> N
     path : str or os.PathLike
         ``.ply`` (a vertex-only PLY), ``.xyz`` or ``.pts`` (one ``x y z`` line per point, 17
         significant digits), or ``.npy``.
-    points : (N, 3) array_like of float
-        The points, for example poles or medial-axis vertices. Must be finite.
+    points : (N, 3) array_like of float, or PointCloud
+        The points, for example poles or medial-axis vertices. Must be finite. A `PointCloud`
+        brings its ``point_data`` unless `point_data` is given.
     binary : bool
         PLY only: binary little-endian if True, ASCII if False. Default: True.
+    point_data : dict of str to (N,) or (N, k) array_like, optional
+        Per-point attributes, written as PLY vertex properties (``"color"`` uint8 as
+        ``red green blue [alpha]``, ``"normal"`` as ``nx ny nz``). Formats without a place for
+        them skip them with a `CrustmeshWarning`. Default: none.
 
     Raises
     ------
     WriteError
-        If the extension is not supported, `points` is not a finite (N, 3) array, or writing
-        fails; the message names `path` and an existing file is left untouched.
+        If the extension is not supported, `points` is not a finite (N, 3) array, a
+        `point_data` array has the wrong number of rows, or writing fails; the message names
+        `path` and an existing file is left untouched.
 
     See Also
     --------
     read_points
     """
     file = _path(path)
-    _, writer = lookup(file, "write_points")
+    entry, writer = lookup(file, "write_points")
+    if point_data is None:
+        point_data = getattr(points, "point_data", None) or {}
     try:
         array = as_points(points, "points", min_rows=0)
+        data = {key: np.asarray(values) for key, values in point_data.items()}
+        for key, values in data.items():
+            if len(values) != len(array):
+                raise ValueError(
+                    f"point_data[{key!r}] must have {len(array)} rows; got {len(values)}"
+                )
     except (TypeError, ValueError) as exc:
         raise WriteError(f"{file}: nothing written: {exc}") from exc
+    options: dict[str, Any] = {}
+    if entry.point_data:
+        options["point_data"] = data
+    elif data:
+        warnings.warn(
+            f"{file}: point_data {sorted(data)} not written: {file.suffix} files hold only "
+            "x, y, z (.ply keeps them)",
+            CrustmeshWarning,
+            stacklevel=2,
+        )
     with atomic_output(file) as fh:
-        writer(fh, array, binary=binary)
+        writer(fh, array, binary=binary, **options)
     logger.info("wrote %d points to %s", len(array), file)

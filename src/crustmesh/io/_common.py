@@ -54,8 +54,11 @@ def loadtxt_fast(
     """Vectorised parse with `numpy.loadtxt`; return None instead of raising on any problem.
 
     The caller then re-parses line by line to find and report the offending line: loadtxt's own
-    messages do not follow our format and count rows differently.
+    messages do not follow our format and count rows differently. `max_rows` is clamped to the
+    lines `data` holds, since loadtxt allocates it up front (a lying header count would).
     """
+    if max_rows is not None:
+        max_rows = min(max_rows, data.count(b"\n") + 1)
     try:
         with warnings.catch_warnings():
             # "input contained no data": the caller reports an empty result in its own words.

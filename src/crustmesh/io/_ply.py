@@ -584,8 +584,10 @@ def write_ply_mesh(fh: BinaryIO, mesh, *, binary: bool = True) -> None:
     _write(fh, mesh.vertices, mesh.faces, mesh.vertex_data, mesh.face_data, binary, mesh.edges)
 
 
-def write_ply_points(fh: BinaryIO, points: np.ndarray, *, binary: bool = True) -> None:
-    """Write points as a PLY ``vertex`` element of double x y z.
+def write_ply_points(
+    fh: BinaryIO, points: np.ndarray, *, binary: bool = True, point_data: dict | None = None
+) -> None:
+    """Write points as a PLY ``vertex`` element of double x y z and their attributes.
 
     Parameters
     ----------
@@ -595,9 +597,12 @@ def write_ply_points(fh: BinaryIO, points: np.ndarray, *, binary: bool = True) -
         Coordinates.
     binary : bool
         Binary little-endian if True, else ASCII.
+    point_data : dict of str to (N,) or (N, k) ndarray, optional
+        Extra vertex properties, as for a mesh's ``vertex_data``.
     """
-    _write(fh, points, None, {}, {}, binary)
+    _write(fh, points, None, point_data or {}, {}, binary)
 
 
 register_reader(".ply", name="ply", points=read_ply_points, mesh=read_ply_mesh)
-register_writer(".ply", name="ply", points=write_ply_points, mesh=write_ply_mesh)
+register_writer(".ply", name="ply", points=write_ply_points, mesh=write_ply_mesh,
+                point_data=True)

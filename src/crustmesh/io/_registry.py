@@ -8,7 +8,8 @@ Function contracts:
 - points reader: ``(path: Path, **options) -> PointCloud``; the accepted options are named at
   registration (only ``variable`` exists today).
 - mesh reader: ``(path: Path) -> Mesh``.
-- points writer: ``(fh: BinaryIO, points: (N, 3) float64 ndarray, *, binary: bool) -> None``.
+- points writer: ``(fh: BinaryIO, points: (N, 3) float64 ndarray, *, binary: bool) -> None``,
+  plus ``point_data: dict`` when registered with ``point_data=True``.
 - mesh writer: ``(fh: BinaryIO, mesh: MeshArrays, *, binary: bool) -> None``.
 
 Writers only serialise into an open binary file; making the write atomic is the caller's job.
@@ -16,6 +17,8 @@ Writers only serialise into an open binary file; making the write atomic is the 
 
 from __future__ import annotations
 
+import os
+import tempfile
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -23,7 +26,14 @@ from typing import Any
 
 from ..errors import ReadError, WriteError
 
-__all__ = ["FormatEntry", "lookup", "register_reader", "register_writer", "supported_extensions"]
+__all__ = [
+    "FormatEntry",
+    "check_writable",
+    "lookup",
+    "register_reader",
+    "register_writer",
+    "supported_extensions",
+]
 
 _KINDS = ("read_points", "read_mesh", "write_points", "write_mesh")
 
@@ -40,6 +50,8 @@ class FormatEntry:
         The registered functions; None where the format does not support the operation.
     points_options : frozenset of str
         Keyword options the points reader accepts (besides the path).
+    point_data : bool
+        Whether the points writer stores per-point attributes (``point_data=``).
     """
 
     name: str
@@ -48,6 +60,7 @@ class FormatEntry:
     write_points: Callable[..., Any] | None = None
     write_mesh: Callable[..., Any] | None = None
     points_options: frozenset[str] = field(default_factory=frozenset)
+    point_data: bool = False
 
 
 _FORMATS: dict[str, FormatEntry] = {}
@@ -113,6 +126,7 @@ def register_writer(
     name: str | None = None,
     points: Callable[..., Any] | None = None,
     mesh: Callable[..., Any] | None = None,
+    point_data: bool = False,
 ) -> None:
     """Register writer functions for one or more file extensions.
 
@@ -126,11 +140,14 @@ def register_writer(
         ``(fh, points, *, binary) -> None``.
     mesh : callable, optional
         ``(fh, mesh_arrays, *, binary) -> None``.
+    point_data : bool
+        `points` also takes ``point_data`` (a dict of per-point arrays) and stores it.
     """
     for ext in _as_list(extensions):
         entry = _entry(ext, name)
         if points is not None:
             entry.write_points = points
+            entry.point_data = point_data
         if mesh is not None:
             entry.write_mesh = mesh
 
@@ -188,3 +205,46 @@ def lookup(path: Path, kind: str) -> tuple[FormatEntry, Callable[..., Any]]:
                 hint = f" ({ext} files are supported by {' and '.join(other)})"
         raise error(f"{path}: {kind} does not support {shown}{hint}; supported: {supported}")
     return entry, getattr(entry, kind)
+
+
+def check_writable(path: str | os.PathLike, kind: str = "mesh") -> Path:
+    """Refuse an output path before any work: a format with no writer, a folder that is missing.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file to be written later.
+    kind : {"mesh", "points", "file"}
+        What will be written: a mesh (`write_mesh`'s formats), points (`write_points`'s), or
+        any file (reports, JSON, figures: the extension is not checked). Default: "mesh".
+
+    Returns
+    -------
+    Path
+        `path` as a Path.
+
+    Raises
+    ------
+    WriteError
+        If the extension has no writer of that kind (the message lists the supported ones),
+        `path` is a folder, or its folder does not exist or does not take a new file (checked
+        by creating and removing an empty temporary file there).
+    """
+    kinds = ("mesh", "points", "file")
+    if kind not in kinds:
+        raise ValueError(f"kind must be one of {', '.join(map(repr, kinds))}; got {kind!r}")
+    file = Path(os.fspath(path))
+    if kind != "file":
+        lookup(file, f"write_{kind}")
+    folder = file.parent
+    if file.is_dir():
+        raise WriteError(f"{file}: is a folder, not a file")
+    if not folder.is_dir():
+        what = "is not a folder" if folder.exists() else "does not exist"
+        raise WriteError(f"{file}: cannot write: the folder {folder} {what}")
+    try:
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=f".{file.name}.", suffix=".check"):
+            pass
+    except OSError as exc:
+        raise WriteError(f"{file}: cannot write in the folder {folder}: {exc}") from exc
+    return file
