@@ -7,7 +7,9 @@ ASCII PLY, OBJ and OFF, and the N points as XYZ, with the io package of git revi
 (default: c0c85b7, the io package before it moved to plyfile and python-lzf) and with the
 current one, then reads the files back with both. Prints the median seconds of each side by
 side with their ratio (current / baseline; below 1 is faster), and checks that both read the
-same vertices.
+same vertices. Where plyfile, meshio or trimesh are installed, it also times them reading and
+writing the same files (plain calls, no validation): the reason crustmesh keeps its own
+vectorised paths for ASCII PLY, OBJ and OFF.
 """
 
 from __future__ import annotations
@@ -61,6 +63,48 @@ def load_baseline(rev: str, folder: Path):
     return module
 
 
+def library_calls(label: str, mesh: Mesh, read_path: Path, folder: Path) -> dict:
+    """Name -> (read, write) callables of the installed libraries for one format."""
+    calls = {}
+    ext = read_path.suffix
+    if ext == ".ply":
+        try:
+            import plyfile
+        except ImportError:
+            return calls
+        text = label.endswith("ASCII")
+        vertex = np.empty(len(mesh.vertices), [("x", "f8"), ("y", "f8"), ("z", "f8")])
+        for i, axis in enumerate("xyz"):
+            vertex[axis] = mesh.vertices[:, i]
+        face = np.empty(len(mesh.faces), [("vertex_indices", "i4", (3,))])
+        face["vertex_indices"] = mesh.faces
+        ply = plyfile.PlyData([plyfile.PlyElement.describe(vertex, "vertex"),
+                               plyfile.PlyElement.describe(face, "face")], text=text)
+        known = {"face": {"vertex_indices": 3}}
+        calls["plyfile"] = (partial(plyfile.PlyData.read, str(read_path), known_list_len=known),
+                            partial(ply.write, str(folder / f"plyfile{ext}")))
+        return calls
+    if ext not in (".obj", ".off"):
+        return calls
+    try:
+        import meshio
+    except ImportError:
+        pass
+    else:
+        m = meshio.Mesh(mesh.vertices, [("triangle", mesh.faces)])
+        calls["meshio"] = (partial(meshio.read, str(read_path)),
+                           partial(meshio.write, str(folder / f"meshio{ext}"), m))
+    try:
+        import trimesh
+    except ImportError:
+        pass
+    else:
+        t = trimesh.Trimesh(mesh.vertices, mesh.faces, process=False)
+        calls["trimesh"] = (partial(trimesh.load, str(read_path), process=False, force="mesh"),
+                            partial(t.export, str(folder / f"trimesh{ext}")))
+    return calls
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--size", default="1M")
@@ -91,9 +135,18 @@ def main() -> None:
                 vertices[side] = result.vertices if is_mesh else result.points
             if not np.array_equal(vertices["old"], vertices["new"]):
                 raise SystemExit(f"{label}: the two readers disagree")
+            others = {}
+            if is_mesh:
+                for name, (read, write) in library_calls(label, mesh, paths["old"],
+                                                         folder).items():
+                    others[name] = (median_time(write, args.repeats),
+                                    median_time(read, args.repeats))
             for op in ("write", "read"):
                 before, after = row["old", op], row["new", op]
-                print(f"{label:<11} {op:<6} {before:>10.2f} {after:>10.2f} {after / before:>6.2f}")
+                extra = "".join(f"  {name} {times[op == 'read']:.2f} s"
+                                for name, times in others.items())
+                print(f"{label:<11} {op:<6} {before:>10.2f} {after:>10.2f} "
+                      f"{after / before:>6.2f}{extra}")
 
 
 if __name__ == "__main__":

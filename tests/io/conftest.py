@@ -45,3 +45,19 @@ def random_mesh(rng) -> Mesh:
     }
     face_data = {"quality": rng.random(300)}
     return Mesh(vertices, faces, vertex_data=vertex_data, face_data=face_data)
+
+
+_FUZZ_CASES = pytest.StashKey[list]()
+
+
+@pytest.fixture(scope="session")
+def fuzz_cases(request) -> list:
+    """A one-item list counting the generated cases run by the fuzz tests of this session."""
+    return request.config.stash.setdefault(_FUZZ_CASES, [0])
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus, config) -> None:
+    """Report how many generated cases the fuzz tests ran (issue 13 asks for the count)."""
+    count = config.stash.get(_FUZZ_CASES, [0])[0]
+    if count:
+        terminalreporter.write_line(f"fuzz: {count} generated I/O cases ran (tests/io)")

@@ -8,12 +8,14 @@ files are HDF5 containers that SciPy cannot read; they get a ReadError saying ho
 from __future__ import annotations
 
 import logging
+import zipfile
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import ReadError
 from ._common import check_finite, read_bytes
+from ._npy import load_npy
 from ._pointcloud import PointCloud
 from ._registry import register_reader
 
@@ -102,8 +104,12 @@ def read_mat(path: Path, variable: str | None = None) -> PointCloud:
         contents = scipy.io.loadmat(str(path))
     except NotImplementedError as exc:  # scipy's message for v7.3
         raise ReadError(f"{path}: {_V73_HINT} ({exc})") from exc
-    except (ValueError, TypeError, OSError, EOFError) as exc:
-        raise ReadError(f"{path}: not a readable MATLAB file: {exc}") from exc
+    except MemoryError:
+        raise
+    except Exception as exc:  # scipy's MAT parsers raise IndexError, KeyError, ... on garbage
+        raise ReadError(
+            f"{path}: not a readable MATLAB file: {type(exc).__name__}: {exc}"
+        ) from exc
     variables = {k: v for k, v in contents.items() if not k.startswith("__")}
     name, points = select_points(variables, path, variable)
     logger.debug("%s: variable %r, %d points", path, name, len(points))
@@ -125,11 +131,15 @@ def read_npz(path: Path, variable: str | None = None) -> PointCloud:
     PointCloud
     """
     try:
-        with np.load(path, allow_pickle=False) as archive:
-            variables = {k: archive[k] for k in archive.files}
-    except FileNotFoundError:
-        raise FileNotFoundError(2, f"no such file: {path}", str(path)) from None
-    except (ValueError, OSError, EOFError) as exc:
+        with zipfile.ZipFile(path) as archive:
+            variables = {}
+            for info in archive.infolist():
+                with archive.open(info) as member:
+                    name = info.filename.removesuffix(".npy")
+                    variables[name] = load_npy(member, info.file_size, path, f"array {name!r}")
+    except (zipfile.BadZipFile, OSError, EOFError, ValueError) as exc:
+        if isinstance(exc, ReadError):
+            raise
         raise ReadError(f"{path}: not a readable .npz archive: {exc}") from exc
     _, points = select_points(variables, path, variable)
     return PointCloud(points, source=str(path), format="npz", n_rows=len(points))

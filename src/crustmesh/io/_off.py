@@ -140,11 +140,9 @@ def _load_fast(data: bytes, skip: int, nv: int, nf: int, path: Path):
     if n < 3 or n != int(n) or not (rows[:, 0] == n).all() or rows.shape[1] < 1 + int(n):
         return None
     corners = rows[:, 1 : 1 + int(n)]
-    if (corners != np.round(corners)).any():
-        return None
+    if (corners != np.round(corners)).any() or corners.min() < 0 or corners.max() >= nv:
+        return None  # the slow path names the line
     faces = fan_uniform(corners.astype(np.int64))
-    if faces.size and (faces.min() < 0 or faces.max() >= nv):
-        return None
     return vertices, faces
 
 

@@ -74,6 +74,8 @@ def _parse_header(data: bytes, path: Path) -> tuple[plyfile.PlyData, int, int]:
         raise ReadError(f"{path}: header line {exc.line}: {exc.message} (got {got!r})") from None
     except UnicodeDecodeError as exc:
         raise ReadError(f"{path}: PLY header is not ASCII: {exc}") from None
+    except ValueError as exc:  # plyfile's checks of the whole header: repeated names
+        raise ReadError(f"{path}: invalid PLY header: {exc}") from None
     n_lines = data[: stream.tell()].count(b"\n") or 1
     for element in ply.elements:
         if element.count < 0:
