@@ -1,15 +1,15 @@
 """Reading and writing large files: today's `crustmesh.io` against an earlier revision of it.
 
-Usage: python benchmarks/bench_io.py [--size 1M] [--baseline REV] [--repeats 1]
+Usage: python benchmarks/bench_io.py [--size 1M] [--baseline REV] [--repeats 1] [--libraries]
 
 Writes, in a temporary folder, a mesh of N random vertices and 2 N triangles as binary PLY,
 ASCII PLY, OBJ and OFF, and the N points as XYZ, with the io package of git revision REV
 (default: c0c85b7, the io package before it moved to plyfile and python-lzf) and with the
 current one, then reads the files back with both. Prints the median seconds of each side by
 side with their ratio (current / baseline; below 1 is faster), and checks that both read the
-same vertices. Where plyfile, meshio or trimesh are installed, it also times them reading and
-writing the same files (plain calls, no validation): the reason crustmesh keeps its own
-vectorised paths for ASCII PLY, OBJ and OFF.
+same vertices. With --libraries it also times plyfile, meshio and trimesh (where installed)
+reading and writing the same files (plain calls, no validation): the reason crustmesh keeps its
+own vectorised paths for ASCII PLY, OBJ and OFF (plyfile's ASCII writer takes minutes at 1M).
 """
 
 from __future__ import annotations
@@ -110,6 +110,7 @@ def main() -> None:
     parser.add_argument("--size", default="1M")
     parser.add_argument("--baseline", default="c0c85b7")
     parser.add_argument("--repeats", type=int, default=1)
+    parser.add_argument("--libraries", action="store_true", help="time plyfile/meshio/trimesh")
     args = parser.parse_args()
     (n,) = parse_sizes(args.size)
     rng = np.random.default_rng(0)
@@ -136,7 +137,7 @@ def main() -> None:
             if not np.array_equal(vertices["old"], vertices["new"]):
                 raise SystemExit(f"{label}: the two readers disagree")
             others = {}
-            if is_mesh:
+            if is_mesh and args.libraries:
                 for name, (read, write) in library_calls(label, mesh, paths["old"],
                                                          folder).items():
                     others[name] = (median_time(write, args.repeats),

@@ -36,11 +36,6 @@ def strip_bom(data: bytes) -> bytes:
     return data[len(_BOM) :] if data.startswith(_BOM) else data
 
 
-def decode(data: bytes) -> str:
-    """Decode file content as UTF-8, replacing undecodable bytes (numbers are ASCII anyway)."""
-    return strip_bom(data).decode("utf-8", errors="replace")
-
-
 def loadtxt_fast(
     data: bytes,
     *,
@@ -134,11 +129,6 @@ def check_finite(
             f"{points[row].tolist()}; NaN and infinite coordinates are rejected "
             f"({int(bad.sum())} such rows in all)"
         )
-
-
-def as_xyz(arr: np.ndarray) -> np.ndarray:
-    """Return the first three columns as a C-contiguous float64 (N, 3) array."""
-    return np.ascontiguousarray(arr[:, :3], dtype=np.float64).reshape(-1, 3)
 
 
 def fan_triangulate(counts: np.ndarray, flat: np.ndarray) -> np.ndarray:

@@ -30,7 +30,6 @@ import plyfile
 from .._mesh import Mesh
 from ..errors import CrustmeshWarning, ReadError
 from ._common import (
-    check_face_indices,
     check_finite,
     fan_triangulate,
     loadtxt_fast,
@@ -400,7 +399,6 @@ def read_ply_mesh(path: Path) -> Mesh:
                 f"{len(points)} vertices"
             )
         faces = fan_triangulate(lst.counts, corners)
-        check_face_indices(faces, len(points), path)
         per_triangle = lst.counts - 2  # face data repeats over the triangles of a polygon
         for n, v in face_values.items():
             if isinstance(v, np.ndarray):
