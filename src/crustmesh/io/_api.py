@@ -72,6 +72,8 @@ def read_points(path: PathLike, *, variable: str | None = None) -> PointCloud:
     -------
     PointCloud
         ``points`` is a C-contiguous (N, 3) float64 array with N >= 1, all finite.
+        ``point_data`` holds the per-point attributes of PLY, PCD and LAS files (``"color"``
+        (N, 3) or (N, 4) uint8, ``"normal"`` (N, 3), ``"intensity"`` (N,), ...).
 
     Raises
     ------
@@ -80,7 +82,8 @@ def read_points(path: PathLike, *, variable: str | None = None) -> PointCloud:
     ReadError
         If the extension is not supported (the message lists those that are), or the file is
         malformed: empty, fewer than 3 columns, a non-number, NaN/inf (PCD drops these
-        instead), truncated binary data, unsupported property types. The message names the
+        instead), truncated binary data, a header count larger than the file can hold (checked
+        before anything is allocated), unsupported property types. The message names the
         file, the line (1-based) or field, and the offending value.
     ValueError
         If `variable` is given for a format that has no variables.
