@@ -282,3 +282,14 @@ def test_face_errors(tmp_path):
     path.write_bytes(header + b"0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n2 0 1\n")
     with pytest.raises(ReadError, match=r"PLY face 1 has 2 vertices"):
         read_mesh(path)
+
+
+@pytest.mark.parametrize("gap", ["\n", " \t\n", "\r\n"])
+def test_ascii_blank_line_inside_the_body_is_named(tmp_path, gap):
+    header = ply_header("ascii", ("vertex", 3, XYZ))  # 7 header lines
+    path = tmp_path / "gap.ply"
+    path.write_bytes(header + f" 1 2 3\n 4 5 6\n{gap}7 8 9\n".encode())
+    with pytest.raises(ReadError, match=r"gap\.ply: line 10: element 'vertex' record 2"):
+        read_points(path)
+    path.write_bytes(header + b" 1 2 3\n\t4 5 6\n 7 8 9\n\n")  # indented records, trailing gap
+    np.testing.assert_array_equal(read_points(path).points, [[1, 2, 3], [4, 5, 6], [7, 8, 9]])

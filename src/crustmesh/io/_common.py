@@ -5,6 +5,7 @@ from __future__ import annotations
 import io
 import logging
 import math
+import re
 import warnings
 from collections.abc import Callable, Iterable
 from pathlib import Path
@@ -36,6 +37,15 @@ def strip_bom(data: bytes) -> bytes:
     return data[len(_BOM) :] if data.startswith(_BOM) else data
 
 
+def has_blank_line(text: bytes) -> bool:
+    """Whether `text` has an empty or whitespace-only line (before its last line break)."""
+    # Substring tests first: a regular expression tried at every line break is 10x slower.
+    if b"\n\n" in text or b"\n\r\n" in text or text[:1] in (b"\n", b"\r"):
+        return True
+    indented = b"\n " in text or b"\n\t" in text or text[:1] in (b" ", b"\t")
+    return indented and re.search(rb"(?:^|\n)[ \t\r]*\n", text) is not None
+
+
 def loadtxt_fast(
     data: bytes,
     *,
@@ -50,10 +60,11 @@ def loadtxt_fast(
 
     The caller then re-parses line by line to find and report the offending line: loadtxt's own
     messages do not follow our format and count rows differently. `max_rows` is clamped to the
-    lines `data` holds, since loadtxt allocates it up front (a lying header count would).
+    lines `data` holds, since loadtxt allocates it up front (a lying header count would); a
+    table still too large for memory also returns None.
     """
-    if max_rows is not None:
-        max_rows = min(max_rows, data.count(b"\n") + 1)
+    if max_rows is not None and max_rows > len(data) // 2 + 1:  # more rows than lines can be
+        max_rows = data.count(b"\n") + 1
     try:
         with warnings.catch_warnings():
             # "input contained no data": the caller reports an empty result in its own words.
@@ -69,7 +80,8 @@ def loadtxt_fast(
                 ndmin=2,
                 encoding="utf-8",
             )
-    except (ValueError, TypeError, IndexError, OverflowError, UnicodeDecodeError) as exc:
+    except (ValueError, TypeError, IndexError, OverflowError, UnicodeDecodeError,
+            MemoryError) as exc:
         logger.debug("fast parse failed (%s); locating the error line by line", exc)
         return None
     return arr

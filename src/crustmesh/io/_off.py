@@ -25,6 +25,7 @@ from ._common import (
     check_finite,
     fan_triangulate,
     fan_uniform,
+    has_blank_line,
     loadtxt_fast,
     parse_index,
     parse_xyz_fields,
@@ -110,7 +111,7 @@ def _load(path: Path, need_faces: bool) -> tuple[np.ndarray, np.ndarray]:
     lines_start = _offset_of_line(data, body_line)
     body = data[lines_start:].rstrip()
     result = None
-    if b"#" not in body and not re.search(rb"\n[ \t\r]*\n", body):
+    if b"#" not in body and not has_blank_line(body):
         result = _load_fast(data, body_line, nv, nf if need_faces else 0, path)
     if result is None:
         result = _load_slow(data, body_line, nv, nf if need_faces else 0, path)

@@ -32,6 +32,7 @@ from ..errors import CrustmeshWarning, ReadError
 from ._common import (
     check_finite,
     fan_triangulate,
+    has_blank_line,
     loadtxt_fast,
     read_bytes,
     write_rows,
@@ -151,8 +152,8 @@ def _binary_fast(data: bytes, ply: plyfile.PlyData, offset: int, path: Path, upt
 def _ascii_fast(data: bytes, ply: plyfile.PlyData, offset: int, upto: int):
     """Decode elements ``0 .. upto`` when each record is one line of one shape; else None."""
     body = data[offset:]
-    if re.search(rb"(?:^|\n)[ \t\r]*\n", body.rstrip()):
-        return None  # blank lines: records and lines do not correspond
+    if has_blank_line(body.rstrip()):
+        return None  # loadtxt skips blank lines: records and line numbers would not correspond
     result, line = {}, 0
     for element in ply.elements[: upto + 1]:
         if element.count == 0:
