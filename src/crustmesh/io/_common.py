@@ -37,13 +37,13 @@ def strip_bom(data: bytes) -> bytes:
     return data[len(_BOM) :] if data.startswith(_BOM) else data
 
 
+_BLANK_FIRST = re.compile(rb"[ \t\r]*\n")
+_BLANK_LATER = re.compile(rb"\n[ \t\r]*\n")  # a literal first character: a fast scan
+
+
 def has_blank_line(text: bytes) -> bool:
     """Whether `text` has an empty or whitespace-only line (before its last line break)."""
-    # Substring tests first: a regular expression tried at every line break is 10x slower.
-    if b"\n\n" in text or b"\n\r\n" in text or text[:1] in (b"\n", b"\r"):
-        return True
-    indented = b"\n " in text or b"\n\t" in text or text[:1] in (b" ", b"\t")
-    return indented and re.search(rb"(?:^|\n)[ \t\r]*\n", text) is not None
+    return _BLANK_FIRST.match(text) is not None or _BLANK_LATER.search(text) is not None
 
 
 def loadtxt_fast(
