@@ -293,3 +293,14 @@ def test_ascii_blank_line_inside_the_body_is_named(tmp_path, gap):
         read_points(path)
     path.write_bytes(header + b" 1 2 3\n\t4 5 6\n 7 8 9\n\n")  # indented records, trailing gap
     np.testing.assert_array_equal(read_points(path).points, [[1, 2, 3], [4, 5, 6], [7, 8, 9]])
+
+
+def test_binary_point_cloud_with_an_empty_face_element(tmp_path, rng):
+    points = rng.normal(size=(100, 3)).astype("<f4")
+    header = ply_header("binary_little_endian", ("vertex", 100, XYZ),
+                        ("face", 0, ["list uchar int vertex_indices"]))
+    path = tmp_path / "cloud.ply"
+    path.write_bytes(header + points.tobytes())
+    mesh = read_mesh(path)
+    np.testing.assert_array_equal(mesh.vertices, points)
+    assert mesh.n_faces == 0

@@ -112,16 +112,27 @@ def _check_sizes(ply: plyfile.PlyData, available: int, path: Path) -> None:
         remaining -= need
 
 
+def _empty(element: plyfile.PlyElement) -> dict:
+    return {
+        p.name: _ListData(np.zeros(0, np.int64), np.zeros(0, p.val_dtype))
+        if _is_list(p) else np.zeros(0, p.val_dtype)
+        for p in element.properties
+    }
+
+
 def _binary_fast(data: bytes, ply: plyfile.PlyData, offset: int, path: Path, upto: int):
     """Decode elements ``0 .. upto`` when their lists each have one length; else None."""
     order = ply.byte_order
     result = {}
     for element in ply.elements[: upto + 1]:
+        if element.count == 0:
+            result[element.name] = _empty(element)
+            continue
         fields, pos = [], offset
         for prop in element.properties:
             if _is_list(prop):
                 len_dtype = np.dtype(order + prop.len_dtype)
-                if element.count == 0 or pos + len_dtype.itemsize > len(data):
+                if pos + len_dtype.itemsize > len(data):
                     return None
                 n = int(np.frombuffer(data, len_dtype, 1, pos)[0])
                 item = np.dtype(order + prop.val_dtype)
@@ -157,11 +168,7 @@ def _ascii_fast(data: bytes, ply: plyfile.PlyData, offset: int, upto: int):
     result, line = {}, 0
     for element in ply.elements[: upto + 1]:
         if element.count == 0:
-            result[element.name] = {
-                p.name: _ListData(np.zeros(0, np.int64), np.zeros(0, p.val_dtype))
-                if _is_list(p) else np.zeros(0, p.val_dtype)
-                for p in element.properties
-            }
+            result[element.name] = _empty(element)
             continue
         table = loadtxt_fast(body, usecols=None, comments=None, skiprows=line,
                              max_rows=element.count)
