@@ -8,55 +8,12 @@ import pytest
 from crustmesh import Mesh
 
 
-def lzf_compress(data: bytes) -> bytes:
-    """A small greedy LZF compressor (test helper; the library only decompresses).
-
-    Emits back references (including overlapping ones for runs) wherever a 3-byte prefix was
-    seen within the last 8192 bytes, literal runs of up to 32 bytes otherwise.
-    """
-    out = bytearray()
-    literal = bytearray()
-    table: dict[bytes, int] = {}
-    i = 0
-    n = len(data)
-
-    def flush() -> None:
-        for start in range(0, len(literal), 32):
-            chunk = literal[start:start + 32]
-            out.append(len(chunk) - 1)
-            out.extend(chunk)
-        literal.clear()
-
-    while i < n:
-        key = data[i:i + 3]
-        ref = table.get(key) if len(key) == 3 else None
-        table[key] = i
-        if ref is not None and 0 < i - ref <= 8192:
-            length = 0
-            while i + length < n and length < 264 and data[ref + length] == data[i + length]:
-                length += 1
-            if length >= 3:
-                flush()
-                distance = i - ref - 1
-                code = length - 2
-                if code < 7:
-                    out.append((code << 5) | (distance >> 8))
-                else:
-                    out.append((7 << 5) | (distance >> 8))
-                    out.append(code - 7)
-                out.append(distance & 0xFF)
-                i += length
-                continue
-        literal.append(data[i])
-        i += 1
-    flush()
-    return bytes(out)
-
-
 @pytest.fixture(scope="session")
 def lzf():
-    """The test LZF compressor ``bytes -> bytes``."""
-    return lzf_compress
+    """liblzf's compressor ``bytes -> bytes`` (python-lzf), as PCL writes binary_compressed."""
+    import lzf
+
+    return lambda data: lzf.compress(data, 2 * len(data) + 16)
 
 
 @pytest.fixture
@@ -88,3 +45,19 @@ def random_mesh(rng) -> Mesh:
     }
     face_data = {"quality": rng.random(300)}
     return Mesh(vertices, faces, vertex_data=vertex_data, face_data=face_data)
+
+
+_FUZZ_CASES = pytest.StashKey[list]()
+
+
+@pytest.fixture(scope="session")
+def fuzz_cases(request) -> list:
+    """A one-item list counting the generated cases run by the fuzz tests of this session."""
+    return request.config.stash.setdefault(_FUZZ_CASES, [0])
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus, config) -> None:
+    """Report how many generated cases the fuzz tests ran (issue 13 asks for the count)."""
+    count = config.stash.get(_FUZZ_CASES, [0])[0]
+    if count:
+        terminalreporter.write_line(f"fuzz: {count} generated I/O cases ran (tests/io)")

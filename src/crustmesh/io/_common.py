@@ -5,6 +5,7 @@ from __future__ import annotations
 import io
 import logging
 import math
+import re
 import warnings
 from collections.abc import Callable, Iterable
 from pathlib import Path
@@ -36,9 +37,13 @@ def strip_bom(data: bytes) -> bytes:
     return data[len(_BOM) :] if data.startswith(_BOM) else data
 
 
-def decode(data: bytes) -> str:
-    """Decode file content as UTF-8, replacing undecodable bytes (numbers are ASCII anyway)."""
-    return strip_bom(data).decode("utf-8", errors="replace")
+_BLANK_FIRST = re.compile(rb"[ \t\r]*\n")
+_BLANK_LATER = re.compile(rb"\n[ \t\r]*\n")  # a literal first character: a fast scan
+
+
+def has_blank_line(text: bytes) -> bool:
+    """Whether `text` has an empty or whitespace-only line (before its last line break)."""
+    return _BLANK_FIRST.match(text) is not None or _BLANK_LATER.search(text) is not None
 
 
 def loadtxt_fast(
@@ -54,8 +59,12 @@ def loadtxt_fast(
     """Vectorised parse with `numpy.loadtxt`; return None instead of raising on any problem.
 
     The caller then re-parses line by line to find and report the offending line: loadtxt's own
-    messages do not follow our format and count rows differently.
+    messages do not follow our format and count rows differently. `max_rows` is clamped to the
+    lines `data` holds, since loadtxt allocates it up front (a lying header count would); a
+    table still too large for memory also returns None.
     """
+    if max_rows is not None and max_rows > len(data) // 2 + 1:  # more rows than lines can be
+        max_rows = data.count(b"\n") + 1
     try:
         with warnings.catch_warnings():
             # "input contained no data": the caller reports an empty result in its own words.
@@ -71,7 +80,8 @@ def loadtxt_fast(
                 ndmin=2,
                 encoding="utf-8",
             )
-    except (ValueError, TypeError, IndexError, OverflowError, UnicodeDecodeError) as exc:
+    except (ValueError, TypeError, IndexError, OverflowError, UnicodeDecodeError,
+            MemoryError) as exc:
         logger.debug("fast parse failed (%s); locating the error line by line", exc)
         return None
     return arr
@@ -131,11 +141,6 @@ def check_finite(
             f"{points[row].tolist()}; NaN and infinite coordinates are rejected "
             f"({int(bad.sum())} such rows in all)"
         )
-
-
-def as_xyz(arr: np.ndarray) -> np.ndarray:
-    """Return the first three columns as a C-contiguous float64 (N, 3) array."""
-    return np.ascontiguousarray(arr[:, :3], dtype=np.float64).reshape(-1, 3)
 
 
 def fan_triangulate(counts: np.ndarray, flat: np.ndarray) -> np.ndarray:

@@ -25,6 +25,7 @@ from ._common import (
     check_finite,
     fan_triangulate,
     fan_uniform,
+    has_blank_line,
     loadtxt_fast,
     parse_index,
     parse_xyz_fields,
@@ -110,7 +111,7 @@ def _load(path: Path, need_faces: bool) -> tuple[np.ndarray, np.ndarray]:
     lines_start = _offset_of_line(data, body_line)
     body = data[lines_start:].rstrip()
     result = None
-    if b"#" not in body and not re.search(rb"\n[ \t\r]*\n", body):
+    if b"#" not in body and not has_blank_line(body):
         result = _load_fast(data, body_line, nv, nf if need_faces else 0, path)
     if result is None:
         result = _load_slow(data, body_line, nv, nf if need_faces else 0, path)
@@ -140,11 +141,9 @@ def _load_fast(data: bytes, skip: int, nv: int, nf: int, path: Path):
     if n < 3 or n != int(n) or not (rows[:, 0] == n).all() or rows.shape[1] < 1 + int(n):
         return None
     corners = rows[:, 1 : 1 + int(n)]
-    if (corners != np.round(corners)).any():
-        return None
+    if (corners != np.round(corners)).any() or corners.min() < 0 or corners.max() >= nv:
+        return None  # the slow path names the line
     faces = fan_uniform(corners.astype(np.int64))
-    if faces.size and (faces.min() < 0 or faces.max() >= nv):
-        return None
     return vertices, faces
 
 
