@@ -105,6 +105,9 @@ def test_denoised_crust_of_a_noisy_torus_is_closed_with_the_true_genus(native):
     assert d.denoise_steps == 2 and "denoise" in d.timings
     from crustmesh.analysis import denoise_points
 
-    np.testing.assert_array_equal(mesh.vertices, denoise_points(points, iterations=2))
+    # reconstruct denoises in its centred, scaled working frame (crustmesh._normalise) and
+    # maps the samples back: the same steps, rounded differently (measured: up to 4.4e-16).
+    np.testing.assert_allclose(mesh.vertices, denoise_points(points, iterations=2),
+                               rtol=0, atol=1e-14)
     with pytest.raises(ValueError, match="denoise must be an integer >= 0; got 1.5"):
         crustmesh.reconstruct(points, denoise=1.5)

@@ -10,6 +10,7 @@ from numpy.typing import ArrayLike
 
 from .._diagnostics import Diagnostics, topology_fields
 from .._mesh import Mesh
+from .._normalise import Frame, require_faces
 from .._stages import StageTimer
 from .._validation import as_points, check_choice, check_range
 from ..analysis._noise import denoise_points, estimate_noise
@@ -104,7 +105,7 @@ def reconstruct(
     Raises
     ------
     DegenerateInputError
-        Fewer than 4 distinct points, or all points coplanar or collinear.
+        Fewer than 4 distinct points, all points coplanar or collinear, or no faces result.
     ValueError
         An option outside its range; the message names it.
 
@@ -126,6 +127,8 @@ def reconstruct(
     (2000, True)
     """
     pts = as_points(points)
+    frame = Frame.of(pts)  # work on O(1) coordinates; results are mapped back on return
+    samples, pts = pts, frame.forward(pts)
     check_choice(method, "method", METHODS)
     filter_name = check_choice("none" if filter is None else filter, "filter", FILTERS)
     threshold = check_range(noise_threshold, "noise_threshold", 0.0, low_open=True)
@@ -153,7 +156,7 @@ def reconstruct(
             denoise_steps=int(denoise) or None,
             timings={**timer.timings, **mesh.diagnostics.timings},
         )
-        return mesh
+        return require_faces(frame.mesh_back(mesh))
 
     from ._crust import CRUST_MERGE_TOLERANCE, crust_triangles
 
@@ -222,7 +225,8 @@ def reconstruct(
         timings=dict(timer.timings),
         warnings=tuple(warnings),
     )
-    return Mesh(pts, faces, vertex_data=vertex_data, diagnostics=diagnostics)
+    mesh = Mesh(pts, faces, vertex_data=vertex_data, diagnostics=diagnostics)
+    return require_faces(frame.mesh_back(mesh, None if denoise else samples))
 
 
 def _power_crust_mesh(
