@@ -14,6 +14,8 @@ from .errors import (
     CrustmeshError,
     CrustmeshWarning,
     DegenerateInputError,
+    InputError,
+    InputTypeError,
     ReadError,
     WriteError,
 )
@@ -32,6 +34,8 @@ __all__ = [
     "CrustmeshWarning",
     "DegenerateInputError",
     "Diagnostics",
+    "InputError",
+    "InputTypeError",
     "Mesh",
     "Poles",
     "ReadError",

@@ -9,6 +9,7 @@ from numpy.typing import ArrayLike
 
 from ._diagnostics import Diagnostics
 from ._validation import as_faces, as_points
+from .errors import InputError
 
 
 @dataclass(eq=False)
@@ -50,12 +51,12 @@ class Mesh:
         self.edges = as_faces(edges, len(self.vertices), "edges", corners=2)
         for name, values in self.vertex_data.items():
             if len(values) != len(self.vertices):
-                raise ValueError(
+                raise InputError(
                     f"vertex_data[{name!r}] must have {len(self.vertices)} rows; got {len(values)}"
                 )
         for name, values in self.face_data.items():
             if len(values) != len(self.faces):
-                raise ValueError(
+                raise InputError(
                     f"face_data[{name!r}] must have {len(self.faces)} rows; got {len(values)}"
                 )
 

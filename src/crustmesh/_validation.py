@@ -7,6 +7,8 @@ from collections.abc import Iterable
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .errors import InputError, InputTypeError
+
 
 def as_points(points: ArrayLike, name: str = "points", min_rows: int = 1) -> np.ndarray:
     """Return `points` as a C-contiguous float64 array of shape (N, 3), never a view to modify.
@@ -34,15 +36,15 @@ def as_points(points: ArrayLike, name: str = "points", min_rows: int = 1) -> np.
     try:
         arr = np.asarray(points, dtype=np.float64)
     except (TypeError, ValueError) as exc:
-        raise TypeError(
+        raise InputTypeError(
             f"{name} must be an (N, 3) array of numbers; got {type(points).__name__}"
         ) from exc
     if arr.ndim != 2 or arr.shape[1] != 3 or arr.shape[0] < min_rows:
-        raise ValueError(f"{name} must have shape (N, 3) with N >= {min_rows}; got {arr.shape}")
+        raise InputError(f"{name} must have shape (N, 3) with N >= {min_rows}; got {arr.shape}")
     finite = np.isfinite(arr).all(axis=1)
     if not finite.all():
         row = int(np.flatnonzero(~finite)[0])
-        raise ValueError(
+        raise InputError(
             f"{name} must be finite; row {row} is {arr[row].tolist()} "
             f"({int((~finite).sum())} non-finite rows in all)"
         )
@@ -65,13 +67,13 @@ def as_faces(
     if arr.size == 0:
         arr = arr.reshape(0, corners)
     if arr.ndim != 2 or arr.shape[1] != corners:
-        raise ValueError(f"{name} must have shape (K, {corners}); got {arr.shape}")
+        raise InputError(f"{name} must have shape (K, {corners}); got {arr.shape}")
     if not np.issubdtype(arr.dtype, np.integer):
-        raise TypeError(f"{name} must hold integer vertex indices; got dtype {arr.dtype}")
+        raise InputTypeError(f"{name} must hold integer vertex indices; got dtype {arr.dtype}")
     arr = np.ascontiguousarray(arr, dtype=np.int64)
     if arr.size and (arr.min() < 0 or arr.max() >= n_vertices):
         bad = int(arr.min()) if arr.min() < 0 else int(arr.max())
-        raise ValueError(f"{name} index {bad} is out of range for {n_vertices} vertices")
+        raise InputError(f"{name} index {bad} is out of range for {n_vertices} vertices")
     return arr
 
 
@@ -80,7 +82,7 @@ def check_choice(value: str, name: str, choices: Iterable[str]) -> str:
     options = tuple(choices)
     if value not in options:
         listed = ", ".join(repr(c) for c in options)
-        raise ValueError(f"{name} must be one of {listed}; got {value!r}")
+        raise InputError(f"{name} must be one of {listed}; got {value!r}")
     return value
 
 
@@ -97,9 +99,9 @@ def check_range(
     try:
         number = float(value)
     except (TypeError, ValueError) as exc:
-        raise TypeError(f"{name} must be a number; got {value!r}") from exc
+        raise InputTypeError(f"{name} must be a number; got {value!r}") from exc
     if not np.isfinite(number):
-        raise ValueError(f"{name} must be finite; got {value!r}")
+        raise InputError(f"{name} must be finite; got {value!r}")
     too_low = low is not None and (number <= low if low_open else number < low)
     too_high = high is not None and (number >= high if high_open else number > high)
     if too_low or too_high:
@@ -108,5 +110,5 @@ def check_range(
         opening = "(" if low_open or low is None else "["
         closing = ")" if high_open or high is None else "]"
         interval = f"{opening}{lo}, {hi}{closing}"
-        raise ValueError(f"{name} must lie in {interval}; got {value!r}")
+        raise InputError(f"{name} must lie in {interval}; got {value!r}")
     return number

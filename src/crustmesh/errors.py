@@ -1,19 +1,31 @@
-"""Exceptions and warnings raised by crustmesh."""
+"""Exceptions and warnings raised by crustmesh.
+
+`InputError` and its subclasses mean the caller's input or options break a documented rule (the
+command line exits 2 for them); any other exception from crustmesh is a bug to report.
+"""
 
 
 class CrustmeshError(Exception):
     """Base class of every error crustmesh raises on purpose."""
 
 
-class DegenerateInputError(CrustmeshError, ValueError):
-    """The points cannot be triangulated in 3D (too few distinct points, coplanar, collinear)."""
+class InputError(CrustmeshError, ValueError):
+    """An argument or input breaks a rule; the message names it, the rule and what was received."""
+
+
+class InputTypeError(InputError, TypeError):
+    """An argument has the wrong type; the message names it and the type received."""
+
+
+class DegenerateInputError(InputError):
+    """The points cannot be reconstructed (too few distinct points, flat, no faces result)."""
 
 
 class BackendUnavailableError(CrustmeshError, ImportError):
     """A requested computational backend is not installed; the message says how to get it."""
 
 
-class ReadError(CrustmeshError, ValueError):
+class ReadError(InputError):
     """A file could not be read; the message names the file, the line or field, and the value."""
 
 

@@ -100,3 +100,70 @@ def test_internal_errors_exit_1(torus_file, tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(crustmesh, "reconstruct", broken)
     assert main(["reconstruct", str(torus_file), "-o", str(tmp_path / "o.ply")]) == 1
     assert "internal error" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("error", [ValueError("bad shape"), TypeError("not a number"),
+                                   IndexError("index 2000 is out of bounds")])
+def test_the_programs_own_value_and_type_errors_are_internal(torus_file, tmp_path, monkeypatch,
+                                                            capsys, error):
+    # A ValueError raised by crustmesh's own code is a bug (exit 1), not bad input (exit 2).
+    import crustmesh
+
+    def broken(*args, **kwargs):
+        raise error
+
+    monkeypatch.setattr(crustmesh, "reconstruct", broken)
+    out = tmp_path / "o.ply"
+    assert main(["reconstruct", str(torus_file), "-o", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert f"internal error: {type(error).__name__}: {error}" in err
+    assert "in broken" in err and "test_cli.py" in err  # the last frame
+    assert "please report" in err
+    assert not out.exists()
+
+
+def test_option_out_of_range_is_bad_input(torus_file, tmp_path, capsys):
+    # The library's own validation (`InputError`) is the user's fault: exit 2, naming the option.
+    out = tmp_path / "o.ply"
+    assert main(["reconstruct", str(torus_file), "-o", str(out), "--noise-threshold", "-1"]) == 2
+    assert "noise_threshold must lie in (0, inf); got -1.0" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_a_writer_bug_is_internal_but_a_full_disk_is_bad_output(torus_file, tmp_path,
+                                                                monkeypatch, capsys):
+    from crustmesh.io import _registry
+
+    entry = _registry._FORMATS[".ply"]
+    out = tmp_path / "o.ply"
+
+    def buggy(fh, mesh, *, binary):
+        fh.write(b"ply\n")
+        raise KeyError("vertex")
+
+    monkeypatch.setattr(entry, "write_mesh", buggy)
+    assert main(["reconstruct", str(torus_file), "-o", str(out)]) == 1
+    assert "internal error: KeyError" in capsys.readouterr().err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["torus.xyz"]
+
+    def full(fh, mesh, *, binary):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(entry, "write_mesh", full)
+    assert main(["reconstruct", str(torus_file), "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "o.ply: write failed, nothing written" in err and "No space left" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["torus.xyz"]
+
+
+def test_an_empty_mesh_is_not_a_success(tmp_path, capsys):
+    # Two parallel sheets 1e-3 apart enclose no volume the power crust resolves
+    # (tests/reconstruct/test_power_crust.py::test_an_empty_power_crust_says_why).
+    rng = np.random.default_rng(0)
+    flat = np.r_[np.c_[rng.random((300, 2)), np.zeros(300)],
+                 np.c_[rng.random((300, 2)), np.full(300, 1e-3)]]
+    src, out = tmp_path / "sheets.xyz", tmp_path / "o.ply"
+    write_points(src, flat)
+    assert main(["reconstruct", str(src), "-o", str(out), "--method", "powercrust"]) == 2
+    assert "produced no faces" in capsys.readouterr().err
+    assert not out.exists()

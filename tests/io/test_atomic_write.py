@@ -30,7 +30,8 @@ def assert_untouched(path):
 
 
 @pytest.mark.parametrize("suffix", FORMATS)
-def test_serializer_failing_midway(tmp_path, existing, tetra, monkeypatch, suffix):
+@pytest.mark.parametrize("failure", [OSError(5, "Input/output error"), RuntimeError("a bug")])
+def test_serializer_failing_midway(tmp_path, existing, tetra, monkeypatch, suffix, failure):
     path = existing(suffix)
     entry = _registry._FORMATS[suffix]
     real = entry.write_mesh
@@ -39,11 +40,17 @@ def test_serializer_failing_midway(tmp_path, existing, tetra, monkeypatch, suffi
         real(fh, mesh, binary=binary)
         fh.flush()
         assert os.path.getsize(fh.name) > 0  # something really was written to the temp file
-        raise RuntimeError("disk on fire")
+        raise failure
 
     monkeypatch.setattr(entry, "write_mesh", half_then_fail)
-    with pytest.raises(WriteError, match=rf"out\{suffix}: write failed, nothing written: disk on"):
+    # Only the file system's failures are write errors; a writer's bug stays what it is.
+    if isinstance(failure, OSError):
+        expected, match = WriteError, rf"out\{suffix}: write failed, nothing written: .*Input/out"
+    else:
+        expected, match = RuntimeError, "a bug"
+    with pytest.raises(expected, match=match) as info:
         write_mesh(path, tetra)
+    assert type(info.value) is expected
     assert_untouched(path)
 
 

@@ -11,6 +11,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .._validation import as_points
+from ..errors import InputError
 
 _CHUNK = 1 << 16  # samples per chunk: bounds the (chunk, k, 6) temporaries
 
@@ -70,7 +71,7 @@ def estimate_noise(points: ArrayLike, k: int = 16) -> NoiseEstimate:
     """
     pts = as_points(points)
     if int(k) == k and k >= 10 and len(pts) <= k:
-        raise ValueError(f"estimating noise with k={int(k)} needs more than {int(k)} points; "
+        raise InputError(f"estimating noise with k={int(k)} needs more than {int(k)} points; "
                          f"got {len(pts)}")
     sigma, _, spacing = _local_fits(pts, _check_k(k, len(pts)))
     return NoiseEstimate(sigma=sigma, spacing=spacing)
@@ -102,7 +103,7 @@ def denoise_points(points: ArrayLike, iterations: int = 1, k: int = 16) -> np.nd
     """
     pts = as_points(points)
     if int(iterations) != iterations or iterations < 0:
-        raise ValueError(f"iterations must be an integer >= 0; got {iterations!r}")
+        raise InputError(f"iterations must be an integer >= 0; got {iterations!r}")
     unique, inverse = np.unique(pts, axis=0, return_inverse=True)
     k = _check_k(k, len(unique))
     for _ in range(int(iterations)):
@@ -113,9 +114,9 @@ def denoise_points(points: ArrayLike, iterations: int = 1, k: int = 16) -> np.nd
 
 def _check_k(k: int, n: int) -> int:
     if int(k) != k or k < 10:
-        raise ValueError(f"k must be an integer >= 10; got {k!r}")
+        raise InputError(f"k must be an integer >= 10; got {k!r}")
     if n <= k:
-        raise ValueError(f"fitting {int(k)} neighbours needs more than {int(k)} distinct points; "
+        raise InputError(f"fitting {int(k)} neighbours needs more than {int(k)} distinct points; "
                          f"got {n}")
     return int(k)
 

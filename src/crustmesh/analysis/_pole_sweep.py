@@ -18,6 +18,7 @@ from numpy.typing import ArrayLike
 
 from .._validation import as_points, check_choice
 from ..delaunay import BACKENDS
+from ..errors import InputError, InputTypeError
 from ..io._atomic import write_text_atomic
 from ..poles._bad_poles import check_threshold
 from ..poles._compat import COMPAT, pole_counter
@@ -313,7 +314,7 @@ def pole_sweep(
     check_choice(compat, "compat", COMPAT)
     check_choice(backend, "backend", BACKENDS)
     if reconstruct is not None and not callable(reconstruct):
-        raise TypeError(
+        raise InputTypeError(
             f"reconstruct must be a callable (points, threshold) -> mesh or None; "
             f"got {type(reconstruct).__name__}"
         )
@@ -370,7 +371,7 @@ def boundary_edge_count(faces: ArrayLike) -> tuple[int, bool]:
 def _mesh_outcome(mesh: Any, threshold: float) -> tuple[int, bool, int]:
     faces = getattr(mesh, "faces", None)
     if faces is None:
-        raise TypeError(
+        raise InputTypeError(
             f"reconstruct must return a mesh with .faces; at threshold {threshold:g} it "
             f"returned {type(mesh).__name__}"
         )
@@ -389,11 +390,11 @@ def _check_thresholds(thresholds: ArrayLike) -> np.ndarray:
     try:
         values = np.asarray(thresholds, dtype=np.float64)
     except (TypeError, ValueError) as exc:
-        raise TypeError(
+        raise InputTypeError(
             f"thresholds must be a 1-D array of numbers; got {type(thresholds).__name__}"
         ) from exc
     if values.ndim != 1 or len(values) == 0:
-        raise ValueError(f"thresholds must be a non-empty 1-D array; got shape {values.shape}")
+        raise InputError(f"thresholds must be a non-empty 1-D array; got shape {values.shape}")
     for k, r in enumerate(values):
         check_threshold(float(r), f"thresholds[{k}]")
     return values.copy()
@@ -405,7 +406,7 @@ def _check_reference(reference: Mapping | None) -> dict[float, tuple[int, int]] 
     try:
         return {float(k): (int(v[0]), int(v[1])) for k, v in dict(reference).items()}
     except (TypeError, ValueError, IndexError) as exc:
-        raise TypeError(
+        raise InputTypeError(
             "reference must map thresholds to (bad poles, total poles) pairs, like "
             f"SEED_TABLE_1; got {reference!r}"
         ) from exc

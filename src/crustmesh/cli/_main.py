@@ -1,6 +1,8 @@
 """Entry point: builds the parser from the subcommand modules and maps errors to exit codes.
 
-Exit codes: 0 success, 2 bad usage or bad input, 1 internal error.
+Exit codes: 0 success; 2 bad usage or bad input (argparse's errors, `InputError` and its
+subclasses such as `ReadError`, `WriteError`, an OSError naming a path); 1 anything else: a
+missing backend, or a bug in crustmesh, reported in two lines with its type and last frame.
 """
 
 from __future__ import annotations
@@ -9,9 +11,11 @@ import argparse
 import importlib
 import logging
 import sys
+import traceback
 from collections.abc import Sequence
+from pathlib import Path
 
-from ..errors import CrustmeshError
+from ..errors import CrustmeshError, InputError, WriteError
 from ._progress import install_progress
 
 EXIT_OK, EXIT_INTERNAL, EXIT_USAGE = 0, 1, 2
@@ -56,16 +60,46 @@ def main(argv: Sequence[str] | None = None) -> int:
     install_progress(quiet=args.quiet, verbose=args.verbose)
     try:
         return int(args.run(args) or EXIT_OK)
-    except (CrustmeshError, ValueError, TypeError, FileNotFoundError, IsADirectoryError) as exc:
+    except (InputError, WriteError) as exc:
+        print(f"crustmesh {args.command}: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except OSError as exc:
+        if exc.filename is None:  # not about a path the user named: the program's own failure
+            return _internal_error(args.command, exc)
         print(f"crustmesh {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
     except KeyboardInterrupt:
         print("crustmesh: interrupted", file=sys.stderr)
         return EXIT_INTERNAL
-    except Exception as exc:  # an internal error: say so, with the traceback when verbose
-        logging.getLogger("crustmesh").debug("internal error", exc_info=True)
-        print(
-            f"crustmesh {args.command}: internal error: {type(exc).__name__}: {exc}",
-            file=sys.stderr,
-        )
+    except CrustmeshError as exc:  # on purpose but not the input's fault (a missing backend)
+        print(f"crustmesh {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_INTERNAL
+    except Exception as exc:
+        return _internal_error(args.command, exc)
+
+
+def _internal_error(command: str, exc: BaseException) -> int:
+    """Report a bug in crustmesh in two lines (the traceback with --verbose); return 1."""
+    logging.getLogger("crustmesh").debug("internal error", exc_info=exc)
+    frames = traceback.extract_tb(exc.__traceback__)
+    where = ""
+    if frames:
+        last = frames[-1]
+        where = f" (at {_short_path(last.filename)}:{last.lineno} in {last.name})"
+    print(
+        f"crustmesh {command}: internal error: {type(exc).__name__}: {exc}{where}\n"
+        "This is a bug in crustmesh, please report it with the command line (-v shows the "
+        "traceback).",
+        file=sys.stderr,
+    )
+    return EXIT_INTERNAL
+
+
+def _short_path(filename: str) -> str:
+    """`filename` from the package folder on (``crustmesh/io/_ply.py``) when it is inside it."""
+    path = Path(filename)
+    package = Path(__file__).resolve().parents[1]
+    try:
+        return str(Path(package.name) / path.resolve().relative_to(package))
+    except ValueError:
+        return filename

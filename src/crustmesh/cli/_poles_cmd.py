@@ -21,6 +21,7 @@ import sys
 from pathlib import Path
 
 from ..delaunay import BACKENDS
+from ..errors import InputError
 
 REFERENCES = ("seed", "none")
 # Steps are rounded to this many decimals so that 0.5:1.0:0.05 gives 0.55, not 0.5500000001.
@@ -125,22 +126,22 @@ def parse_thresholds(spec: str) -> list[float]:
         if parts is None:
             values = [float(p) for p in text.split(",") if p.strip()]
             if not values:
-                raise ValueError("empty")
+                raise InputError("empty")
         else:
             start, stop, step = (float(p) for p in parts)
     except ValueError:  # also a wrong number of parts
-        raise ValueError(
+        raise InputError(
             f"--sweep must be START:STOP:STEP or a list R1,R2,...; got {spec!r}"
         ) from None
     if parts is not None:
         if not all(math.isfinite(v) for v in (start, stop, step)) or step <= 0 or stop < start:
-            raise ValueError(
+            raise InputError(
                 f"--sweep START:STOP:STEP needs finite values, STEP > 0 and STOP >= START; "
                 f"got {spec!r}"
             )
         count = math.floor((stop - start) / step + 1e-9) + 1
         if count > _MAX_THRESHOLDS:
-            raise ValueError(
+            raise InputError(
                 f"--sweep gives {count} thresholds, more than {_MAX_THRESHOLDS}; got {spec!r}"
             )
         values = [round(start + k * step, _DIGITS) for k in range(count)]

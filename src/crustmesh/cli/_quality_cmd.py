@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from ..errors import InputError
 from ..io._atomic import write_text_atomic
 
 _MESH_EXTENSIONS = (".ply", ".obj", ".off", ".stl")
@@ -82,7 +83,7 @@ def resolve_reference(spec: str | None) -> Any:
         from crustmesh.datasets import shape_by_name
 
         return shape_by_name(spec.lower())
-    raise ValueError(
+    raise InputError(
         f"--reference must be an existing mesh or point file, or one of the built-in shapes "
         f"{', '.join(repr(s) for s in _SHAPES)}; got {spec!r} (no such file)"
     )
@@ -94,7 +95,7 @@ def run(args) -> int:
     from crustmesh.quality import mesh_quality
 
     if args.samples < 0:
-        raise ValueError(f"--samples must be >= 0; got {args.samples}")
+        raise InputError(f"--samples must be >= 0; got {args.samples}")
     mesh = read_mesh(args.mesh)
     reference = resolve_reference(args.reference)
     pole_vectors = mesh.vertex_data.get("pole_vector")

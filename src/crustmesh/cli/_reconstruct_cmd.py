@@ -7,6 +7,7 @@ import time
 from pathlib import Path
 
 from ..delaunay import BACKENDS
+from ..errors import InputError
 from ..io._atomic import write_text_atomic
 from ..reconstruct import METHODS
 
@@ -106,7 +107,7 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
     from ..io import write_mesh
 
     if args.medial_axis is not None and args.method != "powercrust":
-        raise ValueError("--medial-axis needs --method powercrust")
+        raise InputError("--medial-axis needs --method powercrust")
     start = time.perf_counter()
     mesh = reconstruct(
         points,

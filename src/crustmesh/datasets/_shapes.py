@@ -8,6 +8,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from .._validation import as_points, check_range
+from ..errors import InputError
 
 
 @dataclass(frozen=True)
@@ -73,7 +74,7 @@ class Shape:
         Sample
         """
         if int(n) != n or n < 4:
-            raise ValueError(f"n must be an integer >= 4; got {n!r}")
+            raise InputError(f"n must be an integer >= 4; got {n!r}")
         check_range(noise, "noise", 0.0)
         rng = np.random.default_rng(rng)
         points, normals = self._sample_surface(int(n), rng)
@@ -262,5 +263,5 @@ SHAPES = {"sphere": Sphere, "torus": Torus, "knot": KnotTube}
 def shape_by_name(name: str) -> Shape:
     """Return the built-in shape called `name` ("sphere", "torus" or "knot"), default size."""
     if name not in SHAPES:
-        raise ValueError(f"shape must be one of {', '.join(map(repr, SHAPES))}; got {name!r}")
+        raise InputError(f"shape must be one of {', '.join(map(repr, SHAPES))}; got {name!r}")
     return SHAPES[name]()

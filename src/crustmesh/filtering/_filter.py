@@ -96,7 +96,7 @@ from numpy.typing import ArrayLike
 
 from .._validation import as_faces, as_points
 from ..delaunay import native_module
-from ..errors import BackendUnavailableError
+from ..errors import BackendUnavailableError, InputError
 
 logger = logging.getLogger(__name__)
 
@@ -237,16 +237,16 @@ def filter_crust(
     tri = as_faces(faces, n)
     normals = np.asarray(pole_vectors, dtype=np.float64)
     if normals.shape != (n, 3):
-        raise ValueError(f"pole_vectors must have shape ({n}, 3) like points; got {normals.shape}")
+        raise InputError(f"pole_vectors must have shape ({n}, 3) like points; got {normals.shape}")
     normals = np.ascontiguousarray(normals)
     if not (0 < float(max_angle_deg) <= 90):
-        raise ValueError(f"max_angle_deg must lie in (0, 90]; got {max_angle_deg!r}")
+        raise InputError(f"max_angle_deg must lie in (0, 90]; got {max_angle_deg!r}")
     if normal_test not in ("any", "all"):
-        raise ValueError(f"normal_test must be one of 'any', 'all'; got {normal_test!r}")
+        raise InputError(f"normal_test must be one of 'any', 'all'; got {normal_test!r}")
     if outer_sheet not in (True, False, "prefer"):
-        raise ValueError(f"outer_sheet must be True, False or 'prefer'; got {outer_sheet!r}")
+        raise InputError(f"outer_sheet must be True, False or 'prefer'; got {outer_sheet!r}")
     if not (0 <= float(sharp_angle_deg) < 180):
-        raise ValueError(f"sharp_angle_deg must lie in [0, 180); got {sharp_angle_deg!r}")
+        raise InputError(f"sharp_angle_deg must lie in [0, 180); got {sharp_angle_deg!r}")
     native = native_module()
     if native is None or not hasattr(native, "filter_crust"):
         raise BackendUnavailableError(

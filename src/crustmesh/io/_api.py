@@ -13,7 +13,7 @@ from numpy.typing import ArrayLike
 
 from .._mesh import Mesh
 from .._validation import as_faces, as_points
-from ..errors import WriteError
+from ..errors import InputError, InputTypeError, WriteError
 from ._atomic import atomic_output
 from ._pointcloud import PointCloud
 from ._registry import lookup
@@ -50,7 +50,9 @@ def _path(path: PathLike) -> Path:
     try:
         return Path(os.fspath(path))
     except TypeError:
-        raise TypeError(f"path must be a str or os.PathLike; got {type(path).__name__}") from None
+        raise InputTypeError(
+            f"path must be a str or os.PathLike; got {type(path).__name__}"
+        ) from None
 
 
 def read_points(path: PathLike, *, variable: str | None = None) -> PointCloud:
@@ -109,7 +111,7 @@ def read_points(path: PathLike, *, variable: str | None = None) -> PointCloud:
     options: dict[str, Any] = {}
     if variable is not None:
         if "variable" not in entry.points_options:
-            raise ValueError(
+            raise InputError(
                 f"variable= applies only to .mat and .npz files; got variable={variable!r} for "
                 f"{file.suffix or 'a file without extension'}"
             )
@@ -161,7 +163,7 @@ def read_mesh(path: PathLike) -> Mesh:
 
 def _mesh_arrays(mesh: Any) -> MeshArrays:
     if not (hasattr(mesh, "vertices") and hasattr(mesh, "faces")):
-        raise TypeError(
+        raise InputTypeError(
             f"mesh must be a Mesh or have .vertices and .faces; got {type(mesh).__name__}"
         )
     vertices = as_points(mesh.vertices, "mesh.vertices", min_rows=0)
@@ -174,7 +176,7 @@ def _mesh_arrays(mesh: Any) -> MeshArrays:
     ):
         for key, values in data.items():
             if len(np.asarray(values)) != rows:
-                raise ValueError(
+                raise InputError(
                     f"mesh.{name}[{key!r}] must have {rows} rows; got {len(np.asarray(values))}"
                 )
     edges = getattr(mesh, "edges", None)
@@ -220,7 +222,7 @@ def write_mesh(path: PathLike, mesh: Any, *, binary: bool = True) -> None:
     _, writer = lookup(file, "write_mesh")
     try:
         arrays = _mesh_arrays(mesh)
-    except (TypeError, ValueError) as exc:
+    except InputError as exc:
         raise WriteError(f"{file}: nothing written: {exc}") from exc
     with atomic_output(file) as fh:
         writer(fh, arrays, binary=binary)
@@ -256,7 +258,7 @@ def write_points(path: PathLike, points: ArrayLike, *, binary: bool = True) -> N
     _, writer = lookup(file, "write_points")
     try:
         array = as_points(points, "points", min_rows=0)
-    except (TypeError, ValueError) as exc:
+    except InputError as exc:
         raise WriteError(f"{file}: nothing written: {exc}") from exc
     with atomic_output(file) as fh:
         writer(fh, array, binary=binary)

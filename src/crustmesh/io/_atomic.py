@@ -10,7 +10,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import BinaryIO
 
-from ..errors import WriteError
+from ..errors import InputError, WriteError
 
 __all__ = ["atomic_output", "write_text_atomic"]
 
@@ -47,8 +47,10 @@ def atomic_output(path: Path) -> Iterator[BinaryIO]:
     Raises
     ------
     WriteError
-        If anything fails, naming `path`; the temporary file is removed and an existing `path`
-        is left as it was. Other exceptions (KeyboardInterrupt) are re-raised after cleaning up.
+        If the file system fails (an OSError) or the content breaks a rule of the format (an
+        `InputError` from the writer), naming `path`. Any other exception (a bug in a writer,
+        KeyboardInterrupt) is re-raised as it is. In every case the temporary file is removed
+        and an existing `path` is left as it was.
     """
     directory = path.parent if str(path.parent) else Path(".")
     try:
@@ -70,7 +72,7 @@ def atomic_output(path: Path) -> Iterator[BinaryIO]:
     except BaseException as exc:
         with contextlib.suppress(OSError):
             os.unlink(tmp_name)
-        if isinstance(exc, WriteError) or not isinstance(exc, Exception):
+        if isinstance(exc, WriteError) or not isinstance(exc, (OSError, InputError)):
             raise
         raise WriteError(f"{path}: write failed, nothing written: {exc}") from exc
     logger.debug("wrote %s", path)

@@ -24,7 +24,7 @@ from typing import BinaryIO
 import numpy as np
 
 from .._mesh import Mesh
-from ..errors import CrustmeshWarning, ReadError
+from ..errors import CrustmeshWarning, InputError, ReadError
 from ._common import (
     check_face_indices,
     check_finite,
@@ -731,7 +731,7 @@ def _write(
     fcols: list[tuple[str, str, np.ndarray]] = []
     if faces is not None:
         if len(vertices) > 2**31 - 1:
-            raise ValueError(f"PLY int indices cannot address {len(vertices)} vertices")
+            raise InputError(f"PLY int indices cannot address {len(vertices)} vertices")
         fcols = _columns(face_data, len(faces), "face_data")
     fmt = "binary_little_endian" if binary else "ascii"
     lines = ["ply", f"format {fmt} 1.0", "comment written by crustmesh"]

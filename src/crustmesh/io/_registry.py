@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..errors import ReadError, WriteError
+from ..errors import InputError, ReadError, WriteError
 
 __all__ = ["FormatEntry", "lookup", "register_reader", "register_writer", "supported_extensions"]
 
@@ -56,7 +56,7 @@ _FORMATS: dict[str, FormatEntry] = {}
 def _normalise(extension: str) -> str:
     ext = extension.strip().lower()
     if not ext:
-        raise ValueError("extension must be a non-empty string such as '.ply'; got ''")
+        raise InputError("extension must be a non-empty string such as '.ply'; got ''")
     return ext if ext.startswith(".") else "." + ext
 
 
@@ -149,7 +149,7 @@ def supported_extensions(kind: str) -> tuple[str, ...]:
     """
     if kind not in _KINDS:
         listed = ", ".join(repr(k) for k in _KINDS)
-        raise ValueError(f"kind must be one of {listed}; got {kind!r}")
+        raise InputError(f"kind must be one of {listed}; got {kind!r}")
     return tuple(sorted(ext for ext, entry in _FORMATS.items() if getattr(entry, kind)))
 
 

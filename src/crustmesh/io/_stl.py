@@ -20,7 +20,7 @@ from typing import BinaryIO
 import numpy as np
 
 from .._mesh import Mesh
-from ..errors import ReadError
+from ..errors import InputError, ReadError
 from ._common import (
     check_finite,
     merge_duplicate_vertices,
@@ -196,7 +196,7 @@ def write_stl_mesh(fh: BinaryIO, mesh, *, binary: bool = True) -> None:
     normals = _face_normals(vertices, faces)
     if binary:
         if len(faces) >= 2**32:
-            raise ValueError(f"binary STL cannot hold {len(faces)} facets")
+            raise InputError(f"binary STL cannot hold {len(faces)} facets")
         header = b"binary STL written by crustmesh".ljust(80, b" ")
         fh.write(header)
         fh.write(np.uint32(len(faces)).astype("<u4").tobytes())

@@ -11,6 +11,7 @@ from numpy.typing import ArrayLike
 from scipy.spatial import cKDTree
 
 from .._validation import as_faces, as_points
+from ..errors import InputError, InputTypeError
 from ._triangles import face_normals
 
 logger = logging.getLogger(__name__)
@@ -116,14 +117,14 @@ def sample_surface(
     verts = as_points(vertices, "vertices", min_rows=0)
     tri = as_faces(faces, len(verts))
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 0:
-        raise ValueError(f"n must be an integer >= 0; got {n!r}")
+        raise InputError(f"n must be an integer >= 0; got {n!r}")
     gen = np.random.default_rng(rng)
     _, area = face_normals(verts, tri)
     total = float(area.sum())
     if n == 0:
         return np.empty((0, 3)), np.empty(0, np.int64)
     if not total > 0:
-        raise ValueError(f"cannot sample a mesh with no area ({len(tri)} faces, total area 0)")
+        raise InputError(f"cannot sample a mesh with no area ({len(tri)} faces, total area 0)")
     cdf = np.cumsum(area)
     face = np.searchsorted(cdf, gen.random(n) * cdf[-1], side="right")
     face = np.minimum(face, len(tri) - 1).astype(np.int64)
@@ -254,7 +255,7 @@ def point_mesh_distance(
     verts = as_points(vertices, "vertices", min_rows=0)
     tri = as_faces(faces, len(verts))
     if len(tri) == 0:
-        raise ValueError("faces must hold at least one triangle to measure distances to")
+        raise InputError("faces must hold at least one triangle to measure distances to")
     m = len(pts)
     corners = verts[tri]  # (K, 3, 3)
     centroid = corners.mean(axis=1)
@@ -528,7 +529,7 @@ def mesh_distance(
     verts = as_points(vertices, "vertices", min_rows=0)
     tri = as_faces(faces, len(verts))
     if len(tri) == 0:
-        raise ValueError("faces must hold at least one triangle to measure distances")
+        raise InputError("faces must hold at least one triangle to measure distances")
     gen = np.random.default_rng(rng)
     used = np.unique(tri)
     area_pts, area_face = sample_surface(verts, tri, n_samples, rng=gen)
@@ -544,7 +545,7 @@ def mesh_distance(
         kind = "function"
         d_ab = np.asarray(reference.distance(mesh_pts), dtype=np.float64).reshape(-1)
         if len(d_ab) != len(mesh_pts):
-            raise ValueError(
+            raise InputError(
                 f"reference.distance must return one value per point; got {len(d_ab)} "
                 f"for {len(mesh_pts)} points"
             )
@@ -571,7 +572,7 @@ def mesh_distance(
         rv = as_points(reference.vertices, "reference.vertices", min_rows=0)
         rf = as_faces(reference.faces, len(rv), "reference.faces")
         if len(rf) == 0:
-            raise ValueError("reference mesh must have at least one face")
+            raise InputError("reference mesh must have at least one face")
         d_ab, face_ab, _ = point_mesh_distance(mesh_pts, rv, rf)
         r_used = np.unique(rf)
         r_area_pts, _ = sample_surface(rv, rf, n_samples, rng=gen)
@@ -591,7 +592,7 @@ def mesh_distance(
         try:
             ref_pts = as_points(reference if points_attr is None else points_attr, "reference")
         except TypeError as exc:
-            raise TypeError(
+            raise InputTypeError(
                 "reference must be an (R, 3) array of points, a mesh (.vertices, .faces), a "
                 "point cloud (.points) or an object with .distance(points); "
                 f"got {type(reference).__name__}"

@@ -12,6 +12,7 @@ from scipy.sparse import coo_matrix, csr_matrix
 from scipy.sparse.csgraph import connected_components
 
 from .._validation import as_faces
+from ..errors import InputError, InputTypeError
 
 logger = logging.getLogger(__name__)
 
@@ -405,9 +406,9 @@ def mesh_topology(faces: ArrayLike, n_vertices: int) -> Topology:
     (2, 0, True)
     """
     if isinstance(n_vertices, bool) or not isinstance(n_vertices, (int, np.integer)):
-        raise TypeError(f"n_vertices must be an integer; got {n_vertices!r}")
+        raise InputTypeError(f"n_vertices must be an integer; got {n_vertices!r}")
     if n_vertices < 0:
-        raise ValueError(f"n_vertices must be >= 0; got {n_vertices}")
+        raise InputError(f"n_vertices must be >= 0; got {n_vertices}")
     n = int(n_vertices)
     tri = as_faces(faces, n)
     n_faces = len(tri)

@@ -15,6 +15,7 @@ from .._stages import StageTimer
 from .._validation import as_points, check_choice, check_range
 from ..analysis._noise import denoise_points, estimate_noise
 from ..delaunay import delaunay_tetrahedra
+from ..errors import InputError
 from ..poles import POLICIES, compute_poles, flag_bad_poles
 
 logger = logging.getLogger(__name__)
@@ -135,12 +136,12 @@ def reconstruct(
     check_choice(bad_pole_policy, "bad_pole_policy", POLICIES)
     check_range(max_angle_deg, "max_angle_deg", 0.0, 90.0, low_open=True)
     if isinstance(denoise, bool) or int(denoise) != denoise or denoise < 0:
-        raise ValueError(f"denoise must be an integer >= 0; got {denoise!r}")
+        raise InputError(f"denoise must be an integer >= 0; got {denoise!r}")
     if merge_tolerance is not None:
         merge_tolerance = check_range(merge_tolerance, "merge_tolerance", 0.0, 1.0)
     small_pole_ratio = check_range(small_pole_ratio, "small_pole_ratio", 0.0)
     if method == "powercrust" and backend == "scipy":
-        raise ValueError("method='powercrust' needs the CGAL backend; got backend='scipy'")
+        raise InputError("method='powercrust' needs the CGAL backend; got backend='scipy'")
 
     timer = StageTimer()
     if denoise:

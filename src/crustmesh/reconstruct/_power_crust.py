@@ -15,7 +15,7 @@ from .._stages import StageTimer
 from .._validation import as_points, check_choice, check_range
 from ..delaunay import native_module
 from ..delaunay._backends import _first_copies, use_parallel
-from ..errors import BackendUnavailableError, DegenerateInputError
+from ..errors import BackendUnavailableError, DegenerateInputError, InputError, InputTypeError
 from ..poles import POLICIES
 from ..quality import mesh_topology
 
@@ -348,11 +348,11 @@ def _as_min_radius(min_pole_radius: ArrayLike | None, n: int) -> np.ndarray | No
         return None
     arr = np.asarray(min_pole_radius, dtype=np.float64)
     if arr.shape != (n,):
-        raise ValueError(f"min_pole_radius must have shape ({n},) to match points; got {arr.shape}")
+        raise InputError(f"min_pole_radius must have shape ({n},) to match points; got {arr.shape}")
     bad = ~(np.isfinite(arr) & (arr >= 0))
     if bad.any():
         row = int(np.flatnonzero(bad)[0])
-        raise ValueError(f"min_pole_radius must be finite and >= 0; row {row} is {arr[row]}")
+        raise InputError(f"min_pole_radius must be finite and >= 0; row {row} is {arr[row]}")
     return arr
 
 
@@ -362,13 +362,13 @@ def _as_exclude(exclude_poles: ArrayLike | None, n: int) -> np.ndarray:
         return np.zeros((n, 2), dtype=bool)
     arr = np.asarray(exclude_poles)
     if arr.dtype != np.bool_:
-        raise TypeError(f"exclude_poles must be a bool array; got dtype {arr.dtype}")
+        raise InputTypeError(f"exclude_poles must be a bool array; got dtype {arr.dtype}")
     if arr.shape == (n,):
         out = np.zeros((n, 2), dtype=bool)
         out[:, 1] = arr
         return out
     if arr.shape != (n, 2):
-        raise ValueError(
+        raise InputError(
             f"exclude_poles must have shape ({n},) or ({n}, 2) to match points; got {arr.shape}"
         )
     return np.ascontiguousarray(arr)

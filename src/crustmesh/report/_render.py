@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 
 from .._validation import as_faces, as_points, check_choice
+from ..errors import InputError
 from ._decimate import cluster_vertices
 from ._sweep import _require_matplotlib
 
@@ -94,10 +95,10 @@ def render_png(
     for v in views:
         check_choice(v, "views", VIEWS)
     if len(views) == 0:
-        raise ValueError("views must name at least one view; got an empty sequence")
+        raise InputError("views must name at least one view; got an empty sequence")
     width, height = (int(size[0]), int(size[1]))
     if width <= 0 or height <= 0:
-        raise ValueError(f"size must be two positive pixel counts; got {size!r}")
+        raise InputError(f"size must be two positive pixel counts; got {size!r}")
     check_choice(up, "up", ("x", "y", "z"))
     verts = as_points(mesh.vertices, "mesh.vertices", min_rows=0)
     tri = as_faces(mesh.faces, len(verts), "mesh.faces")
