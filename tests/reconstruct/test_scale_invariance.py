@@ -101,15 +101,12 @@ def test_random_points_at_the_float_limits_give_a_clear_answer(native, magnitude
     assert mesh.diagnostics.n_faces == pytest.approx(unit.diagnostics.n_faces, rel=0.01)
 
 
-@pytest.mark.parametrize("method", ["crust", "powercrust"])
-def test_an_empty_result_is_an_error_not_a_silent_success(native, method):
-    # Two parallel sheets 1e-3 apart: no volume the poles resolve (as in test_power_crust).
+def test_an_empty_result_is_an_error_not_a_silent_success(native):
+    # Two parallel sheets 1e-3 apart enclose no volume the power crust resolves (as in
+    # test_power_crust.py::test_an_empty_power_crust_says_why); the crust closes them as a slab.
     rng = np.random.default_rng(0)
     flat = np.r_[np.c_[rng.random((300, 2)), np.zeros(300)],
                  np.c_[rng.random((300, 2)), np.full(300, 1e-3)]]
-    try:
-        mesh = crustmesh.reconstruct(flat, method)
-    except DegenerateInputError as exc:
-        assert "produced no faces" in str(exc)
-    else:
-        assert mesh.n_faces > 0
+    with pytest.raises(DegenerateInputError, match="powercrust produced no faces .*no pole was "
+                                                   "labelled inner"):
+        crustmesh.reconstruct(flat, "powercrust")
