@@ -11,7 +11,15 @@ execute_process(
 find_package(nanobind CONFIG REQUIRED)
 
 # CGAL from the system (Debian/Ubuntu: libcgal-dev). Header-only.
-find_package(CGAL REQUIRED)
+find_package(CGAL QUIET)
+if(NOT CGAL_FOUND)
+  message(FATAL_ERROR
+    "crustmesh: CGAL was not found, and crustmesh cannot be installed without it (its native "
+    "module runs the Delaunay triangulations, the umbrella filter and the power crust). "
+    "On Debian/Ubuntu: sudo apt-get install g++ cmake libcgal-dev libgmp-dev libmpfr-dev "
+    "libboost-dev libtbb-dev (or run scripts/setup.sh), then install crustmesh again; "
+    "elsewhere, install CGAL 5.x and set CGAL_DIR to the folder holding CGALConfig.cmake.")
+endif()
 find_package(TBB QUIET)
 
 # Every kernel is a cpp/*.cpp file; bind_*.cpp files register their Python functions themselves.

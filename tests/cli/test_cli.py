@@ -167,3 +167,24 @@ def test_an_empty_mesh_is_not_a_success(tmp_path, capsys):
     assert main(["reconstruct", str(src), "-o", str(out), "--method", "powercrust"]) == 2
     assert "produced no faces" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_info_says_what_is_missing_without_the_native_module(monkeypatch, capsys):
+    import crustmesh.delaunay as delaunay
+    from crustmesh.delaunay import _backends
+
+    for module in (delaunay, _backends):
+        monkeypatch.setattr(module, "native_module", lambda: None)
+        monkeypatch.setattr(module, "native_missing_reason", lambda: "it was not built")
+    assert main(["info"]) == 1
+    captured = capsys.readouterr()
+    assert "native module       MISSING: it was not built" in captured.out
+    assert "backend (auto)      scipy" in captured.out
+    assert "crustmesh demo" in captured.err and "libcgal-dev" in captured.err
+
+
+def test_info_reports_the_native_module(native, capsys):
+    assert main(["info"]) == 0
+    out = capsys.readouterr().out
+    assert "native module       built" in out
+    assert f"CGAL                {native.cgal_version}" in out

@@ -359,10 +359,12 @@ def test_native_kernel_validates_its_input(native):
 
 
 def test_missing_native_module_says_how_to_get_it(monkeypatch):
-    # (crustmesh.reconstruct is also the name of a function, so import the module by path.)
-    module = importlib.import_module("crustmesh.reconstruct._power_crust")
+    module = importlib.import_module("crustmesh.delaunay._backends")
     monkeypatch.setattr(module, "native_module", lambda: None)
-    with pytest.raises(BackendUnavailableError, match="libcgal-dev"):
+    monkeypatch.setattr(module, "native_missing_reason", lambda: "it was not built")
+    with pytest.raises(BackendUnavailableError,
+                       match=r"the power crust .* needs crustmesh's native CGAL module, but it was "
+                             r"not built\. Install .*libcgal-dev"):
         power_crust(datasets.sphere(50, rng=0).points)
 
 

@@ -1,13 +1,25 @@
 """Delaunay tetrahedralisation with interchangeable backends (CGAL, SciPy's Qhull)."""
 
-from ._backends import BACKENDS, delaunay_tetrahedra, native_module, resolve_backend, use_parallel
+from ._backends import (
+    BACKENDS,
+    BUILD_REQUIREMENTS,
+    delaunay_tetrahedra,
+    native_missing_reason,
+    native_module,
+    require_native,
+    resolve_backend,
+    use_parallel,
+)
 from ._triangulation import Triangulation
 
 __all__ = [
     "BACKENDS",
+    "BUILD_REQUIREMENTS",
     "Triangulation",
     "delaunay_tetrahedra",
+    "native_missing_reason",
     "native_module",
+    "require_native",
     "resolve_backend",
     "use_parallel",
 ]

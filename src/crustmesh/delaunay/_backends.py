@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib
+import importlib.util
 import logging
 import os
 from typing import Literal
@@ -18,9 +19,10 @@ logger = logging.getLogger(__name__)
 
 Backend = Literal["auto", "cgal", "scipy"]
 BACKENDS = ("auto", "cgal", "scipy")
-_INSTALL_HINT = (
-    "the CGAL backend is not built; install CGAL (Debian/Ubuntu: apt-get install libcgal-dev "
-    "libtbb-dev) and reinstall crustmesh with a C++ compiler, or use backend='scipy'"
+#: What a machine needs to build crustmesh's native module (scripts/setup.sh installs it).
+BUILD_REQUIREMENTS = (
+    "a C++17 compiler, CMake and CGAL (Debian/Ubuntu: apt-get install g++ cmake libcgal-dev "
+    "libgmp-dev libmpfr-dev libboost-dev, and libtbb-dev for parallel insertion)"
 )
 
 
@@ -30,6 +32,48 @@ def native_module():
         return importlib.import_module("crustmesh._native")
     except ImportError:
         return None
+
+
+def native_missing_reason() -> str | None:
+    """Say why `crustmesh._native` cannot be used, or return None when it can.
+
+    Returns
+    -------
+    str or None
+        "it was not built" when no compiled file exists, else the ImportError's own text (a
+        missing shared library, a module built for another Python).
+    """
+    if importlib.util.find_spec("crustmesh._native") is None:
+        return "it was not built (no crustmesh/_native*.so in the installed package)"
+    try:
+        importlib.import_module("crustmesh._native")
+    except ImportError as exc:
+        return f"it cannot be loaded: {exc}"
+    return None
+
+
+def require_native(purpose: str):
+    """Return `crustmesh._native`, or raise a BackendUnavailableError saying what is missing.
+
+    Parameters
+    ----------
+    purpose : str
+        What needs the module, the start of the message ("filter_crust").
+
+    Raises
+    ------
+    BackendUnavailableError
+        If the module is missing or cannot be loaded; the message says why and how to get it.
+    """
+    native = native_module()
+    if native is not None:
+        return native
+    reason = native_missing_reason() or "it cannot be loaded"
+    raise BackendUnavailableError(
+        f"{purpose} needs crustmesh's native CGAL module, but {reason}. Install "
+        f"{BUILD_REQUIREMENTS}, then reinstall crustmesh (pip install --force-reinstall "
+        "--no-binary crustmesh crustmesh, or bash scripts/setup.sh in a checkout)"
+    )
 
 
 def use_parallel() -> bool:
@@ -62,7 +106,7 @@ def resolve_backend(backend: str) -> str:
     if native_module() is not None:
         return "cgal"
     if backend == "cgal":
-        raise BackendUnavailableError(_INSTALL_HINT)
+        require_native("backend='cgal' (use backend='scipy' for SciPy's Qhull)")
     return "scipy"
 
 

@@ -95,8 +95,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .._validation import as_faces, as_points
-from ..delaunay import native_module
-from ..errors import BackendUnavailableError, InputError
+from ..delaunay import require_native
+from ..errors import InputError
 
 logger = logging.getLogger(__name__)
 
@@ -247,12 +247,7 @@ def filter_crust(
         raise InputError(f"outer_sheet must be True, False or 'prefer'; got {outer_sheet!r}")
     if not (0 <= float(sharp_angle_deg) < 180):
         raise InputError(f"sharp_angle_deg must lie in [0, 180); got {sharp_angle_deg!r}")
-    native = native_module()
-    if native is None or not hasattr(native, "filter_crust"):
-        raise BackendUnavailableError(
-            "filter_crust needs the native module crustmesh._native; reinstall crustmesh with a "
-            "C++ compiler and libcgal-dev available"
-        )
+    native = require_native("filter_crust (the umbrella filter)")
     timings: dict[str, float] = {}
     removed = dict.fromkeys(RULES[1:], 0)
     removed = {"degenerate": 0, **removed}

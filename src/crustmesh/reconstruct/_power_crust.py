@@ -13,9 +13,9 @@ from .._diagnostics import Diagnostics, topology_fields
 from .._mesh import Mesh
 from .._stages import StageTimer
 from .._validation import as_points, check_choice, check_range
-from ..delaunay import native_module
+from ..delaunay import require_native
 from ..delaunay._backends import _first_copies, use_parallel
-from ..errors import BackendUnavailableError, DegenerateInputError, InputError, InputTypeError
+from ..errors import DegenerateInputError, InputError, InputTypeError
 from ..poles import POLICIES
 from ..quality import mesh_topology
 
@@ -25,11 +25,6 @@ __all__ = ["PowerCrustResult", "power_crust"]
 
 BACKENDS = ("auto", "cgal")
 
-_INSTALL_HINT = (
-    "the power crust needs the CGAL backend (a regular triangulation), which is not built; "
-    "install CGAL (Debian/Ubuntu: apt-get install libcgal-dev libtbb-dev) and reinstall "
-    "crustmesh with a C++ compiler"
-)
 
 # How a pole got its label (`PowerCrustResult.pole_stage`).
 STAGES = ("seed", "queue", "second_pass", "default")
@@ -262,9 +257,7 @@ def power_crust(
         threshold = check_range(noise_threshold, "noise_threshold", 0.0, low_open=True)
         check_choice(bad_pole_policy, "bad_pole_policy", POLICIES)
         min_radius = _as_min_radius(min_pole_radius, len(pts))
-        native = native_module()
-        if native is None:
-            raise BackendUnavailableError(_INSTALL_HINT)
+        native = require_native("the power crust (a regular triangulation)")
         first, vertex_map = _first_copies(pts)
         unique_rows = np.flatnonzero(first)
         if len(unique_rows) < 4:
