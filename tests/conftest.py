@@ -60,7 +60,20 @@ def native():
 
     module = native_module()
     if module is None:
-        if os.environ.get("CRUSTMESH_REQUIRE_NATIVE") == "1":
-            pytest.fail("CRUSTMESH_REQUIRE_NATIVE=1 but crustmesh._native is not built")
-        pytest.skip("the CGAL native module is not built")
+        _skip_unless_required("crustmesh._native is not built")
     return module
+
+
+@pytest.fixture(scope="session")
+def native_tbb(native):
+    """The native module built with TBB (parallel insertion); skip or fail as `native` does."""
+    if not native.parallel:
+        _skip_unless_required("crustmesh._native was built without TBB (libtbb-dev)")
+    return native
+
+
+def _skip_unless_required(reason: str) -> None:
+    # setup.sh installs CGAL and TBB, so CI (CRUSTMESH_REQUIRE_NATIVE=1) must never skip.
+    if os.environ.get("CRUSTMESH_REQUIRE_NATIVE") == "1":
+        pytest.fail(f"CRUSTMESH_REQUIRE_NATIVE=1 but {reason}")
+    pytest.skip(reason)

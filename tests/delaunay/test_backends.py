@@ -115,9 +115,7 @@ def test_native_rejects_bad_buffers(native):
         native.sample_triangles(np.random.default_rng(0).random((10, 3)), 11)
 
 
-def test_parallel_insertion_gives_the_same_tetrahedra(native, monkeypatch):
-    if not native.parallel:
-        pytest.skip("built without TBB")
+def test_parallel_insertion_gives_the_same_tetrahedra(native_tbb, monkeypatch):
     points = np.random.default_rng(9).random((20000, 3))
     monkeypatch.setenv("CRUSTMESH_PARALLEL", "1")
     parallel = delaunay_tetrahedra(points)

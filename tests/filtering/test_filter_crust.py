@@ -13,7 +13,7 @@ from crustmesh.quality import point_mesh_distance, sample_surface
 
 from ._checks import assert_output_rules, hausdorff_to_mesh, signed_volume
 
-pytest.importorskip("crustmesh._native")
+pytestmark = pytest.mark.usefixtures("native")
 
 
 def run(points):
@@ -109,6 +109,7 @@ def _real_mesh_case(shared_file, name):
             "fandisk.off",
             marks=pytest.mark.xfail(
                 strict=True,
+                raises=AssertionError,
                 reason="measured: watertight, genus 0, but 1.35% (result to truth) and 0.66% "
                 "(truth to result) of the diagonal from the true surface, against 0.5%: along the "
                 "sharp "
@@ -138,6 +139,7 @@ def test_real_mesh_watertight_and_close(shared_file, name):
             "hippo.mat",
             marks=[pytest.mark.slow, pytest.mark.xfail(
                 strict=True,
+                raises=AssertionError,
                 reason="measured: 11 boundary loops (436 edges) and 17 components: thin parts "
                 "(ears, legs) are sampled below the crust's density needs",
             )],
@@ -146,6 +148,7 @@ def test_real_mesh_watertight_and_close(shared_file, name):
             "block.mat",
             marks=pytest.mark.xfail(
                 strict=True,
+                raises=AssertionError,
                 reason="measured: 1 boundary loop (72 edges) along the block's sharp edges and a "
                 "second, stray component; the genus, 3 (two crossing through-holes, as the power "
                 "crust also finds), is right",
@@ -167,6 +170,7 @@ def test_mycrust_samples_watertight(shared_file, name):
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
+    raises=AssertionError,
     reason="measured: the result is watertight (0 boundary loops): the crust's Delaunay triangles "
     "span the bunny's 5 base holes (80, 42, 40, 39, 22 edges) and their cost does not separate "
     "them from true faces (circumradius/spacing median 2.9 vs 99th percentile 1.6 elsewhere, "

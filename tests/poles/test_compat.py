@@ -5,7 +5,6 @@ import numpy as np
 import pytest
 
 from crustmesh import datasets
-from crustmesh.delaunay import native_module
 from crustmesh.errors import DegenerateInputError
 from crustmesh.poles import COMPAT, PoleCount, count_poles
 from crustmesh.poles._compat import PowerCrustCounter, exactly_flat, powercrust_corners
@@ -16,8 +15,7 @@ TABLE_1 = {0.5: (909, 1528), 0.55: (131, 2091), 0.58: (41, 2168), 0.6: (14, 2191
            0.62: (2, 2201), 0.65: (0, 2203)}
 HOTDOGS_R = (0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7)
 
-needs_cgal = pytest.mark.skipif(native_module() is None,
-                                reason="CGAL native module crustmesh._native is not built")
+needs_cgal = pytest.mark.usefixtures("native")
 
 
 @lru_cache(maxsize=None)
@@ -68,8 +66,10 @@ def test_scipy_backend_gives_the_same_table(knot):
     assert counts(c, TABLE_1) == TABLE_1
 
 
-@pytest.mark.parametrize("backend", [pytest.param("cgal", marks=needs_cgal), "scipy"])
-def test_hotdogs(hotdogs, backend):
+@pytest.mark.parametrize("backend", ["cgal", "scipy"])
+def test_hotdogs(hotdogs, backend, request):
+    if backend == "cgal":
+        request.getfixturevalue("native")
     assert counts(counter(hotdogs, backend), HOTDOGS_R) == {r: (0, 3119) for r in HOTDOGS_R}
 
 

@@ -158,7 +158,8 @@ def test_icosphere_against_exact_sphere(level):
 
 
 def test_icosphere_against_datasets_sphere():
-    datasets = pytest.importorskip("crustmesh.datasets")
+    from crustmesh import datasets
+
     v, f = icosphere(3)
     r = mesh_distance(v, f, datasets.Sphere(1.0), n_samples=100_000)
     assert r.hausdorff == pytest.approx(_sag(v, f), rel=0.03)

@@ -1,33 +1,14 @@
-import argparse
 
 import pytest
 from quality._meshes import icosphere
 
 from crustmesh import Mesh
-
-
-def _run(argv):
-    """Run through crustmesh's own CLI when `report` is wired in, else through its parser."""
-    from crustmesh.cli import _main
-
-    parser = _main.build_parser()
-    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
-    if "report" in sub.choices:
-        return _main.main(argv)
-    from crustmesh.cli import _report_cmd
-
-    parser = argparse.ArgumentParser(prog="crustmesh")
-    parser.add_argument("-q", "--quiet", action="store_true")
-    _report_cmd.register(parser.add_subparsers(dest="command", required=True))
-    args = parser.parse_args(argv)
-    try:
-        return args.run(args)
-    except (ValueError, TypeError, FileNotFoundError):
-        return 2
+from crustmesh.cli import main
 
 
 def test_report_and_png(tmp_path, capsys):
-    io = pytest.importorskip("crustmesh.io")
+    from crustmesh import io
+
     pytest.importorskip("matplotlib")
     v, f = icosphere(2)
     mesh_path = tmp_path / "ball.obj"
@@ -35,7 +16,7 @@ def test_report_and_png(tmp_path, capsys):
     out = tmp_path / "out" / "report.html"
     pngs = tmp_path / "png"
     assert (
-        _run(
+        main(
             [
                 "report",
                 str(mesh_path),
@@ -57,4 +38,4 @@ def test_report_and_png(tmp_path, capsys):
 
 
 def test_report_bad_input(tmp_path):
-    assert _run(["report", str(tmp_path / "none.ply"), "-o", str(tmp_path / "r.html")]) == 2
+    assert main(["report", str(tmp_path / "none.ply"), "-o", str(tmp_path / "r.html")]) == 2
