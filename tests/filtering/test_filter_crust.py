@@ -68,14 +68,13 @@ def test_shape_hausdorff(shape_result):
 
 
 def test_result_fields(shape_result):
+    # Every rule has a count, even at zero; the bookkeeping itself is checked in
+    # test_filter_options.py::test_every_candidate_is_kept_or_removed_once.
     _, _, _, points, result = shape_result
-    rules = ("normal", "umbrella", "edge", "orientation", "outer_sheet", "sharp_edge", "vertex")
-    for rule in rules:
-        assert rule in result.removed
-    assert result.no_umbrella.shape == (len(points),)
-    assert result.source.shape == (len(result.faces),)
+    assert set(result.removed) == {"degenerate", "duplicate", "normal", "sharp_edge",
+                                   "outer_sheet", "umbrella", "edge", "vertex", "orientation"}
+    assert f"holes filled {result.n_holes_filled} ({result.n_faces_filled} faces)" in repr(result)
     assert {"geometry", "umbrella", "cleanup", "total"} <= set(result.timings)
-    assert "FilterResult(" in repr(result)
 
 
 # ---- real meshes: their vertices in, the mesh as the truth ------------------------------------

@@ -228,8 +228,8 @@ def filter_crust(
     >>> sample = crustmesh.datasets.sphere(2000, rng=0)
     >>> crust = crustmesh.reconstruct(sample.points, filter=None)
     >>> result = filter_crust(sample.points, crust.faces, crust.vertex_data["pole_vector"])
-    >>> result.faces.shape[1]
-    3
+    >>> len(result.faces) == 2 * 2000 - 4  # closed, genus 0: F = 2V - 4 (Euler)
+    True
     """
     started = time.perf_counter()
     pts = as_points(points)

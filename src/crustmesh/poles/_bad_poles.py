@@ -139,8 +139,8 @@ def flag_bad_poles(
     >>> tri = delaunay_tetrahedra(datasets.torus(2000, noise=0.005).points)
     >>> poles = compute_poles(tri)
     >>> flags = flag_bad_poles(tri, poles, 0.6)
-    >>> flags.bad.shape, flags.lfs_bound.shape
-    ((2000,), (2000,))
+    >>> flags.bad.shape, bool(flags.n_bad > 0)  # noise makes some cells short and wide
+    ((2000,), True)
     >>> flag_bad_poles(tri, poles, 1.0).n_bad  # r >= 1 turns the test off
     0
     """
