@@ -32,6 +32,8 @@ def torus_points():
 
 
 def test_seed_table_1_constant():
+    # The seed paper's Table 1 (shared/seed/crust-umbrella-paper.txt), as DESIGN.md section 2
+    # quotes it: bad poles / poles of knot.pts at -R 0.5 ... 0.65.
     assert dict(SEED_TABLE_1) == {0.5: (909, 1528), 0.55: (131, 2091), 0.58: (41, 2168),
                                   0.6: (14, 2191), 0.62: (2, 2201), 0.65: (0, 2203)}
     with pytest.raises(TypeError):

@@ -55,6 +55,9 @@ def test_single_threshold_default(knot, capsys):
 def test_csv_to_stdout_prints_only_csv(knot, capsys):
     assert cli(["poles", knot, "--compat", "powercrust", "-R", "0.62", "--csv", "-"]) == 0
     out = capsys.readouterr().out
+    # 2 / 2201: Table 1 at 0.62 (DESIGN.md). 4 bad samples: crustmesh's own count (measured;
+    # the program prints poles only); more samples than poles, since a pole is counted once
+    # per Voronoi vertex and a bad sample's second pole may already be out (DESIGN.md).
     assert out.splitlines() == ["threshold,n_bad_poles,n_poles,n_bad_samples", "0.62,2,2201,4"]
 
 

@@ -24,6 +24,7 @@ BBOXES = {
                                             ("0.715", "0.179", "2.593")),
 }
 
+# Point counts as SOURCES.md's summary table states them (the PCD: its finite cells).
 POINT_COUNTS = {
     "knot.pts": 1281, "hotdogs.pts": 1748, "knot.mat": 10000, "block.mat": 2132,
     "hippo.mat": 23105, "bunny.ply": 35947, "bun000.ply": 40256, "armadillo.obj": 43243,
@@ -31,7 +32,9 @@ POINT_COUNTS = {
     "table_scene_mug_stereo_textured.pcd": 209280,
 }
 
-MESHES = {  # vertices, faces, Euler characteristic of the used vertices, boundary edges
+# As SOURCES.md states: vertices, faces, Euler characteristic over the vertices faces use,
+# boundary edges.
+MESHES = {
     "bunny.ply": (35947, 69451, -3, 223),
     "armadillo.obj": (43243, 86482, 2, 0),
     "fandisk.off": (7229, 14454, 2, 0),
@@ -64,7 +67,7 @@ def test_point_counts_and_bounding_boxes(shared_file, name):
 def test_knot_pts_first_row_is_the_origin(shared_file):
     cloud = read_points(shared_file("knot.pts"))
     np.testing.assert_array_equal(cloud.points[0], [0.0, 0.0, 0.0])
-    assert (cloud.n_rows, cloud.n_dropped, cloud.format) == (1281, 0, "pts")
+    assert (cloud.n_rows, cloud.n_dropped, cloud.format) == (1281, 0, "pts")  # SOURCES.md
 
 
 def test_mat_files_have_variable_p(shared_file):
@@ -76,7 +79,8 @@ def test_mat_files_have_variable_p(shared_file):
 
 def test_pcd_drops_the_nan_cells(shared_file):
     cloud = read_points(shared_file("table_scene_mug_stereo_textured.pcd"))
-    assert cloud.n_dropped == 97920
+    # SOURCES.md: an organized 640 x 480 scan, 307,200 cells of which 209,280 are finite.
+    assert cloud.n_dropped == 307200 - 209280
     assert cloud.n_rows == 640 * 480
     assert cloud.format == "pcd"
 
@@ -104,6 +108,7 @@ def test_mesh_counts_and_topology(shared_file, name):
 def test_bunny_vertex_data_and_unused_vertices(shared_file):
     mesh = read_mesh(shared_file("bunny.ply"))
     assert set(mesh.vertex_data) == {"confidence", "intensity"}
+    # SOURCES.md: 35,947 vertices, of which 1,113 are used by no face.
     assert mesh.vertex_data["confidence"].shape == (35947,)
     assert mesh.n_vertices - len(np.unique(mesh.faces)) == 1113
 
@@ -116,7 +121,7 @@ def test_spot_is_not_split_at_uv_seams(shared_file):
 
 def test_bun000_range_grid_is_not_read_as_faces(shared_file):
     mesh = read_mesh(shared_file("bun000.ply"))
-    assert mesh.n_vertices == 40256 and mesh.n_faces == 0
+    assert mesh.n_vertices == 40256 and mesh.n_faces == 0  # SOURCES.md: 40,256 points, a grid
 
 
 @pytest.mark.parametrize("name", ["bunny.ply", "spot.obj"])

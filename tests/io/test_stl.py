@@ -29,7 +29,7 @@ def test_ascii_round_trip_is_exact_and_indexed(tmp_path, tetra):
 def test_binary_round_trip_is_exact_in_float32(tmp_path, tetra):
     path = tmp_path / "t.stl"
     write_mesh(path, tetra)
-    assert path.stat().st_size == 84 + 50 * 4
+    assert path.stat().st_size == 84 + 50 * 4  # binary STL: 80 + 4 header bytes, 50 per facet
     back = read_mesh(path)
     as_f32 = Mesh(tetra.vertices.astype(np.float32).astype(np.float64), tetra.faces)
     assert same_triangles(back, as_f32)

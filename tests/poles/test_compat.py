@@ -13,6 +13,7 @@ from crustmesh.poles._compat import PowerCrustCounter, exactly_flat, powercrust_
 # ("bad poles=", "num_poles="): the seed's Table 1.
 TABLE_1 = {0.5: (909, 1528), 0.55: (131, 2091), 0.58: (41, 2168), 0.6: (14, 2191),
            0.62: (2, 2201), 0.65: (0, 2203)}
+# DESIGN.md section 2: on hotdogs.pts the program prints 0 bad poles and 3,119 poles at these r.
 HOTDOGS_R = (0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7)
 
 needs_cgal = pytest.mark.usefixtures("native")
@@ -45,7 +46,7 @@ def counts(c, thresholds):
 
 @needs_cgal
 def test_table_1_exactly(knot):
-    assert len(load(knot)) == 1281 and (load(knot)[0] == 0).all()
+    assert len(load(knot)) == 1281 and (load(knot)[0] == 0).all()  # SOURCES.md: 1,281 points
     assert counts(counter(knot, "cgal"), TABLE_1) == TABLE_1
 
 
@@ -53,7 +54,7 @@ def test_table_1_exactly(knot):
 def test_table_1_through_the_public_function(knot):
     result = count_poles(load(knot), 0.58, compat="powercrust", backend="cgal")
     assert isinstance(result, PoleCount)
-    assert (result.n_bad_poles, result.n_poles) == (41, 2168)
+    assert (result.n_bad_poles, result.n_poles) == TABLE_1[0.58]
     assert result.compat == "powercrust" and result.backend == "cgal"
     assert result.n_points == 1281 and result.n_duplicates == 0 and result.threshold == 0.58
     assert result.n_bad_samples >= result.n_bad_poles

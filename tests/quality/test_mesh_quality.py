@@ -152,7 +152,7 @@ def test_shared_bunny(shared_mesh):
     q = mesh_quality(v, f)
     assert q.topology.n_boundary_loops == 5 and q.topology.genus == 0
     assert q.volume is None
-    assert q.n_vertices - q.topology.n_vertices_used == 1113
+    assert q.n_vertices - q.topology.n_vertices_used == 1113  # SOURCES.md (bunny.ply)
     assert 0.05 < q.area < 0.06  # square metres: the bunny is about 15 cm across
 
 

@@ -32,7 +32,7 @@ def test_table_and_json(mesh_file, tmp_path, capsys):
 def test_json_to_stdout(mesh_file, capsys):
     assert main(["quality", str(mesh_file), "--json", "-"]) == 0
     data = json.loads(capsys.readouterr().out)
-    assert data["n_faces"] == 1280
+    assert data["n_faces"] == 20 * 4**3  # icosphere(3): 3 subdivisions of 20 faces
 
 
 def test_reference_shape(mesh_file, capsys):

@@ -25,6 +25,7 @@ def _check_loops(t: Topology, faces):
 def test_cube():
     v, f = cube()
     t = mesh_topology(f, len(v))
+    # 6 squares split in 2: 12 faces, 12 cube edges + 6 diagonals; Euler 8 - 18 + 12 = 2.
     assert (t.n_vertices_used, t.n_edges, t.n_faces) == (8, 18, 12)
     assert t.euler_characteristic == 2 and t.genus == 0
     assert t.is_watertight and t.is_manifold and t.is_oriented and t.is_orientable
@@ -76,7 +77,7 @@ def test_grid_loop_follows_orientation():
     _check_loops(t, f)
     # Counter-clockwise seen from +z: the signed area of the polygon is positive.
     x, y = v[loop, 0], v[loop, 1]
-    assert 0.5 * np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y) == pytest.approx(15.0)
+    assert 0.5 * np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y) == pytest.approx(5 * 3)
 
 
 def test_annulus_two_loops_and_genus():
