@@ -68,8 +68,20 @@ def test_duplicates_are_reported_and_never_faces():
 def test_mesh_carries_pole_data():
     sample = datasets.torus(2000, rng=0)
     mesh = crustmesh.reconstruct(sample.points, filter=None)
-    assert mesh.vertex_data["pole_vector"].shape == (2000, 3)
-    assert mesh.vertex_data["polar_radius"].shape == (2000, 2)
+    data = mesh.vertex_data
+    # Pole vectors are unit normal estimates: within 20 degrees of the torus's true normal at
+    # every sample (measured: 99% within 7 degrees).
+    cos = np.abs(np.einsum("ij,ij->i", data["pole_vector"], sample.normals))
+    assert np.allclose(np.linalg.norm(data["pole_vector"], axis=1), 1.0)
+    assert (cos > np.cos(np.radians(20))).all()
+    # Polar radii are the distances to the poles; a hull sample's first pole is at infinity.
+    assert np.array_equal(~np.isfinite(data["pole_positive"]).all(axis=1), data["on_hull"])
+    assert np.array_equal(np.isinf(data["polar_radius"][:, 0]), data["on_hull"])
+    for column, key in ((0, "pole_positive"), (1, "pole_negative")):
+        finite = np.isfinite(data[key]).all(axis=1)
+        assert finite.any()
+        distance = np.linalg.norm(data[key][finite] - sample.points[finite], axis=1)
+        np.testing.assert_allclose(distance, data["polar_radius"][finite, column], rtol=1e-12)
     text = repr(mesh.diagnostics)
     assert "n_crust_triangles" in text and "timings" in text
     assert mesh.diagnostics.as_dict()["n_points"] == 2000
