@@ -16,6 +16,7 @@ from .errors import (
     DegenerateInputError,
     InputError,
     InputTypeError,
+    MemoryLimitError,
     ReadError,
     WriteError,
 )
@@ -36,6 +37,7 @@ __all__ = [
     "Diagnostics",
     "InputError",
     "InputTypeError",
+    "MemoryLimitError",
     "Mesh",
     "Poles",
     "ReadError",

@@ -25,6 +25,10 @@ class BackendUnavailableError(CrustmeshError, ImportError):
     """A requested computational backend is not installed; the message says how to get it."""
 
 
+class MemoryLimitError(CrustmeshError, MemoryError):
+    """The work would not fit in the memory available; it was refused before it started."""
+
+
 class ReadError(InputError):
     """A file could not be read; the message names the file, the line or field, and the value."""
 

@@ -2,7 +2,8 @@
 
 Exit codes: 0 success; 2 bad usage or bad input (argparse's errors, `InputError` and its
 subclasses such as `ReadError`, `WriteError`, an OSError naming a path); 1 anything else: a
-missing backend, or a bug in crustmesh, reported in two lines with its type and last frame.
+missing backend or too little memory (`CrustmeshError`, with its message), or a bug in crustmesh,
+reported in two lines with its type and last frame.
 """
 
 from __future__ import annotations
@@ -71,7 +72,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("crustmesh: interrupted", file=sys.stderr)
         return EXIT_INTERNAL
-    except CrustmeshError as exc:  # on purpose but not the input's fault (a missing backend)
+    except CrustmeshError as exc:  # on purpose, not the input's fault: no backend, no memory
         print(f"crustmesh {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_INTERNAL
     except Exception as exc:

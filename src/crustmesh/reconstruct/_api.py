@@ -9,6 +9,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .._diagnostics import Diagnostics, topology_fields
+from .._memory import check_memory
 from .._mesh import Mesh
 from .._normalise import Frame, require_faces
 from .._stages import StageTimer
@@ -109,6 +110,8 @@ def reconstruct(
         Fewer than 4 distinct points, all points coplanar or collinear, or no faces result.
     ValueError
         An option outside its range; the message names it.
+    MemoryLimitError
+        The estimated peak memory exceeds what is available (`crustmesh._memory`).
 
     References
     ----------
@@ -142,6 +145,7 @@ def reconstruct(
     small_pole_ratio = check_range(small_pole_ratio, "small_pole_ratio", 0.0)
     if method == "powercrust" and backend == "scipy":
         raise InputError("method='powercrust' needs the CGAL backend; got backend='scipy'")
+    check_memory(len(pts), method)  # refuse before the work rather than be OOM-killed in it
 
     timer = StageTimer()
     if denoise:
