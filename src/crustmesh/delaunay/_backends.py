@@ -71,8 +71,8 @@ def require_native(purpose: str):
     reason = native_missing_reason() or "it cannot be loaded"
     raise BackendUnavailableError(
         f"{purpose} needs crustmesh's native CGAL module, but {reason}. Install "
-        f"{BUILD_REQUIREMENTS}, then reinstall crustmesh (pip install --force-reinstall "
-        "--no-binary crustmesh crustmesh, or bash scripts/setup.sh in a checkout)"
+        f"{BUILD_REQUIREMENTS}, then reinstall crustmesh from its source (bash scripts/setup.sh, "
+        "or pip install . in a checkout)"
     )
 
 
