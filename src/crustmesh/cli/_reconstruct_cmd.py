@@ -7,6 +7,7 @@ import time
 from pathlib import Path
 
 from ..delaunay import BACKENDS
+from ..errors import InputError
 from ..io._atomic import write_text_atomic
 from ..methods import METHODS
 
@@ -105,7 +106,7 @@ def check_outputs(args) -> None:
     from ..io import check_writable
 
     if args.medial_axis is not None and args.method != "powercrust":
-        raise ValueError("--medial-axis needs --method powercrust")
+        raise InputError("--medial-axis needs --method powercrust")
     for path, kind in ((args.output, "mesh"), (args.medial_axis, "mesh"),
                        (None if args.json in (None, "-") else args.json, "file")):
         if path is not None:

@@ -96,8 +96,8 @@ from numpy.typing import ArrayLike
 
 from .._spatial import spatial_order
 from .._validation import as_faces, as_points
-from ..delaunay import native_module
-from ..errors import BackendUnavailableError
+from ..delaunay import require_native
+from ..errors import InputError
 
 logger = logging.getLogger(__name__)
 
@@ -229,8 +229,8 @@ def filter_crust(
     >>> sample = crustmesh.datasets.sphere(2000, rng=0)
     >>> crust = crustmesh.reconstruct(sample.points, filter=None)
     >>> result = filter_crust(sample.points, crust.faces, crust.vertex_data["pole_vector"])
-    >>> result.faces.shape[1]
-    3
+    >>> len(result.faces) == 2 * 2000 - 4  # closed, genus 0: F = 2V - 4 (Euler)
+    True
     """
     started = time.perf_counter()
     pts = as_points(points)
@@ -238,22 +238,17 @@ def filter_crust(
     tri = as_faces(faces, n)
     normals = np.asarray(pole_vectors, dtype=np.float64)
     if normals.shape != (n, 3):
-        raise ValueError(f"pole_vectors must have shape ({n}, 3) like points; got {normals.shape}")
+        raise InputError(f"pole_vectors must have shape ({n}, 3) like points; got {normals.shape}")
     normals = np.ascontiguousarray(normals)
     if not (0 < float(max_angle_deg) <= 90):
-        raise ValueError(f"max_angle_deg must lie in (0, 90]; got {max_angle_deg!r}")
+        raise InputError(f"max_angle_deg must lie in (0, 90]; got {max_angle_deg!r}")
     if normal_test not in ("any", "all"):
-        raise ValueError(f"normal_test must be one of 'any', 'all'; got {normal_test!r}")
+        raise InputError(f"normal_test must be one of 'any', 'all'; got {normal_test!r}")
     if outer_sheet not in (True, False, "prefer"):
-        raise ValueError(f"outer_sheet must be True, False or 'prefer'; got {outer_sheet!r}")
+        raise InputError(f"outer_sheet must be True, False or 'prefer'; got {outer_sheet!r}")
     if not (0 <= float(sharp_angle_deg) < 180):
-        raise ValueError(f"sharp_angle_deg must lie in [0, 180); got {sharp_angle_deg!r}")
-    native = native_module()
-    if native is None or not hasattr(native, "filter_crust"):
-        raise BackendUnavailableError(
-            "filter_crust needs the native module crustmesh._native; reinstall crustmesh with a "
-            "C++ compiler and libcgal-dev available"
-        )
+        raise InputError(f"sharp_angle_deg must lie in [0, 180); got {sharp_angle_deg!r}")
+    native = require_native("filter_crust (the umbrella filter)")
     timings: dict[str, float] = {}
     removed = dict.fromkeys(RULES[1:], 0)
     removed = {"degenerate": 0, **removed}

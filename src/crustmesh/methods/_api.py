@@ -9,11 +9,14 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .._diagnostics import Diagnostics, topology_fields
+from .._memory import check_memory
 from .._mesh import Mesh
+from .._normalise import Frame, require_faces
 from .._stages import StageTimer
 from .._validation import as_points, check_choice, check_range
 from ..analysis._noise import denoise_points, estimate_noise
 from ..delaunay import delaunay_tetrahedra
+from ..errors import InputError
 from ..poles import POLICIES, compute_poles, flag_bad_poles
 
 logger = logging.getLogger(__name__)
@@ -109,9 +112,11 @@ def reconstruct(
     Raises
     ------
     DegenerateInputError
-        Fewer than 4 distinct points, or all points coplanar or collinear.
+        Fewer than 4 distinct points, all points coplanar or collinear, or no faces result.
     ValueError
         An option outside its range; the message names it.
+    MemoryLimitError
+        The estimated peak memory exceeds what is available (`crustmesh._memory`).
 
     References
     ----------
@@ -131,18 +136,21 @@ def reconstruct(
     (2000, True)
     """
     pts = as_points(points)
+    frame = Frame.of(pts)  # work on O(1) coordinates; results are mapped back on return
+    samples, pts = pts, frame.forward(pts)
     check_choice(method, "method", METHODS)
     filter_name = check_choice("none" if filter is None else filter, "filter", FILTERS)
     threshold = check_range(noise_threshold, "noise_threshold", 0.0, low_open=True)
     check_choice(bad_pole_policy, "bad_pole_policy", POLICIES)
     check_range(max_angle_deg, "max_angle_deg", 0.0, 90.0, low_open=True)
     if isinstance(denoise, bool) or int(denoise) != denoise or denoise < 0:
-        raise ValueError(f"denoise must be an integer >= 0; got {denoise!r}")
+        raise InputError(f"denoise must be an integer >= 0; got {denoise!r}")
     if merge_tolerance is not None:
         merge_tolerance = check_range(merge_tolerance, "merge_tolerance", 0.0, 1.0)
     small_pole_ratio = check_range(small_pole_ratio, "small_pole_ratio", 0.0)
     if method == "powercrust" and backend == "scipy":
-        raise ValueError("method='powercrust' needs the CGAL backend; got backend='scipy'")
+        raise InputError("method='powercrust' needs the CGAL backend; got backend='scipy'")
+    check_memory(len(pts), method)  # refuse before the work rather than be OOM-killed in it
 
     timer = StageTimer()
     if denoise:
@@ -158,7 +166,7 @@ def reconstruct(
             denoise_steps=int(denoise) or None,
             timings={**timer.timings, **mesh.diagnostics.timings},
         )
-        return mesh
+        return require_faces(frame.mesh_back(mesh))
 
     with timer.stage("delaunay"):
         tri = delaunay_tetrahedra(pts, backend=backend)
@@ -239,7 +247,8 @@ def reconstruct(
         timings=dict(timer.timings),
         warnings=tuple(warnings),
     )
-    return Mesh(pts, faces, vertex_data=vertex_data, diagnostics=diagnostics)
+    mesh = Mesh(pts, faces, vertex_data=vertex_data, diagnostics=diagnostics)
+    return require_faces(frame.mesh_back(mesh, None if denoise else samples))
 
 
 def _power_crust_mesh(
