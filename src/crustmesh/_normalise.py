@@ -128,7 +128,7 @@ def require_faces(mesh: Mesh) -> Mesh:
     if d is not None:
         counts = {
             "points": d.n_points, "duplicates": d.n_duplicates, "poles": d.n_poles,
-            "bad poles": d.n_bad_poles, "crust triangles": d.n_crust_triangles,
+            "bad poles": d.n_bad_poles, "candidate triangles": d.n_candidates,
         }
         reason = ", ".join(f"{k} {v}" for k, v in counts.items() if v is not None)
         if d.removed:

@@ -30,9 +30,12 @@ class StageTimer:
         """Time the enclosed block under `name` (repeated names accumulate)."""
         logger.info("%s ...", name, extra={"stage": name, "event": "start"})
         start = time.perf_counter()
+        finished = False
         try:
             yield
+            finished = True
         finally:
             elapsed = time.perf_counter() - start
             self.timings[name] = self.timings.get(name, 0.0) + elapsed
-            logger.info("%s done in %.2f s", name, elapsed, extra={"stage": name, "event": "end"})
+            logger.info("%s %s in %.2f s", name, "done" if finished else "stopped", elapsed,
+                        extra={"stage": name, "event": "end"})

@@ -3,15 +3,20 @@
 Exit codes: 0 success; 2 bad usage or bad input (argparse's errors, `InputError` and its
 subclasses such as `ReadError`, `WriteError`, an OSError naming a path); 1 anything else: a
 missing backend or too little memory (`CrustmeshError`, with its message), or a bug in crustmesh,
-reported in two lines with its type and last frame.
+reported in two lines with its type and last frame; 130 after SIGINT (Ctrl-C) and 143 after
+SIGTERM. The native stages poll for signals between chunks of work, so either stops a run within
+about a second; outputs are written to temporary files, which an interruption removes.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import logging
+import signal
 import sys
+import threading
 import traceback
 from collections.abc import Sequence
 from pathlib import Path
@@ -20,6 +25,32 @@ from ..errors import CrustmeshError, InputError, WriteError
 from ._progress import install_progress
 
 EXIT_OK, EXIT_INTERNAL, EXIT_USAGE = 0, 1, 2
+EXIT_SIGINT, EXIT_SIGTERM = 128 + signal.SIGINT, 128 + signal.SIGTERM
+
+
+class Terminated(BaseException):
+    """SIGTERM arrived: unwind (removing temporary files) and exit 143.
+
+    A BaseException, like KeyboardInterrupt, so that no ``except Exception`` on the way (logging
+    swallows those) can stop it.
+    """
+
+
+@contextlib.contextmanager
+def _sigterm_raises():
+    """Turn SIGTERM into `Terminated` while the command runs (main thread only)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum, frame):
+        raise Terminated()
+
+    previous = signal.signal(signal.SIGTERM, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 _SUBCOMMANDS = (
     "_reconstruct_cmd",
@@ -60,7 +91,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(exc.code or 0)
     install_progress(quiet=args.quiet, verbose=args.verbose)
     try:
-        return int(args.run(args) or EXIT_OK)
+        with _sigterm_raises():
+            return int(args.run(args) or EXIT_OK)
+    except KeyboardInterrupt:
+        print("crustmesh: interrupted", file=sys.stderr)
+        return EXIT_SIGINT
+    except Terminated:
+        print("crustmesh: terminated", file=sys.stderr)
+        return EXIT_SIGTERM
     except (InputError, WriteError) as exc:
         print(f"crustmesh {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
@@ -69,9 +107,6 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _internal_error(args.command, exc)
         print(f"crustmesh {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
-    except KeyboardInterrupt:
-        print("crustmesh: interrupted", file=sys.stderr)
-        return EXIT_INTERNAL
     except CrustmeshError as exc:  # on purpose, not the input's fault: no backend, no memory
         print(f"crustmesh {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_INTERNAL

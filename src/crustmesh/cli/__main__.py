@@ -1,0 +1,7 @@
+"""``python -m crustmesh.cli``: the command line."""
+
+import sys
+
+from ._main import main
+
+sys.exit(main())
