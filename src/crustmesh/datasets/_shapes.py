@@ -5,7 +5,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from .._validation import as_points, check_range
 from ..errors import InputError
@@ -156,6 +155,8 @@ class KnotTube(Shape):
         t = np.linspace(0.0, 2 * np.pi, self._N_CURVE, endpoint=False)
         self._t = t
         self._curve = self.curve(t)
+        from scipy.spatial import cKDTree  # here, not at import: it costs 0.25 s
+
         self._tree = cKDTree(self._curve)
 
     @staticmethod
