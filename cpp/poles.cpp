@@ -34,6 +34,26 @@ bool hull_facet(const Delaunay& dt, const Delaunay::Cell_handle& c, Vec3& normal
   return true;
 }
 
+// Calls body(cell, s, centre, d) for every incidence of a usable Voronoi vertex (the centre of
+// `cell`) and a sample s of its cell, with d = centre - s, polling for interruption.
+template <class Body>
+void for_each_incidence(const SampleTriangulation& st, const VoronoiVertices& voronoi,
+                        const Body& body) {
+  const auto ns = static_cast<std::int64_t>(st.n_samples());
+  InterruptPoller poller;
+  for (std::size_t id = 0; id < st.n_cells(); ++id) {
+    poller.tick();
+    if (!voronoi.usable[id]) continue;
+    const auto& c = voronoi.cell[id];
+    const Vec3& centre = voronoi.centre[id];
+    for (int k = 0; k < 4; ++k) {
+      const auto v = c->vertex(k);
+      const std::int64_t s = v->info();
+      if (s < ns) body(c, s, centre, sub(centre, xyz_of(v->point())));
+    }
+  }
+}
+
 }  // namespace
 
 VoronoiVertices voronoi_vertices(const SampleTriangulation& st, const PoleOptions& options) {
@@ -75,7 +95,6 @@ SamplePoles compute_poles(const SampleTriangulation& st, const VoronoiVertices& 
   out.vector.assign(n, Vec3{0.0, 0.0, 0.0});
   out.on_hull.assign(n, 0);
   std::vector<Delaunay::Cell_handle> first_of(n), second_of(n);
-  InterruptPoller poller;
 
   // Hull samples: the sum of the unit outer normals around them; p+ at infinity.
   std::vector<Delaunay::Cell_handle> infinite;
@@ -100,24 +119,16 @@ SamplePoles compute_poles(const SampleTriangulation& st, const VoronoiVertices& 
                             cell_key(c) < cell_key(best));
   };
   // p+: the farthest Voronoi vertex of each bounded cell.
-  for (std::size_t id = 0; id < st.n_cells(); ++id) {
-    poller.tick();
-    if (!voronoi.usable[id]) continue;
-    const auto& c = voronoi.cell[id];
-    const Vec3& centre = voronoi.centre[id];
-    for (int k = 0; k < 4; ++k) {
-      const auto v = c->vertex(k);
-      const std::int64_t s = v->info();
-      if (s >= ns || out.on_hull[s]) continue;
-      const Vec3 d = sub(centre, xyz_of(v->point()));
-      const double d2 = dot(d, d);
-      if (better(d2, c, out.first_d2[s], first_of[s])) {
-        out.first_d2[s] = d2;
-        out.first[s] = centre;
-        first_of[s] = c;
-      }
+  for_each_incidence(st, voronoi, [&](const Delaunay::Cell_handle& c, std::int64_t s,
+                                      const Vec3& centre, const Vec3& d) {
+    if (out.on_hull[s]) return;
+    const double d2 = dot(d, d);
+    if (better(d2, c, out.first_d2[s], first_of[s])) {
+      out.first_d2[s] = d2;
+      out.first[s] = centre;
+      first_of[s] = c;
     }
-  }
+  });
   // Unit pole vectors: toward p+, or the normalised normal sum on the hull.
   for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
     const std::int64_t s = v->info();
@@ -134,25 +145,16 @@ SamplePoles compute_poles(const SampleTriangulation& st, const VoronoiVertices& 
   }
   if (!second) return out;
   // p-: the farthest Voronoi vertex on the other side of the pole vector (cos <= 0).
-  for (std::size_t id = 0; id < st.n_cells(); ++id) {
-    poller.tick();
-    if (!voronoi.usable[id]) continue;
-    const auto& c = voronoi.cell[id];
-    const Vec3& centre = voronoi.centre[id];
-    for (int k = 0; k < 4; ++k) {
-      const auto v = c->vertex(k);
-      const std::int64_t s = v->info();
-      if (s >= ns || out.vector[s] == Vec3{0.0, 0.0, 0.0}) continue;
-      const Vec3 d = sub(centre, xyz_of(v->point()));
-      if (dot(d, out.vector[s]) > 0.0) continue;
-      const double d2 = dot(d, d);
-      if (better(d2, c, out.second_d2[s], second_of[s])) {
-        out.second_d2[s] = d2;
-        out.second[s] = centre;
-        second_of[s] = c;
-      }
+  for_each_incidence(st, voronoi, [&](const Delaunay::Cell_handle& c, std::int64_t s,
+                                      const Vec3& centre, const Vec3& d) {
+    if (out.vector[s] == Vec3{0.0, 0.0, 0.0} || dot(d, out.vector[s]) > 0.0) return;
+    const double d2 = dot(d, d);
+    if (better(d2, c, out.second_d2[s], second_of[s])) {
+      out.second_d2[s] = d2;
+      out.second[s] = centre;
+      second_of[s] = c;
     }
-  }
+  });
   for (std::size_t s = 0; s < n; ++s) {
     if (second_of[s] != Delaunay::Cell_handle()) out.second_cell[s] = second_of[s]->info();
   }
@@ -163,30 +165,19 @@ std::vector<double> lfs_lower_bounds(const SampleTriangulation& st,
                                      const VoronoiVertices& voronoi, const SamplePoles& poles,
                                      double r) {
   const std::size_t n = st.n_samples();
-  const auto ns = static_cast<std::int64_t>(n);
   std::vector<double> bound(n, 0.0);
   if (!(r < 1.0)) return bound;
   const double band = std::cos(2.0 * r);
-  InterruptPoller poller;
-  for (std::size_t id = 0; id < st.n_cells(); ++id) {
-    poller.tick();
-    if (!voronoi.usable[id]) continue;
-    const auto& c = voronoi.cell[id];
-    const Vec3& centre = voronoi.centre[id];
-    for (int k = 0; k < 4; ++k) {
-      const auto v = c->vertex(k);
-      const std::int64_t s = v->info();
-      if (s >= ns) continue;
-      const Vec3 d = sub(centre, xyz_of(v->point()));
-      const double d2 = dot(d, d);
-      if (!(d2 > 0.0)) continue;
-      const double dist = std::sqrt(d2);
-      const double cos_phi = dot(d, poles.vector[s]) / dist;
-      if (!(cos_phi > -band && cos_phi < band)) continue;
-      const double value = dist / r * (std::sqrt(std::max(0.0, 1.0 - cos_phi * cos_phi)) - r);
-      if (value > bound[s]) bound[s] = value;
-    }
-  }
+  for_each_incidence(st, voronoi, [&](const Delaunay::Cell_handle&, std::int64_t s, const Vec3&,
+                                      const Vec3& d) {
+    const double d2 = dot(d, d);
+    if (!(d2 > 0.0)) return;
+    const double dist = std::sqrt(d2);
+    const double cos_phi = dot(d, poles.vector[s]) / dist;
+    if (!(cos_phi > -band && cos_phi < band)) return;
+    const double value = dist / r * (std::sqrt(std::max(0.0, 1.0 - cos_phi * cos_phi)) - r);
+    if (value > bound[s]) bound[s] = value;
+  });
   return bound;
 }
 
