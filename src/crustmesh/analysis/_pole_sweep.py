@@ -19,9 +19,8 @@ from numpy.typing import ArrayLike
 from .._validation import as_points, check_choice
 from ..delaunay import BACKENDS
 from ..errors import InputError, InputTypeError
-from ..io._atomic import write_text_atomic
-from ..poles._bad_poles import check_threshold
-from ..poles._compat import COMPAT, pole_counter
+from ..io import write_text_atomic
+from ..poles import COMPAT, check_threshold, pole_counter
 
 logger = logging.getLogger(__name__)
 

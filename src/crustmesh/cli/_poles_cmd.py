@@ -68,7 +68,7 @@ def run(args) -> int:
     """Read the points, sweep, print the table and write the requested files."""
     from ..analysis import SEED_TABLE_1, pole_sweep
     from ..io import check_writable, read_points
-    from ..poles._bad_poles import check_threshold
+    from ..poles import check_threshold
 
     for path in (args.csv, args.json, args.plot and f"{args.plot}_bad_poles.png"):
         if path and path != "-":
@@ -122,7 +122,7 @@ def parse_thresholds(spec: str) -> list[float]:
     ValueError
         If the text is not of either form, STEP <= 0, STOP < START, or a threshold <= 0.
     """
-    from ..poles._bad_poles import check_threshold
+    from ..poles import check_threshold
 
     text = spec.strip()
     parts = text.split(":") if ":" in text else None
@@ -154,8 +154,8 @@ def parse_thresholds(spec: str) -> list[float]:
 
 def write_plots(sweep, prefix: str) -> list[Path]:
     """Write PREFIX_bad_poles.png/.svg and PREFIX_total_poles.png/.svg; return the paths."""
-    from ..io._atomic import atomic_output
-    from ..report._sweep import plot_pole_sweep
+    from ..io import atomic_output
+    from ..report import plot_pole_sweep
 
     # Raises BackendUnavailableError (exit 2, with the install hint) without matplotlib.
     figures = dict(zip(("bad_poles", "total_poles"), plot_pole_sweep(sweep), strict=True))

@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
-from ..io._atomic import write_text_atomic
+from ..io import write_text_atomic
 
 _MESH_EXTENSIONS = (".ply", ".obj", ".off", ".stl")
 _SHAPES = ("sphere", "torus", "knot")

@@ -8,7 +8,7 @@ from pathlib import Path
 
 from ..delaunay import BACKENDS
 from ..errors import InputError
-from ..io._atomic import write_text_atomic
+from ..io import write_text_atomic
 from ..methods import METHODS
 
 

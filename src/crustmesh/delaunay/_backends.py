@@ -143,7 +143,7 @@ def delaunay_tetrahedra(points: ArrayLike, *, backend: Backend = "auto") -> Tria
     """
     pts = as_points(points)
     chosen = resolve_backend(backend)
-    first, vertex_map = _first_copies(pts)
+    first, vertex_map = first_copies(pts)
     if np.count_nonzero(first) < 4:
         raise DegenerateInputError(
             f"points must contain at least 4 distinct points; got {np.count_nonzero(first)}"
@@ -160,8 +160,20 @@ def delaunay_tetrahedra(points: ArrayLike, *, backend: Backend = "auto") -> Tria
     return tri
 
 
-def _first_copies(pts: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
-    """(N,) bool marking each distinct row's first copy, and the map to it (None: no copies)."""
+def first_copies(pts: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+    """Find exact duplicate rows.
+
+    Parameters
+    ----------
+    pts : (N, 3) ndarray of float64
+
+    Returns
+    -------
+    first : (N,) ndarray of bool
+        Each distinct row's first copy (lowest index).
+    vertex_map : (N,) ndarray of int64 or None
+        The first copy standing for each row; None when every row is distinct.
+    """
     order = np.lexsort(pts.T[::-1])
     sorted_pts = pts[order]
     new_group = np.ones(len(pts), dtype=bool)

@@ -18,6 +18,7 @@ from __future__ import annotations
 # Each format module registers itself on import.
 from . import _las, _mat, _npy, _obj, _off, _pcd, _ply, _pts, _stl, _xyz  # noqa: F401
 from ._api import MeshArrays, read_mesh, read_points, write_mesh, write_points
+from ._atomic import atomic_output, write_text_atomic
 from ._las import LasBackendError
 from ._pointcloud import PointCloud
 from ._registry import check_writable, register_reader, register_writer, supported_extensions
@@ -26,6 +27,7 @@ __all__ = [
     "LasBackendError",
     "MeshArrays",
     "PointCloud",
+    "atomic_output",
     "check_writable",
     "read_mesh",
     "read_points",
@@ -34,4 +36,5 @@ __all__ = [
     "supported_extensions",
     "write_mesh",
     "write_points",
+    "write_text_atomic",
 ]

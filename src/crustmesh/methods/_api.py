@@ -14,7 +14,7 @@ from .._mesh import Mesh
 from .._normalise import Frame, require_faces
 from .._stages import StageTimer
 from .._validation import as_points, check_choice, check_range
-from ..analysis._noise import denoise_points, estimate_noise
+from ..analysis import denoise_points, estimate_noise
 from ..delaunay import delaunay_tetrahedra
 from ..errors import InputError
 from ..poles import POLICIES, compute_poles, flag_bad_poles

@@ -13,8 +13,7 @@ from .._diagnostics import Diagnostics, topology_fields
 from .._mesh import Mesh
 from .._stages import StageTimer
 from .._validation import as_points, check_choice, check_range
-from ..delaunay import require_native
-from ..delaunay._backends import _first_copies, use_parallel
+from ..delaunay import first_copies, require_native, use_parallel
 from ..errors import DegenerateInputError, InputError, InputTypeError
 from ..poles import POLICIES
 from ..quality import mesh_topology
@@ -258,7 +257,7 @@ def power_crust(
         check_choice(bad_pole_policy, "bad_pole_policy", POLICIES)
         min_radius = _as_min_radius(min_pole_radius, len(pts))
         native = require_native("the power crust (a regular triangulation)")
-        first, vertex_map = _first_copies(pts)
+        first, vertex_map = first_copies(pts)
         unique_rows = np.flatnonzero(first)
         if len(unique_rows) < 4:
             raise DegenerateInputError(

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from .._validation import as_faces, as_points
-from ..io._atomic import write_text_atomic
+from ..io import write_text_atomic
 from ..quality import QualityReport, mesh_quality
 from ._decimate import cluster_vertices, subsample_points
 from ._plots import figure_to_data_uri, histogram_svg
