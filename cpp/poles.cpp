@@ -1,5 +1,7 @@
 #include "poles.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <iterator>
@@ -11,25 +13,30 @@ namespace crustmesh {
 
 namespace {
 
-// The unit outer normal of the hull facet of infinite cell c, and its three sample ranks.
+// The unit outer normal of the hull facet of infinite cell c, and its three vertex infos in
+// increasing order (the normal is computed in that order, so that its rounding does not depend
+// on how CGAL stores the cell).
 bool hull_facet(const Delaunay& dt, const Delaunay::Cell_handle& c, Vec3& normal,
                 std::int64_t (&ids)[3]) {
   const int inf = c->index(dt.infinite_vertex());
+  int corner[3];
+  for (int k = 0, m = 0; k < 4; ++k) {
+    if (k != inf) corner[m++] = k;
+  }
+  std::sort(corner, corner + 3,
+            [&](int a, int b) { return c->vertex(a)->info() < c->vertex(b)->info(); });
   Vec3 p[3];
-  int m = 0;
-  for (int k = 0; k < 4; ++k) {
-    if (k == inf) continue;
-    const Point& q = c->vertex(k)->point();
-    p[m] = {q.x(), q.y(), q.z()};
-    ids[m++] = c->vertex(k)->info();
+  for (int m = 0; m < 3; ++m) {
+    p[m] = xyz_of(c->vertex(corner[m])->point());
+    ids[m] = c->vertex(corner[m])->info();
   }
   Vec3 n = cross(sub(p[1], p[0]), sub(p[2], p[0]));
   const double len = norm(n);
   if (!(len > 0.0)) return false;
   // Outward: away from the finite cell on the other side.
   const auto inside = c->neighbor(inf);
-  const Point& o = inside->vertex(inside->index(c))->point();
-  if (dot(n, sub(Vec3{o.x(), o.y(), o.z()}, p[0])) > 0.0) n = scaled(n, -1.0);
+  const Vec3 o = xyz_of(inside->vertex(inside->index(c))->point());
+  if (dot(n, sub(o, p[0])) > 0.0) n = scaled(n, -1.0);
   normal = scaled(n, 1.0 / len);
   return true;
 }
@@ -97,13 +104,28 @@ SamplePoles compute_poles(const SampleTriangulation& st, const VoronoiVertices& 
   std::vector<Delaunay::Cell_handle> first_of(n), second_of(n);
 
   // Hull samples: the sum of the unit outer normals around them; p+ at infinity.
+  // The normals are summed in the order of the facets' sorted vertex infos, so that the sums
+  // round alike however the triangulation was built.
   std::vector<Delaunay::Cell_handle> infinite;
   dt.incident_cells(dt.infinite_vertex(), std::back_inserter(infinite));
-  for (const auto& c : infinite) {
+  struct HullFacet {
+    std::array<std::int64_t, 3> ids;
     Vec3 normal;
+  };
+  std::vector<HullFacet> facets;
+  facets.reserve(infinite.size());
+  for (const auto& c : infinite) {
+    HullFacet f;
     std::int64_t ids[3];
-    if (!hull_facet(dt, c, normal, ids)) continue;
-    for (const std::int64_t s : ids) {
+    if (!hull_facet(dt, c, f.normal, ids)) continue;
+    f.ids = {ids[0], ids[1], ids[2]};
+    facets.push_back(f);
+  }
+  std::sort(facets.begin(), facets.end(),
+            [](const HullFacet& a, const HullFacet& b) { return a.ids < b.ids; });
+  for (const HullFacet& f : facets) {
+    const Vec3& normal = f.normal;
+    for (const std::int64_t s : f.ids) {
       if (s >= ns) continue;
       out.on_hull[s] = 1;
       out.vector[s] = add(out.vector[s], normal);

@@ -78,14 +78,10 @@ def test_parallel_insertion_gives_the_same_faces(native_tbb, monkeypatch, tmp_pa
         write_mesh(files[setting], crustmesh.Mesh(mesh.vertices, mesh.faces))
     assert np.array_equal(meshes["0"].faces, meshes["1"].faces)
     assert files["0"].read_bytes() == files["1"].read_bytes()
-    # Where they differ: the crust's per-vertex pole data. Parallel insertion returns the same
-    # tetrahedra with their vertices in another order, and a circumcentre computed from another
-    # vertex order rounds differently (measured: up to 5.5e-12 in polar radii of about 0.3, in
-    # 6,767 of 10,000 samples). A full PLY with those properties is byte-identical only within
-    # one insertion mode; the power crust's native arrays are ordered by pole and agree exactly.
+    # The per-vertex pole data agree to the last bit too: the native pole kernel computes each
+    # circumcentre from its cell's vertices in rank order, whatever order CGAL stores them in.
+    # (The NumPy poles, computed from CGAL's vertex order, differed by up to 5.5e-12 in polar
+    # radii of about 0.3 between the two insertion modes.)
     for key, values in meshes["0"].vertex_data.items():
         other = meshes["1"].vertex_data[key]
-        if method == "powercrust" or values.dtype.kind != "f":
-            assert np.array_equal(values, other, equal_nan=values.dtype.kind == "f"), key
-        else:
-            np.testing.assert_allclose(values, other, rtol=1e-9, atol=1e-11, err_msg=key)
+        assert np.array_equal(values, other, equal_nan=values.dtype.kind == "f"), key
