@@ -59,7 +59,7 @@ SampleTriangulation::SampleTriangulation(const double* xyz, std::size_t n_rows,
   std::vector<Point>().swap(points);
   poll_interrupt();
   if (parallel && kParallel) {
-    dt_ = build_delaunay(ranked, true);
+    dt_ = build_delaunay_in_parallel(ranked);
   } else {
     // Already in spatial order: insert one by one, each from the last vertex (what CGAL's range
     // insertion does after sorting), polling for interruption.

@@ -35,30 +35,10 @@ using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
 
 using IndexedPoints = std::vector<std::pair<Point, std::int64_t>>;
 
-// (point, row index) pairs from a row-major (n, 3) buffer; rejects non-finite coordinates.
-inline IndexedPoints indexed_points(const double* xyz, std::size_t n) {
-  IndexedPoints out;
-  out.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double x = xyz[3 * i], y = xyz[3 * i + 1], z = xyz[3 * i + 2];
-    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
-      throw std::invalid_argument("points row " + std::to_string(i) +
-                                  " has a non-finite coordinate");
-    }
-    out.emplace_back(Point(x, y, z), static_cast<std::int64_t>(i));
-  }
-  return out;
-}
-
-// Delaunay triangulation of the points, inserted in parallel when TBB is present and
-// `parallel` is set. Exact duplicates keep the first vertex CGAL meets.
-inline std::unique_ptr<Delaunay> build_delaunay(const IndexedPoints& pts, bool parallel = kParallel) {
+// Delaunay triangulation of the points inserted with TBB threads (CGAL's range insertion with a
+// lock grid); without TBB, sequentially. Exact duplicates keep the first vertex CGAL meets.
+inline std::unique_ptr<Delaunay> build_delaunay_in_parallel(const IndexedPoints& pts) {
 #ifdef CRUSTMESH_WITH_TBB
-  if (!parallel) {
-    auto dt = std::make_unique<Delaunay>();
-    dt->insert(pts.begin(), pts.end());
-    return dt;
-  }
   CGAL::Bbox_3 box;
   for (const auto& p : pts) box += p.first.bbox();
   Delaunay::Lock_data_structure lock(box, 50);
@@ -66,7 +46,6 @@ inline std::unique_ptr<Delaunay> build_delaunay(const IndexedPoints& pts, bool p
   dt->insert(pts.begin(), pts.end());
   dt->set_lock_data_structure(nullptr);
 #else
-  (void)parallel;
   auto dt = std::make_unique<Delaunay>();
   dt->insert(pts.begin(), pts.end());
 #endif
