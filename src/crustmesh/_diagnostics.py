@@ -18,7 +18,8 @@ class Diagnostics:
     poles the power crust left out as smaller than the noise. `noise_level` is the estimated
     noise over the sample spacing (`crustmesh.analysis.estimate_noise`), when it was computed;
     `denoise_steps` the projection steps applied to the samples first, when asked for;
-    `n_candidates` the candidate triangles before filtering (the raw crust, or the cocone's).
+    `n_candidates` the candidate triangles before filtering (the raw crust, or the cocone's);
+    `n_inner_shells` the closed shells facing inward, as inner walls of a hollow solid.
     """
 
     method: str
@@ -36,6 +37,7 @@ class Diagnostics:
     n_faces: int | None = None
     removed: dict[str, int] = field(default_factory=dict)
     n_holes_filled: int | None = None
+    n_inner_shells: int | None = None
     is_manifold: bool | None = None
     is_watertight: bool | None = None
     is_oriented: bool | None = None

@@ -98,6 +98,7 @@ from .._spatial import spatial_order
 from .._validation import as_faces, as_points
 from ..delaunay import require_native
 from ..errors import InputError
+from ._nesting import orient_nested_shells
 
 logger = logging.getLogger(__name__)
 
@@ -116,8 +117,10 @@ class FilterResult:
     Attributes
     ----------
     faces : (F, 3) ndarray of int64
-        Kept faces as rows of the input points, consistently oriented, each component outward
-        (counter-clockwise seen from outside; positive signed volume on a closed surface).
+        Kept faces as rows of the input points, consistently oriented, outward (counter-clockwise
+        seen from the outside of the solid): a closed shell inside an odd number of other closed
+        shells (the inner wall of a hollow object) faces inward, every other component has
+        positive signed volume when closed.
     removed : dict of str to int
         Input faces removed, per rule, each face counted once under the first rule that removed
         it: "degenerate", "duplicate", "normal", "sharp_edge", "outer_sheet", "umbrella" (a
@@ -134,6 +137,8 @@ class FilterResult:
     source : (F,) ndarray of int64
         Row of the input `faces` each output face comes from; -1 for faces of the final hole
         triangulation (not candidates).
+    n_inner_shells : int
+        Closed shells turned to face inward because they lie inside an odd number of others.
     timings : dict of str to float
         Wall-clock seconds per step.
     """
@@ -144,6 +149,7 @@ class FilterResult:
     n_faces_filled: int
     no_umbrella: np.ndarray
     source: np.ndarray
+    n_inner_shells: int = 0
     timings: dict[str, float] = field(default_factory=dict)
 
     def __repr__(self) -> str:
@@ -340,6 +346,9 @@ def filter_crust(
             n_faces_filled += int((keep2 >= len(kept)).sum())
         timings["hole_filling"] = time.perf_counter() - t0
 
+    t0 = time.perf_counter()
+    oriented, n_inner_shells = orient_nested_shells(pts, oriented)
+    timings["nesting"] = time.perf_counter() - t0
     no_umbrella = ~np.asarray(out["has_umbrella"]).astype(bool)[inv]
     # Back to the input's numbering; candidates in input order, then the hole patches.
     source = np.asarray(source)
@@ -356,6 +365,7 @@ def filter_crust(
         n_faces_filled=n_faces_filled,
         no_umbrella=no_umbrella,
         source=np.asarray(source, dtype=np.int64),
+        n_inner_shells=n_inner_shells,
         timings=timings,
     )
 

@@ -215,6 +215,7 @@ def reconstruct(
         filtered = {
             "removed": {k: v for k, v in result.removed.items() if v},
             "n_holes_filled": result.n_holes_filled,
+            "n_inner_shells": result.n_inner_shells,
         }
     with timer.stage("topology"):
         topology_fields = _topology_fields(faces, len(pts), tri.n_duplicates)
