@@ -19,7 +19,11 @@ class Diagnostics:
     noise over the sample spacing (`crustmesh.analysis.estimate_noise`), when it was computed;
     `denoise_steps` the projection steps applied to the samples first, when asked for;
     `n_candidates` the candidate triangles before filtering (the raw crust, or the cocone's);
-    `n_inner_shells` the closed shells facing inward, as inner walls of a hollow solid.
+    `n_inner_shells` the closed shells facing inward, as inner walls of a hollow solid;
+    `n_stray_components` the pieces of a few triangles next to a bigger sheet that were merged
+    into it, `n_samples_inserted` the samples in no face that were inserted into the sheet;
+    `openings` the edge counts of the boundary loops, longest first; `auto_reason` why
+    ``method="auto"`` chose `method`.
     """
 
     method: str
@@ -33,11 +37,14 @@ class Diagnostics:
     n_small_poles: int | None = None
     noise_level: float | None = None
     denoise_steps: int | None = None
+    auto_reason: str | None = None
     n_candidates: int | None = None
     n_faces: int | None = None
     removed: dict[str, int] = field(default_factory=dict)
     n_holes_filled: int | None = None
     n_inner_shells: int | None = None
+    n_stray_components: int | None = None
+    n_samples_inserted: int | None = None
     is_manifold: bool | None = None
     is_watertight: bool | None = None
     is_oriented: bool | None = None
@@ -46,6 +53,7 @@ class Diagnostics:
     n_components: int | None = None
     euler_characteristic: int | None = None
     genus: int | None = None
+    openings: tuple[int, ...] | None = None
     n_vertices_unused: int | None = None
     timings: dict[str, float] = field(default_factory=dict)
     warnings: tuple[str, ...] = ()
@@ -54,6 +62,8 @@ class Diagnostics:
         """Return the record as a JSON-ready dict."""
         out = dataclasses.asdict(self)
         out["warnings"] = list(self.warnings)
+        if self.openings is not None:
+            out["openings"] = list(self.openings)
         return out
 
     def replace(self, **changes: Any) -> Diagnostics:

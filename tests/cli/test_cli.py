@@ -50,11 +50,16 @@ def test_demo_writes_to_the_current_folder(tmp_path, monkeypatch):
 
 def test_noisy_input_gets_a_noise_line_and_a_warning(tmp_path, capsys):
     path = tmp_path / "noisy.xyz"
-    write_points(path, datasets.torus(5000, noise=0.002, rng=2).points)
-    assert main(["reconstruct", str(path), "-o", str(tmp_path / "crust.ply")]) == 0
+    write_points(path, datasets.torus(5000, noise=0.004, rng=2).points)
+    crust = ["reconstruct", str(path), "-o", str(tmp_path / "crust.ply"), "--method", "crust"]
+    assert main(crust) == 0
     summary = capsys.readouterr().out
     assert "noise      about" in summary
     assert "warning    the samples look noisy" in summary and "powercrust" in summary
+    assert main(["reconstruct", str(path), "-o", str(tmp_path / "auto.ply")]) == 0
+    summary = capsys.readouterr().out
+    assert "method     crust on" in summary and "(auto: the samples look noisy" in summary
+    assert "watertight yes" in summary and "warning" not in summary
     out = tmp_path / "power.ply"
     args = ["reconstruct", str(path), "-o", str(out), "--method", "powercrust"]
     assert main([*args, "--small-pole-ratio", "4"]) == 0

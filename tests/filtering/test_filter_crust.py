@@ -19,7 +19,7 @@ pytestmark = pytest.mark.usefixtures("native")
 def run(points):
     """Raw crust then filter; returns (points actually used, FilterResult)."""
     points = np.asarray(points, dtype=float)
-    mesh = crustmesh.reconstruct(points, filter=None)
+    mesh = crustmesh.reconstruct(points, "crust", filter=None)
     return mesh.vertices, filter_crust(mesh.vertices, mesh.faces, mesh.vertex_data["pole_vector"])
 
 
@@ -72,7 +72,8 @@ def test_result_fields(shape_result):
     # test_filter_options.py::test_every_candidate_is_kept_or_removed_once.
     _, _, _, points, result = shape_result
     assert set(result.removed) == {"degenerate", "duplicate", "normal", "sharp_edge",
-                                   "outer_sheet", "umbrella", "edge", "vertex", "orientation"}
+                                   "outer_sheet", "umbrella", "edge", "vertex", "orientation",
+                                   "stray", "split"}
     assert f"holes filled {result.n_holes_filled} ({result.n_faces_filled} faces)" in repr(result)
     assert {"geometry", "umbrella", "cleanup", "total"} <= set(result.timings)
 
@@ -149,9 +150,9 @@ def test_real_mesh_watertight_and_close(shared_file, name):
             marks=pytest.mark.xfail(
                 strict=True,
                 raises=AssertionError,
-                reason="measured: 1 boundary loop (72 edges) along the block's sharp edges and a "
-                "second, stray component; the genus, 3 (two crossing through-holes, as the power "
-                "crust also finds), is right",
+                reason="measured: 1 boundary loop (88 edges) along the block's sharp edges, "
+                "between two components of 3494 and 686 faces; the genus, 3 (two crossing "
+                "through-holes, as the power crust also finds), is right",
             ),
         ),
     ],
@@ -164,6 +165,7 @@ def test_mycrust_samples_watertight(shared_file, name):
     topo = assert_output_rules(points, result.faces, result.source)
     assert topo.is_watertight, topo.n_boundary_edges
     assert topo.n_components == 1
+    assert topo.genus == {"knot.mat": 1, "hippo.mat": 0, "block.mat": 3}[name]
     assert signed_volume(points, result.faces) > 0
 
 

@@ -26,7 +26,7 @@ def crusts():
         "torus": datasets.torus(N, rng=3).points,
         "noisy": datasets.torus(N, noise=0.003, rng=1).points,
     }
-    return {k: crustmesh.reconstruct(p, filter=None) for k, p in shapes.items()}
+    return {k: crustmesh.reconstruct(p, "crust", filter=None) for k, p in shapes.items()}
 
 
 def _filter(crust, **options):
@@ -100,8 +100,8 @@ def test_normal_test_all_is_stricter_than_any(crusts, max_angle_deg):
 
 def test_bad_pole_policy_both_drops_at_least_the_second_poles():
     points = datasets.torus(N, noise=0.003, rng=1).points
-    second = crustmesh.reconstruct(points, bad_pole_policy="second")
-    both = crustmesh.reconstruct(points, bad_pole_policy="both")
+    second = crustmesh.reconstruct(points, "crust", bad_pole_policy="second")
+    both = crustmesh.reconstruct(points, "crust", bad_pole_policy="both")
     # The same samples are bad; "both" leaves their first poles out as well.
     assert np.array_equal(second.vertex_data["bad_pole"], both.vertex_data["bad_pole"])
     assert second.vertex_data["bad_pole"].any()

@@ -23,8 +23,8 @@ def test_powercrust_method_is_watertight_with_its_medial_axis(native):
 
 def test_noise_threshold_leaves_bad_poles_out():
     points = datasets.torus(3000, noise=0.005, rng=1).points
-    strict = crustmesh.reconstruct(points, noise_threshold=0.5, filter=None)
-    off = crustmesh.reconstruct(points, noise_threshold=1.0, filter=None)
+    strict = crustmesh.reconstruct(points, "crust", noise_threshold=0.5, filter=None)
+    off = crustmesh.reconstruct(points, "crust", noise_threshold=1.0, filter=None)
     assert strict.diagnostics.n_bad_poles > 0 and off.diagnostics.n_bad_poles == 0
     assert strict.vertex_data["bad_pole"].sum() > 0 and not off.vertex_data["bad_pole"].any()
     assert strict.diagnostics.n_poles < off.diagnostics.n_poles
@@ -86,18 +86,19 @@ def test_power_crust_keeps_every_pole_of_clean_samples(native):
     assert off.n_small_poles == 0 and off.noise_level is None
 
 
-def test_open_crust_of_noisy_samples_points_to_the_power_crust():
-    noisy = crustmesh.reconstruct(datasets.torus(5000, noise=0.002, rng=2).points).diagnostics
+def test_open_crust_of_noisy_samples_points_to_auto_and_the_power_crust():
+    points = datasets.torus(5000, noise=0.004, rng=2).points
+    noisy = crustmesh.reconstruct(points, "crust").diagnostics
     assert not noisy.is_watertight
     assert noisy.noise_level > 0.2
-    assert any("powercrust" in w for w in noisy.warnings)
-    clean = crustmesh.reconstruct(datasets.torus(5000, rng=2).points).diagnostics
+    assert any("powercrust" in w and "'auto'" in w for w in noisy.warnings)
+    clean = crustmesh.reconstruct(datasets.torus(5000, rng=2).points, "crust").diagnostics
     assert clean.is_watertight and clean.warnings == () and clean.noise_level is None
 
 
 def test_denoised_crust_of_a_noisy_torus_is_closed_with_the_true_genus(native):
     points = datasets.torus(20000, noise=0.0025, rng=1).points
-    plain = crustmesh.reconstruct(points).diagnostics
+    plain = crustmesh.reconstruct(points, "crust").diagnostics
     assert not plain.is_watertight and any("denoise=2" in w for w in plain.warnings)
     mesh = crustmesh.reconstruct(points, denoise=2)
     d = mesh.diagnostics

@@ -47,7 +47,7 @@ class NoiseEstimate:
         return float(np.median(self.sigma)) / spacing if spacing > 0 else 0.0
 
 
-def estimate_noise(points: ArrayLike, k: int = 16) -> NoiseEstimate:
+def estimate_noise(points: ArrayLike, k: int = 16, *, at: ArrayLike | None = None) -> NoiseEstimate:
     """Estimate the noise normal to the surface at every sample.
 
     Parameters
@@ -57,10 +57,14 @@ def estimate_noise(points: ArrayLike, k: int = 16) -> NoiseEstimate:
     k : int
         Neighbours per fit, including the sample itself; at least 10 (the quadric has six
         coefficients). Default: 16.
+    at : (M,) array_like of int, optional
+        Rows of `points` to estimate at (their neighbours are still taken from all points), for
+        a quick estimate on a subset. Default: every sample.
 
     Returns
     -------
     NoiseEstimate
+        With one row per sample estimated at.
 
     Notes
     -----
@@ -73,7 +77,13 @@ def estimate_noise(points: ArrayLike, k: int = 16) -> NoiseEstimate:
     if int(k) == k and k >= 10 and len(pts) <= k:
         raise InputError(f"estimating noise with k={int(k)} needs more than {int(k)} points; "
                          f"got {len(pts)}")
-    sigma, _, spacing = _local_fits(pts, _check_k(k, len(pts)))
+    rows = None
+    if at is not None:
+        rows = np.asarray(at)
+        if rows.ndim != 1 or not np.issubdtype(rows.dtype, np.integer) or (
+                len(rows) and (rows.min() < 0 or rows.max() >= len(pts))):
+            raise InputError(f"at must be a 1-D array of row indices into the {len(pts)} points")
+    sigma, _, spacing = _local_fits(pts, _check_k(k, len(pts)), rows)
     return NoiseEstimate(sigma=sigma, spacing=spacing)
 
 
@@ -121,15 +131,22 @@ def _check_k(k: int, n: int) -> int:
     return int(k)
 
 
-def _local_fits(pts: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Per sample: fit residual (N,), offset onto the fit (N, 3), nearest-neighbour distance."""
+def _local_fits(
+    pts: np.ndarray, k: int, rows: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Fit residual (M,), offset onto the fit (M, 3), nearest-neighbour distance (M,).
+
+    One row per sample, or per one of `rows`.
+    """
     from scipy.spatial import cKDTree
 
     tree = cKDTree(pts)
-    sigma, offset, spacing = np.empty(len(pts)), np.empty((len(pts), 3)), np.empty(len(pts))
-    for start in range(0, len(pts), _CHUNK):
-        stop = min(start + _CHUNK, len(pts))
-        dist, index = tree.query(pts[start:stop], k=k, workers=-1)
+    queries = pts if rows is None else pts[rows]
+    m = len(queries)
+    sigma, offset, spacing = np.empty(m), np.empty((m, 3)), np.empty(m)
+    for start in range(0, m, _CHUNK):
+        stop = min(start + _CHUNK, m)
+        dist, index = tree.query(queries[start:stop], k=k, workers=-1)
         sigma[start:stop], offset[start:stop] = _quadric_fits(pts, index, dist[:, -1])
         spacing[start:stop] = dist[:, 1]
     return sigma, offset, spacing

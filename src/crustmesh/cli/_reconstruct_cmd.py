@@ -9,7 +9,7 @@ from pathlib import Path
 from ..delaunay import BACKENDS
 from ..errors import InputError
 from ..io import write_text_atomic
-from ..methods import METHODS
+from ..methods import HOLES, METHODS
 
 
 def register(subparsers) -> None:
@@ -28,7 +28,20 @@ def register(subparsers) -> None:
 
 def add_reconstruction_options(parser) -> None:
     """Options shared by `reconstruct` and `demo`."""
-    parser.add_argument("--method", choices=METHODS, default="crust", help="default: crust")
+    parser.add_argument(
+        "--method",
+        choices=METHODS,
+        default="auto",
+        help="auto measures the noise and chooses (default: auto)",
+    )
+    parser.add_argument(
+        "--holes",
+        choices=HOLES,
+        default=None,
+        help="crust and cocone: fill the small openings the filter leaves, or keep every "
+        "opening open (a range scan, a scene); larger ones are kept and reported either way "
+        "(default: fill)",
+    )
     parser.add_argument("--backend", choices=BACKENDS, default="auto", help="default: auto")
     parser.add_argument(
         "--raw",
@@ -68,10 +81,10 @@ def add_reconstruction_options(parser) -> None:
     parser.add_argument(
         "--denoise",
         type=int,
-        default=0,
+        default=None,
         metavar="N",
         help="move the samples onto local quadric fits N times first (noisy scans; rounds sharp "
-        "edges; default: 0)",
+        "edges; default: chosen by --method auto from the noise, else 0)",
     )
     parser.add_argument(
         "--medial-axis",
@@ -127,6 +140,7 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0,
     mesh = reconstruct(
         points,
         args.method,
+        holes=args.holes,
         filter=None if args.raw else "umbrella",
         noise_threshold=args.noise_threshold,
         max_angle_deg=args.max_angle,
@@ -135,7 +149,7 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0,
         denoise=args.denoise,
         backend=args.backend,
     )
-    if point_data and args.method != "powercrust":
+    if point_data and mesh.diagnostics.method != "powercrust":
         mesh.vertex_data.update({k: v for k, v in point_data.items() if k not in mesh.vertex_data})
     write_mesh(args.output, mesh)
     medial_axis = getattr(mesh, "medial_axis", None)
@@ -160,7 +174,8 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0,
             f"input      {source}: {d.n_points} points"
             + (f" ({n_dropped} non-finite dropped)" if n_dropped else ""),
             f"duplicates {d.n_duplicates} merged",
-            f"method     {d.method} on {d.backend}",
+            f"method     {d.method} on {d.backend}"
+            + (f" (auto: {d.auto_reason})" if d.auto_reason else ""),
             f"poles      {d.n_poles} ({d.n_bad_poles} bad"
             + (f", {d.n_small_poles} below the noise" if d.n_small_poles else "")
             + f" left out, {d.n_merged_poles} merged into nearby larger ones)",
@@ -178,6 +193,16 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0,
                 f"{d.n_boundary_edges} boundary edges, {d.n_components} component(s), "
                 f"genus {d.genus})"
             )
+        if d.openings:
+            shown = ", ".join(str(n) for n in d.openings[:5]) + (", ..." if len(d.openings) > 5
+                                                                  else "")
+            lines.append(f"openings   {len(d.openings)} ({shown} edges)"
+                         + (", kept as asked" if args.holes == "keep" else ""))
+        if d.n_stray_components or d.n_samples_inserted:
+            lines.append(f"strays     {d.n_stray_components or 0} small piece(s) merged into the "
+                         f"sheet, {d.n_samples_inserted or 0} skipped sample(s) inserted")
+        if d.n_vertices_unused:
+            lines.append(f"left out   {d.n_vertices_unused} sample(s) in no face")
         if d.denoise_steps:
             lines.append(f"denoised   {d.denoise_steps} step(s): vertices are the moved samples")
         if d.noise_level is not None:

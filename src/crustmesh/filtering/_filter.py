@@ -99,6 +99,7 @@ from .._validation import as_faces, as_points
 from ..delaunay import require_native
 from ..errors import InputError
 from ._nesting import orient_nested_shells
+from ._strays import merge_stray_pieces
 
 logger = logging.getLogger(__name__)
 
@@ -125,7 +126,8 @@ class FilterResult:
         Input faces removed, per rule, each face counted once under the first rule that removed
         it: "degenerate", "duplicate", "normal", "sharp_edge", "outer_sheet", "umbrella" (a
         candidate neither agreed by the umbrellas nor admitted by the completion), "edge",
-        "vertex", "orientation" (the final cleanup).
+        "vertex", "orientation" (the final cleanup), "stray" (in a small piece next to a bigger
+        sheet), "split" (replaced by the faces that insert a left-out sample).
     n_holes_filled : int
         Edge-connected groups of kept faces added by the completion step (each closes, or helps
         close, one hole of the agreed umbrellas).
@@ -136,7 +138,14 @@ class FilterResult:
         vertices with no candidate at all).
     source : (F,) ndarray of int64
         Row of the input `faces` each output face comes from; -1 for faces of the final hole
-        triangulation (not candidates).
+        triangulation and of the insertion of left-out samples (not candidates).
+    n_stray_components : int
+        Components of a few faces dropped because they lay within a few sample spacings of a
+        bigger sheet (`merge_stray_pieces`).
+    n_inserted : int
+        Samples in no face that were inserted into the face or edge of the sheet nearest them.
+    n_left_out : int
+        Samples still in no face (exact duplicates not counted).
     n_inner_shells : int
         Closed shells turned to face inward because they lie inside an odd number of others.
     timings : dict of str to float
@@ -149,6 +158,9 @@ class FilterResult:
     n_faces_filled: int
     no_umbrella: np.ndarray
     source: np.ndarray
+    n_stray_components: int = 0
+    n_inserted: int = 0
+    n_left_out: int = 0
     n_inner_shells: int = 0
     timings: dict[str, float] = field(default_factory=dict)
 
@@ -347,6 +359,14 @@ def filter_crust(
         timings["hole_filling"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
+    strays = merge_stray_pieces(pts, oriented)
+    source = np.asarray(source)
+    removed["stray"] = int(np.count_nonzero(strays.stray & (source >= 0)))
+    removed["split"] = int(np.count_nonzero(~strays.kept & ~strays.stray & (source >= 0)))
+    oriented = strays.faces(oriented)
+    source = np.concatenate([source[strays.kept], np.full(len(strays.new_faces), -1)])
+    timings["strays"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
     oriented, n_inner_shells = orient_nested_shells(pts, oriented)
     timings["nesting"] = time.perf_counter() - t0
     no_umbrella = ~np.asarray(out["has_umbrella"]).astype(bool)[inv]
@@ -365,6 +385,9 @@ def filter_crust(
         n_faces_filled=n_faces_filled,
         no_umbrella=no_umbrella,
         source=np.asarray(source, dtype=np.int64),
+        n_stray_components=strays.n_stray_components,
+        n_inserted=strays.n_inserted,
+        n_left_out=strays.n_left_out,
         n_inner_shells=n_inner_shells,
         timings=timings,
     )

@@ -18,10 +18,12 @@ from ..analysis import denoise_points, estimate_noise
 from ..delaunay import delaunay_tetrahedra
 from ..errors import InputError
 from ..poles import POLICIES, compute_poles, flag_bad_poles
+from ._auto import choose
 
 logger = logging.getLogger(__name__)
 
-METHODS = ("crust", "cocone", "powercrust")
+METHODS = ("auto", "crust", "cocone", "powercrust")
+HOLES = ("fill", "keep")
 #: Relative noise (`NoiseEstimate.relative`) above which an open crust gets a warning: the
 #: clean shared data measure at most 0.08 except at sharp edges and on the sparse knot.pts.
 NOISY = 0.2
@@ -30,15 +32,16 @@ FILTERS = ("umbrella", "none")
 
 def reconstruct(
     points: ArrayLike,
-    method: Literal["crust", "cocone", "powercrust"] = "crust",
+    method: Literal["auto", "crust", "cocone", "powercrust"] = "auto",
     *,
+    holes: Literal["fill", "keep"] | None = None,
     filter: Literal["umbrella", "none"] | None = "umbrella",
     noise_threshold: float = 0.6,
     bad_pole_policy: Literal["second", "both"] = "second",
     max_angle_deg: float = 60.0,
     merge_tolerance: float | None = None,
     small_pole_ratio: float = 4.0,
-    denoise: int = 0,
+    denoise: int | None = None,
     backend: Literal["auto", "cgal", "scipy"] = "auto",
 ) -> Mesh:
     """Reconstruct a triangle mesh from surface samples.
@@ -47,13 +50,15 @@ def reconstruct(
     ----------
     points : (N, 3) array_like of float
         Samples of a surface, in any units; exact duplicates are merged and counted.
-    method : {"crust", "cocone", "powercrust"}
-        "crust": Delaunay triangles of samples and poles between samples (Amenta, Bern &
-        Kamvysselis), the mesh's vertices are the input points. "cocone": the Delaunay
-        triangles whose dual Voronoi edge meets the cocones of their vertices (Amenta, Choi,
-        Dey & Leekha): one triangulation instead of two, same vertices, same filter.
-        "powercrust": the boundary of
-        the union of inner polar balls' power cells (Amenta, Choi & Kolluri); its vertices are
+    method : {"auto", "crust", "cocone", "powercrust"}
+        "auto" measures the noise of the samples against their spacing and chooses the method
+        and its options (`crustmesh.methods.choose`; the choice and the reason are in
+        ``diagnostics.method`` and ``diagnostics.auto_reason``). "crust": Delaunay triangles
+        of samples and poles between samples (Amenta, Bern & Kamvysselis); the mesh's vertices
+        are the input points. "cocone": the Delaunay triangles whose dual Voronoi edge meets
+        the cocones of their vertices (Amenta, Choi, Dey & Leekha): one triangulation instead
+        of two, same vertices, same filter. "powercrust": the boundary of the union of inner
+        polar balls' power cells (Amenta, Choi & Kolluri); its vertices are
         power-diagram vertices near the surface, and ``mesh.medial_axis`` holds the power shape.
         Default: "crust".
     filter : {"umbrella", "none"} or None
@@ -84,13 +89,14 @@ def reconstruct(
         power crust would otherwise turn into tunnels and bubbles (the "big balls" rule of
         Dey & Goswami's Robust Cocone, with the measured noise as the scale). On clean samples
         sigma is about 0 and nothing is left out. 0 turns it off. Default: 4.
-    denoise : int
+    denoise : int or None
         Moving-least-squares steps applied to the samples first (`denoise_points`): each moves
         every sample onto a quadric fitted to its 16 nearest neighbours. For noisy scans: on 20k
         samples of a sphere, torus and knot with noise of 0.1-0.25% of the diagonal, two steps
         turn the crust from hundreds of holes into one watertight surface of the true genus.
         It also rounds sharp edges and thin or sparsely sampled parts, so it is off by default.
-        The crust's vertices are then the moved samples. Default: 0.
+        The crust's vertices are then the moved samples. Default: None, chosen by "auto" from
+        the measured noise, 0 for the other methods.
     backend : {"auto", "cgal", "scipy"}
         Delaunay backend. Default: "auto" (CGAL when built). Filtering and the power crust
         always need the native module.
@@ -139,6 +145,17 @@ def reconstruct(
     frame = Frame.of(pts)  # work on O(1) coordinates; results are mapped back on return
     samples, pts = pts, frame.forward(pts)
     check_choice(method, "method", METHODS)
+    holes = check_choice("fill" if holes is None else holes, "holes", HOLES)
+    auto_reason, auto_noise = None, None
+    if method == "auto":
+        choice = choose(pts)
+        method, auto_reason, auto_noise = choice.method, choice.reason, choice.noise_level
+        denoise = choice.denoise if denoise is None else denoise
+        logger.info("auto: %s with %d denoising steps: %s", method, denoise, auto_reason)
+    denoise = 0 if denoise is None else denoise
+    if method == "powercrust" and holes == "keep":
+        raise InputError("holes='keep' needs method 'crust' or 'cocone': the power crust's "
+                         "surface bounds a solid and is always closed")
     filter_name = check_choice("none" if filter is None else filter, "filter", FILTERS)
     threshold = check_range(noise_threshold, "noise_threshold", 0.0, low_open=True)
     check_choice(bad_pole_policy, "bad_pole_policy", POLICIES)
@@ -164,6 +181,7 @@ def reconstruct(
                                  small_pole_ratio)
         mesh.diagnostics = mesh.diagnostics.replace(
             denoise_steps=int(denoise) or None,
+            auto_reason=auto_reason,
             timings={**timer.timings, **mesh.diagnostics.timings},
         )
         return require_faces(frame.mesh_back(mesh))
@@ -209,28 +227,33 @@ def reconstruct(
         from ..filtering import filter_crust
 
         with timer.stage("filter"):
-            result = filter_crust(pts, faces, poles.vectors, max_angle_deg=max_angle_deg)
+            result = filter_crust(pts, faces, poles.vectors, max_angle_deg=max_angle_deg,
+                                  fill_holes=holes == "fill")
         faces = result.faces
         vertex_data["no_umbrella"] = result.no_umbrella
         filtered = {
             "removed": {k: v for k, v in result.removed.items() if v},
             "n_holes_filled": result.n_holes_filled,
             "n_inner_shells": result.n_inner_shells,
+            "n_stray_components": result.n_stray_components,
+            "n_samples_inserted": result.n_inserted,
         }
     with timer.stage("topology"):
         topology_fields = _topology_fields(faces, len(pts), tri.n_duplicates)
-    warnings, noise_level = [], None
-    if filter_name == "umbrella" and not topology_fields["is_watertight"] and len(pts) > 16:
+    warnings, noise_level = [], auto_noise
+    if (filter_name == "umbrella" and not topology_fields["is_watertight"] and len(pts) > 16
+            and noise_level is None):
         with timer.stage("noise"):
             noise_level = estimate_noise(pts).relative
-        if noise_level > NOISY:
-            warnings.append(
-                f"the samples look noisy (local fits miss them by about {noise_level:.2f} x the "
-                f"sample spacing; sharp edges do that too) and the {method} has "
-                f"{topology_fields['n_boundary_edges']} boundary edges: the {method} needs "
-                "noise-free samples; for noise, denoise=2 or method='powercrust' help"
-            )
-            logger.warning("%s: %s", method, warnings[-1])
+    if noise_level is not None and noise_level > NOISY and not denoise and (
+            filter_name == "umbrella" and not topology_fields["is_watertight"]):
+        warnings.append(
+            f"the samples look noisy (local fits miss them by about {noise_level:.2f} x the "
+            f"sample spacing; sharp edges do that too) and the {method} has "
+            f"{topology_fields['n_boundary_edges']} boundary edges: the {method} needs "
+            "noise-free samples; for noise, method='auto', denoise=2 or method='powercrust' help"
+        )
+        logger.warning("%s: %s", method, warnings[-1])
 
     diagnostics = Diagnostics(
         method=method,
@@ -245,6 +268,7 @@ def reconstruct(
         **topology_fields,
         noise_level=noise_level,
         denoise_steps=int(denoise) or None,
+        auto_reason=auto_reason,
         timings=dict(timer.timings),
         warnings=tuple(warnings),
     )
@@ -288,5 +312,6 @@ def _topology_fields(faces: np.ndarray, n_vertices: int, n_duplicates: int) -> d
     topo = mesh_topology(faces, n_vertices)
     return {
         **topology_fields(topo),
+        "openings": tuple(len(loop) for loop in topo.boundary_loops),
         "n_vertices_unused": n_vertices - n_duplicates - topo.n_vertices_used,
     }

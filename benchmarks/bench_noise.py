@@ -1,0 +1,81 @@
+"""Noisy built-in shapes through the default path: topology failure rates and distances.
+
+For every built-in shape, noise level (a fraction of the bounding-box diagonal, the standard
+deviation of each coordinate) and seed, reconstruct with ``method="auto"`` (and, with
+``--methods``, other methods), then check what the issue asks of the default path: watertight,
+one component, the true genus. Prints one line per run, then per method and noise level the
+failure rate, the median of the mean vertex distance to the true surface over sigma, the
+largest vertex distance over the diagonal, and the time of the auto run over the time of the
+method it chose run directly (same options), the median over runs.
+
+    python benchmarks/bench_noise.py --points 10000 --noise 0,0.001,0.0025,0.005,0.01 --seeds 5
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+from collections import defaultdict
+
+import numpy as np
+
+import crustmesh
+from crustmesh import datasets
+
+
+def run_case(points, method):
+    start = time.perf_counter()
+    mesh = crustmesh.reconstruct(points, method)
+    return mesh, time.perf_counter() - start
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--points", type=int, default=10000)
+    parser.add_argument("--noise", default="0,0.001,0.0025,0.005,0.01")
+    parser.add_argument("--seeds", type=int, default=5)
+    parser.add_argument("--shapes", default="sphere,torus,knot")
+    parser.add_argument("--methods", default="auto", help="comma-separated, e.g. auto,powercrust")
+    args = parser.parse_args()
+    noises = [float(x) for x in args.noise.split(",")]
+    summary: dict = defaultdict(lambda: {"fail": 0, "runs": 0, "mean": [], "max": [], "ratio": []})
+    for name in args.shapes.split(","):
+        for noise in noises:
+            for seed in range(args.seeds):
+                sample = getattr(datasets, name)(args.points, noise=noise, rng=seed)
+                diag = sample.shape.bbox_diagonal()
+                for method in args.methods.split(","):
+                    mesh, seconds = run_case(sample.points, method)
+                    d = mesh.diagnostics
+                    ratio = float("nan")
+                    if method == "auto":
+                        start = time.perf_counter()
+                        crustmesh.reconstruct(sample.points, d.method,
+                                              denoise=d.denoise_steps or 0)
+                        ratio = seconds / (time.perf_counter() - start)
+                    distance = sample.shape.distance(mesh.vertices)
+                    ok = d.is_watertight and d.n_components == 1 and d.genus == sample.shape.genus
+                    sigma = noise * diag
+                    row = summary[(method, noise)]
+                    row["runs"] += 1
+                    row["fail"] += not ok
+                    row["mean"].append(distance.mean() / sigma if sigma else 0.0)
+                    row["max"].append(distance.max() / diag)
+                    row["ratio"].append(ratio)
+                    print(f"{name:6s} noise {noise:.4f} seed {seed} {method:10s} "
+                          f"{'ok  ' if ok else 'FAIL'} chose {d.method}/{d.denoise_steps or 0} "
+                          f"watertight {d.is_watertight} components {d.n_components} "
+                          f"genus {d.genus} boundary {d.n_boundary_edges} "
+                          f"mean/sigma {row['mean'][-1]:.2f} max/diag {row['max'][-1]:.4f} "
+                          f"{seconds:.2f} s (x{ratio:.2f} of the chosen method)", flush=True)
+    print("\nmethod     noise   failures  median mean/sigma  max max/diag  median time ratio")
+    for (method, noise), row in summary.items():
+        ratios = [r for r in row["ratio"] if not np.isnan(r)]
+        print(f"{method:10s} {noise:.4f}  {row['fail']:2d}/{row['runs']:<3d}    "
+              f"{statistics.median(row['mean']):8.2f}          {max(row['max']):.4f}      "
+              f"{statistics.median(ratios) if ratios else float('nan'):.2f}")
+
+
+if __name__ == "__main__":
+    main()

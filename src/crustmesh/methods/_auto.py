@@ -1,0 +1,96 @@
+"""`method="auto"`: measure the samples, then choose the method and its options.
+
+The one measurement that separates the inputs the crust handles from those it does not is the
+noise against the sample spacing (`crustmesh.analysis.estimate_noise`): the crust needs samples
+on the surface, and Gaussian noise of a tenth of the spacing already tears it into hundreds of
+pieces. Moving the samples onto local quadric fits first (`denoise_points`) brings them back
+within reach of the crust, and keeps what the data says: the vertices are the (moved) samples,
+openings stay open, and the triangles are the crust's well-shaped ones. The power crust closes
+every opening and has several times as many vertices as samples, so it is chosen only on
+request.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..analysis import estimate_noise
+
+#: Samples the noise is estimated at (their neighbours come from all samples).
+NOISE_QUERIES = 20000
+#: Noise shows in every sample's fit residual, while sharp edges and sparse parts raise only
+#: some: the samples are noisy when the 10th percentile of residual over median spacing
+#: (16 neighbours) reaches FLOOR and a fit to 48 neighbours misses them by about as much as
+#: the 16-neighbour fit (noise does not grow with the neighbourhood; creases and sparse
+#: sampling do). Measured 10th percentiles: 0.001-0.064 on the clean shared data except the
+#: sparse knot.pts (0.18, but its 48-neighbour residual is 1.46 x the 16-neighbour one);
+#: 0.14-0.15 with Gaussian noise of 0.1% of the diagonal on 10k samples of the built-in
+#: shapes, 0.3 with 0.25%, 0.65 with 1% (48/16 ratio 0.9-1.15).
+FLOOR = 0.12
+SCALE_RATIO = 1.25
+#: (median relative noise up to, projection steps): more noise needs more steps to bring the
+#: samples within reach of the crust (measured on the built-in shapes with noise of 0.1-1% of
+#: the diagonal, `benchmarks/bench_noise.py`).
+DENOISE_STEPS = ((0.5, 2), (0.75, 4), (np.inf, 6))
+
+
+@dataclass(frozen=True)
+class Choice:
+    """What `choose` picked for a point set, and why.
+
+    Attributes
+    ----------
+    method : str
+        "crust" (the only method `auto` picks today, see the module notes).
+    denoise : int
+        Projection steps applied first.
+    noise_level : float or None
+        The measured relative noise (median fit residual over median spacing); None when not
+        measured (49 samples or fewer, or mostly duplicates).
+    reason : str
+        One sentence for the diagnostics and the CLI summary.
+    """
+
+    method: str
+    denoise: int
+    noise_level: float | None
+    reason: str
+
+
+def choose(points: np.ndarray) -> Choice:
+    """Choose the method and its options from the samples' measured noise.
+
+    Parameters
+    ----------
+    points : (N, 3) ndarray of float64
+        The samples, already validated.
+
+    Returns
+    -------
+    Choice
+    """
+    if len(points) <= 48:
+        return Choice("crust", 0, None, f"{len(points)} samples: too few to measure noise")
+    at = None
+    if len(points) > NOISE_QUERIES:
+        rng = np.random.default_rng(0)
+        at = np.sort(rng.choice(len(points), NOISE_QUERIES, replace=False))
+    near = estimate_noise(points, at=at)
+    spacing = float(np.median(near.spacing))
+    if spacing == 0:
+        return Choice("crust", 0, None, "most samples are duplicates: noise not measured")
+    level = float(np.median(near.sigma)) / spacing
+    floor = float(np.percentile(near.sigma, 10)) / spacing
+    wide = float(np.percentile(estimate_noise(points, k=48, at=at).sigma, 10)) / spacing
+    if floor < FLOOR or wide > SCALE_RATIO * level:
+        why = (f"noise {level:.2f} x spacing, 10% of samples below {floor:.2f}"
+               if floor < FLOOR else
+               f"fit residuals grow with the neighbourhood ({wide:.2f} vs {level:.2f} x "
+               "spacing): sharp edges or sparse parts, not noise")
+        return Choice("crust", 0, level, f"the samples look clean ({why})")
+    steps = next(steps for limit, steps in DENOISE_STEPS if level < limit)
+    return Choice("crust", steps, level,
+                  f"the samples look noisy (noise {level:.2f} x spacing on every sample): "
+                  f"{steps} denoising steps first")

@@ -1,0 +1,111 @@
+"""`method="auto"` (the default): clean samples get the plain crust, noisy ones denoising first."""
+
+import numpy as np
+import pytest
+
+import crustmesh
+from crustmesh import datasets
+from crustmesh.methods import choose
+
+SHAPES = {"sphere": datasets.sphere, "torus": datasets.torus, "knot": datasets.knot}
+
+
+@pytest.mark.parametrize("name", sorted(SHAPES))
+def test_clean_samples_get_the_crust_unchanged(name):
+    points = SHAPES[name](6000, rng=5).points
+    auto = crustmesh.reconstruct(points)
+    crust = crustmesh.reconstruct(points, "crust")
+    assert auto.diagnostics.method == "crust" and auto.diagnostics.denoise_steps is None
+    assert auto.diagnostics.auto_reason.startswith("the samples look clean")
+    np.testing.assert_array_equal(auto.faces, crust.faces)
+    np.testing.assert_array_equal(auto.vertices, points)
+    assert auto.diagnostics.n_vertices_unused == 0  # every clean sample is a vertex
+
+
+@pytest.mark.parametrize("name", ["block.mat", "knot.pts", "fandisk.off", "hotdogs.pts"])
+def test_sharp_edges_and_sparse_samples_are_not_taken_for_noise(shared_file, name):
+    """Creases (block, fandisk) and sparse tubes (knot.pts) raise some fit residuals; denoising
+    them would round the edges and change the knot's genus."""
+    from crustmesh.io import read_points
+
+    choice = choose(read_points(shared_file(name)).points)
+    assert choice.method == "crust" and choice.denoise == 0, choice.reason
+
+
+@pytest.mark.parametrize("noise, steps", [(0.001, 2), (0.0025, 2), (0.005, 4), (0.01, 6)])
+def test_more_noise_gets_more_denoising(noise, steps):
+    choice = choose(datasets.torus(10000, noise=noise, rng=0).points)
+    assert choice.denoise == steps and "noisy" in choice.reason
+
+
+# The issue's grid: every built-in shape at noise of 0.1-1% of the diagonal, five seeds each,
+# all kept (no seed picking). benchmarks/bench_noise.py prints the same grid at other sizes.
+SEEDS = range(5)
+
+
+def _failures(name, noise):
+    failures, means = [], []
+    for seed in SEEDS:
+        sample = SHAPES[name](6000, noise=noise, rng=seed)
+        mesh = crustmesh.reconstruct(sample.points)
+        d = mesh.diagnostics
+        sigma = noise * sample.shape.bbox_diagonal()
+        means.append(sample.shape.distance(mesh.vertices).mean() / sigma)
+        if not (d.is_watertight and d.n_components == 1 and d.genus == sample.shape.genus):
+            failures.append((seed, d.n_boundary_edges, d.n_components, d.genus))
+    return failures, max(means)
+
+
+# The knot at 1% is the one failing cell, asserted on its own below.
+GRID = [(name, noise) for name in sorted(SHAPES) for noise in (0.001, 0.0025, 0.005, 0.01)
+        if (name, noise) != ("knot", 0.01)]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name, noise", GRID)
+def test_noisy_shapes_come_back_closed_with_the_true_topology(name, noise):
+    failures, worst_mean = _failures(name, noise)
+    assert failures == []
+    assert worst_mean < 1.5  # the moved samples lie within 1.5 sigma of the surface on average
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, raises=AssertionError,
+                   reason="measured: 3 of 5 seeds come back with genus 2 or 3 (one also with a "
+                   "141-edge hole): at sigma = 1% of the diagonal the noise band reaches the "
+                   "next strand of the knot")
+def test_the_knot_at_one_percent_noise():
+    failures, _ = _failures("knot", 0.01)
+    assert failures == []
+
+
+def test_auto_reports_its_choice_in_the_diagnostics():
+    d = crustmesh.reconstruct(datasets.sphere(3000, noise=0.004, rng=1).points).diagnostics
+    assert d.method == "crust" and d.denoise_steps >= 2
+    assert d.noise_level > 0.3 and "denoising steps" in d.auto_reason
+    assert d.as_dict()["auto_reason"] == d.auto_reason
+
+
+def test_explicit_denoise_wins_over_auto():
+    points = datasets.sphere(3000, noise=0.004, rng=1).points
+    d = crustmesh.reconstruct(points, denoise=0).diagnostics
+    assert d.denoise_steps is None and d.auto_reason.startswith("the samples look noisy")
+
+
+def test_holes_keep_is_refused_for_the_power_crust():
+    with pytest.raises(ValueError, match="holes='keep' needs method 'crust' or 'cocone'"):
+        crustmesh.reconstruct(datasets.sphere(500).points, "powercrust", holes="keep")
+    with pytest.raises(ValueError, match="holes must be one of"):
+        crustmesh.reconstruct(datasets.sphere(500).points, holes="close")
+
+
+def test_a_range_scan_keeps_its_openings_when_asked(shared_file):
+    from crustmesh.io import read_points
+
+    points = read_points(shared_file("bun000.ply")).points  # one view of the bunny: open
+    filled = crustmesh.reconstruct(points).diagnostics
+    kept = crustmesh.reconstruct(points, holes="keep").diagnostics
+    assert filled.openings and max(filled.openings) > 60  # the scan's outline stays open
+    assert len(kept.openings) > len(filled.openings)
+    assert kept.n_holes_filled == 0 and kept.n_faces < filled.n_faces
+    assert kept.n_boundary_edges == sum(kept.openings)
