@@ -22,6 +22,8 @@ import numpy as np
 
 import crustmesh
 from crustmesh import datasets
+from crustmesh.analysis import denoise_points
+from crustmesh.methods import choose
 
 
 def run_case(points, method):
@@ -49,10 +51,12 @@ def main() -> None:
                     mesh, seconds = run_case(sample.points, method)
                     d = mesh.diagnostics
                     ratio = float("nan")
-                    if method == "auto":
+                    if method == "auto":  # against the chosen method and schedule, run directly
                         start = time.perf_counter()
-                        crustmesh.reconstruct(sample.points, d.method,
-                                              denoise=d.denoise_steps or 0)
+                        moved = sample.points
+                        for k, steps in choose(sample.points).schedule:
+                            moved = denoise_points(moved, steps, k=k)
+                        crustmesh.reconstruct(moved, d.method, denoise=0)
                         ratio = seconds / (time.perf_counter() - start)
                     distance = sample.shape.distance(mesh.vertices)
                     ok = d.is_watertight and d.n_components == 1 and d.genus == sample.shape.genus

@@ -29,13 +29,15 @@ def test_sharp_edges_and_sparse_samples_are_not_taken_for_noise(shared_file, nam
     from crustmesh.io import read_points
 
     choice = choose(read_points(shared_file(name)).points)
-    assert choice.method == "crust" and choice.denoise == 0, choice.reason
+    assert choice.method == "crust" and choice.schedule == (), choice.reason
 
 
-@pytest.mark.parametrize("noise, steps", [(0.001, 2), (0.0025, 2), (0.005, 4), (0.01, 6)])
-def test_more_noise_gets_more_denoising(noise, steps):
+@pytest.mark.parametrize("noise, neighbours", [(0.001, 16), (0.0025, 16), (0.005, 32),
+                                               (0.01, 64)])
+def test_more_noise_gets_wider_denoising(noise, neighbours):
     choice = choose(datasets.torus(10000, noise=noise, rng=0).points)
-    assert choice.denoise == steps and "noisy" in choice.reason
+    assert choice.schedule[0][0] == neighbours and choice.schedule[-1] == (16, 2)
+    assert "noisy" in choice.reason and f"{neighbours} neighbours" in choice.reason
 
 
 # The grid: every built-in shape at noise of 0.1-1% of the diagonal, five seeds each,

@@ -146,13 +146,17 @@ def reconstruct(
     samples, pts = pts, frame.forward(pts)
     check_choice(method, "method", METHODS)
     holes = check_choice("fill" if holes is None else holes, "holes", HOLES)
+    if denoise is not None and (isinstance(denoise, bool) or int(denoise) != denoise
+                                or denoise < 0):
+        raise InputError(f"denoise must be an integer >= 0; got {denoise!r}")
+    schedule = ((16, int(denoise)),) if denoise else ()  # (neighbours, steps) pairs
     auto_reason, auto_noise = None, None
     if method == "auto":
         choice = choose(pts)
         method, auto_reason, auto_noise = choice.method, choice.reason, choice.noise_level
-        denoise = choice.denoise if denoise is None else denoise
-        logger.info("auto: %s with %d denoising steps: %s", method, denoise, auto_reason)
-    denoise = 0 if denoise is None else denoise
+        schedule = choice.schedule if denoise is None else schedule
+        logger.info("auto: %s: %s", method, auto_reason)
+    n_steps = sum(steps for _, steps in schedule)
     if method == "powercrust" and holes == "keep":
         raise InputError("holes='keep' needs method 'crust' or 'cocone': the power crust's "
                          "surface bounds a solid and is always closed")
@@ -160,8 +164,6 @@ def reconstruct(
     threshold = check_range(noise_threshold, "noise_threshold", 0.0, low_open=True)
     check_choice(bad_pole_policy, "bad_pole_policy", POLICIES)
     check_range(max_angle_deg, "max_angle_deg", 0.0, 90.0, low_open=True)
-    if isinstance(denoise, bool) or int(denoise) != denoise or denoise < 0:
-        raise InputError(f"denoise must be an integer >= 0; got {denoise!r}")
     if merge_tolerance is not None:
         merge_tolerance = check_range(merge_tolerance, "merge_tolerance", 0.0, 1.0)
     small_pole_ratio = check_range(small_pole_ratio, "small_pole_ratio", 0.0)
@@ -170,17 +172,18 @@ def reconstruct(
     check_memory(len(pts), method)  # refuse before the work rather than be OOM-killed in it
 
     timer = StageTimer()
-    if denoise:
+    if schedule:
         original = pts
         with timer.stage("denoise"):
-            pts = denoise_points(pts, int(denoise))
-        logger.info("denoise: %d steps moved the samples by up to %.3g", denoise,
+            for k, steps in schedule:
+                pts = denoise_points(pts, steps, k=k)
+        logger.info("denoise: %d steps moved the samples by up to %.3g", n_steps,
                     float(np.linalg.norm(pts - original, axis=1).max()))
     if method == "powercrust":
         mesh = _power_crust_mesh(pts, threshold, bad_pole_policy, merge_tolerance,
                                  small_pole_ratio)
         mesh.diagnostics = mesh.diagnostics.replace(
-            denoise_steps=int(denoise) or None,
+            denoise_steps=n_steps or None,
             auto_reason=auto_reason,
             timings={**timer.timings, **mesh.diagnostics.timings},
         )
@@ -245,7 +248,7 @@ def reconstruct(
             and noise_level is None):
         with timer.stage("noise"):
             noise_level = estimate_noise(pts).relative
-    if noise_level is not None and noise_level > NOISY and not denoise and (
+    if noise_level is not None and noise_level > NOISY and not n_steps and (
             filter_name == "umbrella" and not topology_fields["is_watertight"]):
         warnings.append(
             f"the samples look noisy (local fits miss them by about {noise_level:.2f} x the "
@@ -267,13 +270,13 @@ def reconstruct(
         **filtered,
         **topology_fields,
         noise_level=noise_level,
-        denoise_steps=int(denoise) or None,
+        denoise_steps=n_steps or None,
         auto_reason=auto_reason,
         timings=dict(timer.timings),
         warnings=tuple(warnings),
     )
     mesh = Mesh(pts, faces, vertex_data=vertex_data, diagnostics=diagnostics)
-    return require_faces(frame.mesh_back(mesh, None if denoise else samples))
+    return require_faces(frame.mesh_back(mesh, None if n_steps else samples))
 
 
 def _power_crust_mesh(

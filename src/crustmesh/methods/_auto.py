@@ -30,10 +30,18 @@ NOISE_QUERIES = 20000
 #: shapes, 0.3 with 0.25%, 0.65 with 1% (48/16 ratio 0.9-1.15).
 FLOOR = 0.12
 SCALE_RATIO = 1.25
-#: (median relative noise up to, projection steps): more noise needs more steps to bring the
-#: samples within reach of the crust (measured on the built-in shapes with noise of 0.1-1% of
-#: the diagonal, `benchmarks/bench_noise.py`).
-DENOISE_STEPS = ((0.5, 2), (0.75, 4), (np.inf, 6))
+#: Median relative noise from which the first projections fit wider neighbourhoods.
+WIDE_NOISE = 0.5
+#: The 48-neighbour residual's 10th percentile (over the spacing) from which the noise exceeds
+#: the sample spacing, and 16 or 32 neighbours fit the noise itself rather than the surface.
+VERY_WIDE_NOISE = 0.9
+#: Projection schedules, as (neighbours, steps) pairs applied in order. Measured on 10k samples
+#: of the built-in shapes, five seeds (`benchmarks/bench_noise.py`): at noise of 0.5% of the
+#: diagonal, 32 then 16 neighbours closed 15 of 15 (16 alone, six steps: 15, but 2.2 x the
+#: largest distance); at 1%, 64 then 16 closed 14 of 15 (16 alone: 12); on 25k torus samples
+#: with noise 1.6 x the spacing, 64 then 16 gave genus 1 where 16 alone left 1,959 boundary
+#: edges.
+SCHEDULES = {"light": ((16, 2),), "wide": ((32, 2), (16, 2)), "very wide": ((64, 2), (16, 2))}
 
 
 @dataclass(frozen=True)
@@ -44,8 +52,8 @@ class Choice:
     ----------
     method : str
         "crust" (the only method `auto` picks today, see the module notes).
-    denoise : int
-        Projection steps applied first.
+    schedule : tuple of (int, int)
+        Projections applied first, as (neighbours, steps) pairs in order; empty for none.
     noise_level : float or None
         The measured relative noise (median fit residual over median spacing); None when not
         measured (49 samples or fewer, or mostly duplicates).
@@ -54,7 +62,7 @@ class Choice:
     """
 
     method: str
-    denoise: int
+    schedule: tuple[tuple[int, int], ...]
     noise_level: float | None
     reason: str
 
@@ -72,7 +80,7 @@ def choose(points: np.ndarray) -> Choice:
     Choice
     """
     if len(points) <= 48:
-        return Choice("crust", 0, None, f"{len(points)} samples: too few to measure noise")
+        return Choice("crust", (), None, f"{len(points)} samples: too few to measure noise")
     at = None
     if len(points) > NOISE_QUERIES:
         rng = np.random.default_rng(0)
@@ -80,7 +88,7 @@ def choose(points: np.ndarray) -> Choice:
     near = estimate_noise(points, at=at)
     spacing = float(np.median(near.spacing))
     if spacing == 0:
-        return Choice("crust", 0, None, "most samples are duplicates: noise not measured")
+        return Choice("crust", (), None, "most samples are duplicates: noise not measured")
     level = float(np.median(near.sigma)) / spacing
     floor = float(np.percentile(near.sigma, 10)) / spacing
     wide = float(np.percentile(estimate_noise(points, k=48, at=at).sigma, 10)) / spacing
@@ -89,8 +97,11 @@ def choose(points: np.ndarray) -> Choice:
                if floor < FLOOR else
                f"fit residuals grow with the neighbourhood ({wide:.2f} vs {level:.2f} x "
                "spacing): sharp edges or sparse parts, not noise")
-        return Choice("crust", 0, level, f"the samples look clean ({why})")
-    steps = next(steps for limit, steps in DENOISE_STEPS if level < limit)
-    return Choice("crust", steps, level,
+        return Choice("crust", (), level, f"the samples look clean ({why})")
+    kind = ("very wide" if wide >= VERY_WIDE_NOISE else
+            "wide" if level >= WIDE_NOISE else "light")
+    schedule = SCHEDULES[kind]
+    steps = ", then ".join(f"{n} with {k} neighbours" for k, n in schedule)
+    return Choice("crust", schedule, level,
                   f"the samples look noisy (noise {level:.2f} x spacing on every sample): "
-                  f"{steps} denoising steps first")
+                  f"denoising steps first, {steps}")
