@@ -73,9 +73,9 @@ def test_noisy_shapes_come_back_closed_with_the_true_topology(name, noise):
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, raises=AssertionError,
-                   reason="measured: 3 of 5 seeds come back with genus 2 or 3 (one also with a "
-                   "141-edge hole): at sigma = 1% of the diagonal the noise band reaches the "
-                   "next strand of the knot")
+                   reason="measured: all 5 seeds of 6,000 samples fail (holes of 20-429 edges, "
+                   "genus 0-3; 1 of 5 at 10,000 samples): at sigma = 1% of the diagonal the "
+                   "noise band is a third of the tube's radius")
 def test_the_knot_at_one_percent_noise():
     failures, _ = _failures("knot", 0.01)
     assert failures == []
