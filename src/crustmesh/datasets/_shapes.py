@@ -258,6 +258,7 @@ def knot(n: int = 20000, *, tube_radius: float = 0.4, noise: float = 0.0, rng=0)
     return KnotTube(tube_radius).sample(n, noise=noise, rng=rng)
 
 
+#: The built-in shapes by name (what `shape_by_name` and the CLI's ``--reference`` accept).
 SHAPES = {"sphere": Sphere, "torus": Torus, "knot": KnotTube}
 
 

@@ -18,6 +18,7 @@ from ._triangulation import Triangulation
 logger = logging.getLogger(__name__)
 
 Backend = Literal["auto", "cgal", "scipy"]
+#: The values of ``backend=``: "auto" (CGAL when built), "cgal", or SciPy's Qhull.
 BACKENDS = ("auto", "cgal", "scipy")
 #: What a machine needs to build crustmesh's native module (scripts/setup.sh installs it).
 BUILD_REQUIREMENTS = (

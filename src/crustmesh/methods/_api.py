@@ -21,6 +21,7 @@ from ..poles import POLICIES, compute_poles, flag_bad_poles
 
 logger = logging.getLogger(__name__)
 
+#: The values of `reconstruct`'s ``method=``.
 METHODS = ("crust", "cocone", "powercrust")
 #: Relative noise (`NoiseEstimate.relative`) above which an open crust gets a warning: the
 #: clean shared data measure at most 0.08 except at sharp edges and on the sparse knot.pts.

@@ -15,6 +15,7 @@ from ._voronoi import circumcentres, voronoi_incidences
 
 logger = logging.getLogger(__name__)
 
+#: The values of ``bad_pole_policy=``: the poles left out at a bad sample.
 POLICIES = ("second", "both")
 Policy = Literal["second", "both"]
 

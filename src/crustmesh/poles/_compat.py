@@ -24,6 +24,7 @@ from ._voronoi import circumcentres
 
 logger = logging.getLogger(__name__)
 
+#: The values of ``compat=``: count as the Power Crust program prints, or None (our poles).
 COMPAT = ("powercrust", None)
 Compat = Literal["powercrust"] | None
 

@@ -27,7 +27,7 @@ class Poles:
         Unit pole vector n+ (toward p+; the average outer hull normal on the hull). It
         approximates the unoriented surface normal. NaN for merged duplicates.
     radii : (N, 2) ndarray of float64
-        Polar radii |s p+| and |s p-|; inf for a pole at infinity, NaN when absent.
+        Polar radii ``|s p+|`` and ``|s p-|``; inf for a pole at infinity, NaN when absent.
     on_hull : (N,) ndarray of bool
         Samples on the convex hull (their Voronoi cell is unbounded).
     voronoi_vertices : (M, 3) ndarray of float64 or None

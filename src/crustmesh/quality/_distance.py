@@ -347,7 +347,7 @@ class DistanceReport:
     chamfer : float or None
         Mean of the two one-sided means.
     normal_consistency : float or None
-        Mean |cos| between the face normal at the mesh samples and the reference's normal at the
+        Mean ``|cos|`` between the face normal at the mesh samples and the reference's normal at the
         nearest reference point (1 = parallel). None when the reference has no normals.
     bbox_diagonal : float
         The normaliser.
