@@ -39,7 +39,7 @@ def toplevel_names():
         if info.name.startswith("_"):
             continue
         module = importlib.import_module(f"crustmesh.{info.name}")
-        for name in getattr(module, "__all__", ()):
+        for name in getattr(module, "__all__", None) or vars(module):
             alias = top.get(id(getattr(module, name, None)))
             if alias is not None:
                 names[f"{module.__name__}.{name}"] = alias
