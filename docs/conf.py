@@ -100,7 +100,7 @@ html_theme = "pydata_sphinx_theme"
 html_title = f"crustmesh {release}"
 html_theme_options = {
     "navbar_align": "left",
-    "header_links_before_dropdown": 5,
+    "header_links_before_dropdown": 4,
     "show_toc_level": 2,
     "secondary_sidebar_items": ["page-toc"],
 }
