@@ -22,7 +22,9 @@ from ._auto import choose
 
 logger = logging.getLogger(__name__)
 
+#: The values of `reconstruct`'s ``method=``.
 METHODS = ("auto", "crust", "cocone", "powercrust")
+#: The values of `reconstruct`'s ``holes=``.
 HOLES = ("fill", "keep")
 #: Relative noise (`NoiseEstimate.relative`) above which an open crust gets a warning: the
 #: clean shared data measure at most 0.08 except at sharp edges and on the sparse knot.pts.
