@@ -106,3 +106,80 @@ def test_crust_output_keeps_the_input_colours(tmp_path):
     np.testing.assert_array_equal(mesh.vertices, sample.points)
     np.testing.assert_array_equal(mesh.vertex_data["color"], colors)
     assert b"property uchar red" in out.read_bytes()[:2000]
+
+
+def _coloured_ply(path, points, colors, intensity):
+    """A binary PLY point cloud written by plyfile (not by crustmesh): x y z, colour, intensity."""
+    plyfile = pytest.importorskip("plyfile")
+    vertex = np.empty(len(points), [("x", "f8"), ("y", "f8"), ("z", "f8"), ("red", "u1"),
+                                    ("green", "u1"), ("blue", "u1"), ("intensity", "f4")])
+    for i, axis in enumerate("xyz"):
+        vertex[axis] = points[:, i]
+    for i, channel in enumerate(("red", "green", "blue")):
+        vertex[channel] = colors[:, i]
+    vertex["intensity"] = intensity
+    plyfile.PlyData([plyfile.PlyElement.describe(vertex, "vertex")]).write(str(path))
+
+
+def _colour_by_position(points, colors):
+    return {tuple(p): tuple(c) for p, c in zip(points.tolist(), colors.tolist(), strict=True)}
+
+
+@pytest.mark.parametrize("method", ["crust", "cocone"])
+def test_reconstruct_carries_point_data_through_to_the_written_ply(tmp_path, rng, method):
+    plyfile = pytest.importorskip("plyfile")
+    import crustmesh
+    from crustmesh.io import write_mesh
+
+    sample = datasets.sphere(1500, rng=5).points
+    points = np.concatenate([sample, sample[:20]])  # 20 exact duplicates, merged by the method
+    colors = rng.integers(0, 256, (len(points), 3)).astype(np.uint8)
+    colors[-20:] = colors[:20]
+    intensity = rng.random(len(points)).astype(np.float32)
+    source = tmp_path / "in.ply"
+    _coloured_ply(source, points, colors, intensity)
+    cloud = read_points(source)
+    mesh = crustmesh.reconstruct(cloud, method)
+    assert mesh.diagnostics.n_duplicates == 20
+    np.testing.assert_array_equal(mesh.vertex_data["color"], colors)
+    np.testing.assert_array_equal(mesh.vertex_data["intensity"], intensity)
+    out = tmp_path / "out.ply"
+    write_mesh(out, mesh)
+    vertex = plyfile.PlyData.read(str(out))["vertex"]
+    written = np.column_stack([vertex[a] for a in "xyz"])
+    used = np.unique(mesh.faces)
+    assert len(used) >= 0.99 * len(sample)
+    by_position = _colour_by_position(points, colors)
+    got = np.column_stack([vertex[c] for c in ("red", "green", "blue")])
+    assert got.dtype == np.uint8
+    for row in used:  # every vertex a face uses has the colour its input point had
+        assert tuple(got[row]) == by_position[tuple(written[row])]
+    np.testing.assert_array_equal(vertex["intensity"], intensity)
+
+
+def test_cli_reconstruct_keeps_colours_of_a_plyfile_cloud(tmp_path, rng):
+    plyfile = pytest.importorskip("plyfile")
+    points = datasets.torus(2000, rng=2).points
+    colors = rng.integers(0, 256, (len(points), 3)).astype(np.uint8)
+    source, out = tmp_path / "in.ply", tmp_path / "out.ply"
+    _coloured_ply(source, points, colors, np.zeros(len(points), np.float32))
+    assert main(["-q", "reconstruct", str(source), "-o", str(out), "--method", "cocone"]) == 0
+    ply = plyfile.PlyData.read(str(out))
+    vertex, faces = ply["vertex"], np.vstack(ply["face"]["vertex_indices"])
+    written = np.column_stack([vertex[a] for a in "xyz"])
+    got = np.column_stack([vertex[c] for c in ("red", "green", "blue")])
+    by_position = _colour_by_position(points, colors)
+    for row in np.unique(faces):
+        assert tuple(got[row]) == by_position[tuple(written[row])]
+
+
+def test_power_crust_drops_point_data(tmp_path, rng):
+    import crustmesh
+    from crustmesh.io import PointCloud
+
+    points = datasets.sphere(1000, rng=1).points
+    cloud = PointCloud(points, source="memory", format="npy",
+                       point_data={"color": np.zeros((1000, 3), np.uint8)})
+    mesh = crustmesh.reconstruct(cloud, "powercrust")
+    assert "color" not in mesh.vertex_data and mesh.n_faces > 0
+    assert "color" in crustmesh.reconstruct(cloud, "crust").vertex_data

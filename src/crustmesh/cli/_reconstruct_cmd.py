@@ -97,8 +97,7 @@ def run(args) -> int:
 
     check_outputs(args)
     cloud = read_points(args.input)
-    return reconstruct_and_write(cloud.points, args, source=str(args.input),
-                                 n_dropped=cloud.n_dropped, point_data=cloud.point_data)
+    return reconstruct_and_write(cloud, args, source=str(args.input), n_dropped=cloud.n_dropped)
 
 
 def check_outputs(args) -> None:
@@ -113,12 +112,11 @@ def check_outputs(args) -> None:
             check_writable(path, kind)
 
 
-def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0,
-                          point_data: dict | None = None) -> int:
+def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> int:
     """Reconstruct `points` with the options in `args`, write `args.output`, print a summary.
 
-    `point_data` (per-point attributes read with the points) is written with the mesh where
-    its vertices are the input points (the crust; not the power crust).
+    A `PointCloud`'s ``point_data`` reaches the mesh's ``vertex_data`` (crust and cocone) and
+    is written with it.
     """
     from .. import reconstruct
     from ..io import write_mesh
@@ -135,8 +133,6 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0,
         denoise=args.denoise,
         backend=args.backend,
     )
-    if point_data and args.method != "powercrust":
-        mesh.vertex_data.update({k: v for k, v in point_data.items() if k not in mesh.vertex_data})
     write_mesh(args.output, mesh)
     medial_axis = getattr(mesh, "medial_axis", None)
     if args.medial_axis is not None:

@@ -45,8 +45,12 @@ def reconstruct(
 
     Parameters
     ----------
-    points : (N, 3) array_like of float
-        Samples of a surface, in any units; exact duplicates are merged and counted.
+    points : (N, 3) array_like of float, or PointCloud
+        Samples of a surface, in any units; exact duplicates are merged and counted. A
+        `crustmesh.io.PointCloud` brings its ``point_data`` (colours, intensity, normals ...):
+        the crust and the cocone add it to ``vertex_data`` under the same names, row for row,
+        since their vertices are the input points (names the method itself uses are kept for
+        the method's values). The power crust's vertices are not input points: it drops them.
     method : {"crust", "cocone", "powercrust"}
         "crust": Delaunay triangles of samples and poles between samples (Amenta, Bern &
         Kamvysselis), the mesh's vertices are the input points. "cocone": the Delaunay
@@ -136,6 +140,7 @@ def reconstruct(
     (2000, True)
     """
     pts = as_points(points)
+    point_data = dict(getattr(points, "point_data", None) or {})
     frame = Frame.of(pts)  # work on O(1) coordinates; results are mapped back on return
     samples, pts = pts, frame.forward(pts)
     check_choice(method, "method", METHODS)
@@ -162,6 +167,9 @@ def reconstruct(
     if method == "powercrust":
         mesh = _power_crust_mesh(pts, threshold, bad_pole_policy, merge_tolerance,
                                  small_pole_ratio)
+        if point_data:
+            logger.info("powercrust: point_data %s dropped: its vertices are not the input "
+                        "points", sorted(point_data))
         mesh.diagnostics = mesh.diagnostics.replace(
             denoise_steps=int(denoise) or None,
             timings={**timer.timings, **mesh.diagnostics.timings},
@@ -204,6 +212,7 @@ def reconstruct(
     }
     if bad is not None:
         vertex_data.update(bad_pole=bad.bad, lfs_bound=bad.lfs_bound)
+    _add_point_data(vertex_data, point_data, len(pts))
     filtered: dict = {}
     if filter_name == "umbrella":
         from ..filtering import filter_crust
@@ -249,6 +258,20 @@ def reconstruct(
     )
     mesh = Mesh(pts, faces, vertex_data=vertex_data, diagnostics=diagnostics)
     return require_faces(frame.mesh_back(mesh, None if denoise else samples))
+
+
+def _add_point_data(vertex_data: dict, point_data: dict, n_points: int) -> None:
+    """Add the input's per-point attributes to `vertex_data`, whose rows are the input rows."""
+    for key, values in point_data.items():
+        values = np.asarray(values)
+        if len(values) != n_points:
+            raise InputError(
+                f"points.point_data[{key!r}] must have {n_points} rows; got {len(values)}"
+            )
+        if key in vertex_data:
+            logger.warning("point_data[%r] not kept: the mesh's own %r takes its place", key, key)
+            continue
+        vertex_data[key] = values
 
 
 def _power_crust_mesh(
