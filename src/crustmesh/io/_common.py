@@ -16,8 +16,6 @@ from ..errors import ReadError
 
 logger = logging.getLogger(__name__)
 
-_BOM = b"\xef\xbb\xbf"
-
 
 def read_bytes(path: Path) -> bytes:
     """Return the content of `path`; a missing file raises FileNotFoundError naming it."""
@@ -32,9 +30,12 @@ def read_bytes(path: Path) -> bytes:
         raise ReadError(f"{path}: cannot read: {exc}") from exc
 
 
-def strip_bom(data: bytes) -> bytes:
-    """Drop a UTF-8 byte-order mark (spreadsheet exports start with one)."""
-    return data[len(_BOM) :] if data.startswith(_BOM) else data
+def read_text(path: Path) -> bytes:
+    """`read_bytes` without a UTF-8 byte-order mark; a blank file is a ReadError."""
+    data = read_bytes(path).removeprefix(b"\xef\xbb\xbf")  # spreadsheet exports start with it
+    if not data.strip():
+        raise ReadError(f"{path}: empty file, no points")
+    return data
 
 
 _BLANK_FIRST = re.compile(rb"[ \t\r]*\n")
@@ -69,22 +70,14 @@ def loadtxt_fast(
         with warnings.catch_warnings():
             # "input contained no data": the caller reports an empty result in its own words.
             warnings.filterwarnings("ignore", message="loadtxt: input contained no data")
-            arr = np.loadtxt(
-                io.BytesIO(data),
-                dtype=dtype,
-                comments=comments,
-                delimiter=delimiter,
-                skiprows=skiprows,
-                usecols=None if usecols is None else tuple(usecols),
-                max_rows=max_rows,
-                ndmin=2,
-                encoding="utf-8",
-            )
+            return np.loadtxt(io.BytesIO(data), dtype=dtype, comments=comments,
+                              delimiter=delimiter, skiprows=skiprows, max_rows=max_rows,
+                              usecols=None if usecols is None else tuple(usecols), ndmin=2,
+                              encoding="utf-8")
     except (ValueError, TypeError, IndexError, OverflowError, UnicodeDecodeError,
             MemoryError) as exc:
         logger.debug("fast parse failed (%s); locating the error line by line", exc)
         return None
-    return arr
 
 
 def parse_number(token: str, path: Path, where: str) -> float:
@@ -101,29 +94,30 @@ def parse_number(token: str, path: Path, where: str) -> float:
     return value
 
 
-def parse_xyz_fields(fields: list[str], path: Path, lineno: int, line: str) -> list[float]:
-    """Parse the first three fields of a data line as coordinates, with line-numbered errors."""
+def parse_xyz_fields(fields: list[str], path: Path, lineno: int, line: str,
+                     where: str = "") -> list[float]:
+    """Parse the first three fields of a data line as coordinates, with line-numbered errors.
+
+    `where` is added to the line number in the messages (``", facet 3"``).
+    """
     if len(fields) < 3:
         raise ReadError(
             f"{path}: line {lineno}: expected at least 3 numbers (x y z), found "
             f"{len(fields)} field(s): {line.strip()!r}"
         )
-    return [parse_number(fields[c], path, f"line {lineno}, column {c + 1}") for c in range(3)]
+    return [parse_number(fields[c], path, f"line {lineno}{where}, column {c + 1}")
+            for c in range(3)]
 
 
 def parse_index(token: str, path: Path, where: str) -> int:
     """Parse one integer index with an error naming `where` and the token."""
     try:
-        return int(token)
-    except ValueError:
-        pass
-    try:
         value = float(token)
     except ValueError:
-        raise ReadError(f"{path}: {where}: {token!r} is not an integer index") from None
+        value = math.nan
     if not value.is_integer():
         raise ReadError(f"{path}: {where}: {token!r} is not an integer index")
-    return int(value)
+    return int(token) if token.lstrip("+-").isdigit() else int(value)
 
 
 def check_finite(
@@ -160,95 +154,22 @@ def fan_triangulate(counts: np.ndarray, flat: np.ndarray) -> np.ndarray:
     """
     counts = np.asarray(counts, dtype=np.int64)
     flat = np.asarray(flat, dtype=np.int64)
-    if counts.size == 0:
-        return np.zeros((0, 3), dtype=np.int64)
     if (counts == 3).all():
         return flat.reshape(-1, 3).copy()
-    starts = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
     n_tri = counts - 2
-    first = np.repeat(starts, n_tri)
+    first = np.repeat(np.cumsum(counts) - counts, n_tri)
     # k runs 1 .. n-2 within each polygon.
-    tri_starts = np.concatenate([[0], np.cumsum(n_tri)[:-1]]).astype(np.int64)
-    k = np.arange(int(n_tri.sum()), dtype=np.int64) - np.repeat(tri_starts, n_tri) + 1
+    k = np.arange(int(n_tri.sum())) - np.repeat(np.cumsum(n_tri) - n_tri, n_tri) + 1
     return np.column_stack([flat[first], flat[first + k], flat[first + k + 1]])
-
-
-def fan_uniform(corners: np.ndarray) -> np.ndarray:
-    """Fan-triangulate a (F, n) array of polygons that all have n >= 3 corners."""
-    corners = np.asarray(corners, dtype=np.int64)
-    n = corners.shape[1]
-    if n == 3:
-        return np.ascontiguousarray(corners)
-    k = np.arange(1, n - 1)
-    tris = np.stack(
-        [np.repeat(corners[:, :1], n - 2, axis=1), corners[:, k], corners[:, k + 1]], axis=2
-    )
-    return tris.reshape(-1, 3)
 
 
 def write_rows(fh, table: np.ndarray, fmt: str, chunk: int = 65536) -> None:
     """Write each row of a 2-D array as one line, ``fmt % tuple(row)``, in blocks.
 
     Formatting Python floats from ``tolist()`` is about twice as fast as `numpy.savetxt`, and
-    ``%.17g`` keeps float64 exact.
-
-    Parameters
-    ----------
-    fh : BinaryIO
-        Open output.
-    table : (R, C) ndarray
-        The rows.
-    fmt : str
-        A format with C conversions and no line break (one is appended).
+    ``%.17g`` keeps float64 exact. `fmt` has one conversion per column and no line break.
     """
     line = fmt + "\n"
     for start in range(0, len(table), chunk):
         rows = table[start:start + chunk].tolist()
         fh.write("".join([line % tuple(row) for row in rows]).encode("ascii"))
-
-
-def merge_duplicate_vertices(coords: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Index a triangle soup by merging identical coordinates, in order of first appearance.
-
-    Parameters
-    ----------
-    coords : (3 K, 3) ndarray of float
-        The corners of K triangles, three rows per triangle.
-
-    Returns
-    -------
-    vertices : (N, 3) ndarray of float64
-        Distinct coordinates, in the order they first appear (``-0.0`` counts as ``0.0``).
-    faces : (K, 3) ndarray of int64
-    """
-    coords = np.asarray(coords, dtype=np.float64).reshape(-1, 3) + 0.0  # folds -0.0 into 0.0
-    n = len(coords)
-    if n == 0:
-        return np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64)
-    # lexsort is stable, so the first row of each run of equal rows is its first appearance.
-    order = np.lexsort((coords[:, 2], coords[:, 1], coords[:, 0]))
-    ordered = coords[order]
-    starts = np.ones(n, dtype=bool)
-    starts[1:] = (ordered[1:] != ordered[:-1]).any(axis=1)
-    group = np.cumsum(starts) - 1
-    first = order[starts]
-    by_appearance = np.argsort(first, kind="stable")
-    rank = np.empty(len(first), dtype=np.int64)
-    rank[by_appearance] = np.arange(len(first))
-    inverse = np.empty(n, dtype=np.int64)
-    inverse[order] = rank[group]
-    vertices = np.ascontiguousarray(ordered[starts][by_appearance])
-    return vertices, inverse.reshape(-1, 3)
-
-
-def check_face_indices(faces: np.ndarray, n_vertices: int, path: Path, what: str = "face") -> None:
-    """Raise ReadError naming the first face with an index outside ``[0, n_vertices)``."""
-    if faces.size == 0:
-        return
-    bad = ((faces < 0) | (faces >= n_vertices)).any(axis=1)
-    if bad.any():
-        row = int(np.flatnonzero(bad)[0])
-        raise ReadError(
-            f"{path}: {what} {row} has vertex indices {faces[row].tolist()}, out of range for "
-            f"{n_vertices} vertices"
-        )

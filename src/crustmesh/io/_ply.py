@@ -5,20 +5,20 @@ with extra elements such as ``range_grid``), and for meshes the ``face`` element
 lists, fan-triangulated, and an ``edge`` element's vertex1, vertex2. Other vertex properties
 become ``vertex_data`` (``nx ny nz`` as ``"normal"``, ``red green blue [alpha]`` as ``"color"``,
 ``name_0 .. name_{k-1}`` as one (N, k) array ``"name"``); other scalar face properties become
-``Mesh.face_data``.
+``face_data``.
 
 plyfile parses the header and decodes whatever is irregular (lists of varying length, records
 spread over lines), with errors that name the element, record and property. Regular bodies
 take a vectorised path first, because plyfile loops in Python over ASCII records and over
-binary lists: binary elements whose lists all have one length are one `numpy.frombuffer`
-(plyfile's own memory-mapped read), and ASCII elements are one `numpy.loadtxt` each. Element
-counts are checked against the file size before anything is allocated.
+binary lists (and reads every element, where points need only the vertices): binary elements
+whose lists all have one length are one `numpy.frombuffer`, and ASCII elements one
+`numpy.loadtxt` each. Element counts are checked against the file size before anything is
+allocated. Writing is ours too: plyfile writes list properties one record at a time.
 """
 
 from __future__ import annotations
 
 import io
-import logging
 import re
 import warnings
 from pathlib import Path
@@ -37,15 +37,12 @@ from ._common import (
     read_bytes,
     write_rows,
 )
-from ._pointcloud import PointCloud
 from ._registry import register_reader, register_writer
-
-logger = logging.getLogger(__name__)
 
 _END_HEADER = re.compile(rb"^end_header[ \t]*(\r\n|\n|\r|$)", re.MULTILINE)
 
 
-class _ListData(NamedTuple):
+class _List(NamedTuple):
     """A list property of one element: `counts` items per record, concatenated in `flat`."""
 
     counts: np.ndarray
@@ -66,8 +63,7 @@ def _parse_header(data: bytes, path: Path) -> tuple[plyfile.PlyData, int, int]:
         raise ReadError(f"{path}: PLY header has no 'end_header' line")
     stream = io.BytesIO(data)
     try:
-        # PlyData.read's first step; the body is decoded below.
-        ply = plyfile.PlyData._parse_header(stream)
+        ply = plyfile.PlyData._parse_header(stream)  # PlyData.read's first step
     except plyfile.PlyHeaderParseError as exc:
         lines = data[: stream.tell()].decode("ascii", errors="replace").splitlines()
         got = lines[exc.line - 1].strip() if exc.line and exc.line <= len(lines) else ""
@@ -76,34 +72,27 @@ def _parse_header(data: bytes, path: Path) -> tuple[plyfile.PlyData, int, int]:
         raise ReadError(f"{path}: PLY header is not ASCII: {exc}") from None
     except ValueError as exc:  # plyfile's checks of the whole header: repeated names
         raise ReadError(f"{path}: invalid PLY header: {exc}") from None
-    n_lines = data[: stream.tell()].count(b"\n") or 1
     for element in ply.elements:
         if element.count < 0:
             raise ReadError(f"{path}: PLY element {element.name!r} has count {element.count}")
-        for prop in element.properties:
-            if _is_list(prop) and prop.len_dtype[0] == "f":
-                raise ReadError(
-                    f"{path}: list count type {str(prop).split()[2]!r} of property "
-                    f"{prop.name!r} of element {element.name!r} must be an integer type"
-                )
-    return ply, stream.tell(), n_lines
+        for prop in filter(_is_list, element.properties):
+            if prop.len_dtype[0] == "f":
+                raise ReadError(f"{path}: list count type {str(prop).split()[2]!r} of property "
+                                f"{prop.name!r} of element {element.name!r} must be an integer "
+                                "type")
+    return ply, stream.tell(), data[: stream.tell()].count(b"\n") or 1
 
 
 def _check_sizes(ply: plyfile.PlyData, available: int, path: Path) -> None:
     """Refuse element counts the body cannot hold, before anything is allocated for them."""
     remaining = available + 1 if ply.text else available  # the last line may lack its newline
     for element in ply.elements:
-        has_lists = any(_is_list(p) for p in element.properties)
-        if ply.text:  # a value and its separator take two characters at least
-            size = 2 * len(element.properties)
-        else:
-            size = sum(
-                np.dtype(p.len_dtype if _is_list(p) else p.val_dtype).itemsize
-                for p in element.properties
-            )
+        size = 2 * len(element.properties) if ply.text else sum(  # a value and a separator
+            np.dtype(p.len_dtype if _is_list(p) else p.val_dtype).itemsize
+            for p in element.properties)
         need = element.count * size
         if need > remaining:
-            least = "at least " if ply.text or has_lists else ""
+            least = "at least " if ply.text or any(map(_is_list, element.properties)) else ""
             raise ReadError(
                 f"{path}: truncated {'ASCII' if ply.text else 'binary'} PLY: element "
                 f"{element.name!r} declares {element.count} records of {least}{size} bytes "
@@ -113,16 +102,12 @@ def _check_sizes(ply: plyfile.PlyData, available: int, path: Path) -> None:
 
 
 def _empty(element: plyfile.PlyElement) -> dict:
-    return {
-        p.name: _ListData(np.zeros(0, np.int64), np.zeros(0, p.val_dtype))
-        if _is_list(p) else np.zeros(0, p.val_dtype)
-        for p in element.properties
-    }
+    return {p.name: _List(np.zeros(0, np.int64), np.zeros(0, p.val_dtype)) if _is_list(p)
+            else np.zeros(0, p.val_dtype) for p in element.properties}
 
 
-def _binary_fast(data: bytes, ply: plyfile.PlyData, offset: int, path: Path, upto: int):
+def _binary_fast(data: bytes, ply: plyfile.PlyData, offset: int, upto: int) -> dict | None:
     """Decode elements ``0 .. upto`` when their lists each have one length; else None."""
-    order = ply.byte_order
     result = {}
     for element in ply.elements[: upto + 1]:
         if element.count == 0:
@@ -130,37 +115,35 @@ def _binary_fast(data: bytes, ply: plyfile.PlyData, offset: int, path: Path, upt
             continue
         fields, pos = [], offset
         for prop in element.properties:
-            if _is_list(prop):
-                len_dtype = np.dtype(order + prop.len_dtype)
-                if pos + len_dtype.itemsize > len(data):
-                    return None
-                n = int(np.frombuffer(data, len_dtype, 1, pos)[0])
-                item = np.dtype(order + prop.val_dtype)
-                fields += [(prop.name + "\nlen", len_dtype), (prop.name, item, (max(n, 0),))]
-                pos += len_dtype.itemsize + max(n, 0) * item.itemsize
-            else:
-                fields.append((prop.name, order + prop.val_dtype))
-                pos += np.dtype(fields[-1][1]).itemsize
+            item = np.dtype(ply.byte_order + prop.val_dtype)
+            if not _is_list(prop):
+                fields.append((prop.name, item))
+                pos += item.itemsize
+                continue
+            len_dtype = np.dtype(ply.byte_order + prop.len_dtype)
+            if pos + len_dtype.itemsize > len(data):
+                return None
+            n = max(int(np.frombuffer(data, len_dtype, 1, pos)[0]), 0)
+            fields += [(prop.name + "\nlen", len_dtype), (prop.name, item, (n,))]
+            pos += len_dtype.itemsize + n * item.itemsize
         dtype = np.dtype(fields)
         if element.count * dtype.itemsize > len(data) - offset:
             return None  # lists of varying lengths may still fit: plyfile decides
         records = np.frombuffer(data, dtype, element.count, offset)
         values = {}
         for prop in element.properties:
+            values[prop.name] = records[prop.name]
             if _is_list(prop):
-                counts = records[prop.name + "\nlen"]
+                counts = records[prop.name + "\nlen"].astype(np.int64)
                 if (counts != counts[0]).any():
                     return None
-                flat = records[prop.name].reshape(-1)
-                values[prop.name] = _ListData(counts.astype(np.int64), flat)
-            else:
-                values[prop.name] = records[prop.name]
+                values[prop.name] = _List(counts, records[prop.name].reshape(-1))
         result[element.name] = values
         offset += element.count * dtype.itemsize
     return result
 
 
-def _ascii_fast(data: bytes, ply: plyfile.PlyData, offset: int, upto: int):
+def _ascii_fast(data: bytes, ply: plyfile.PlyData, offset: int, upto: int) -> dict | None:
     """Decode elements ``0 .. upto`` when each record is one line of one shape; else None."""
     body = data[offset:]
     if has_blank_line(body.rstrip()):
@@ -172,39 +155,27 @@ def _ascii_fast(data: bytes, ply: plyfile.PlyData, offset: int, upto: int):
             continue
         table = loadtxt_fast(body, usecols=None, comments=None, skiprows=line,
                              max_rows=element.count)
-        if table is None or table.shape[0] != element.count:
+        if table is None or len(table) != element.count:
             return None
-        values = _split_table(table, element)
-        if values is None:
+        values, col = {}, 0
+        for prop in element.properties:
+            if col >= table.shape[1]:
+                return None
+            if not _is_list(prop):
+                values[prop.name] = _cast(table[:, col], prop.val_dtype)
+                col += 1
+                continue
+            counts, n = table[:, col], int(table[0, col])
+            if (counts != n).any() or n < 0 or col + 1 + n > table.shape[1]:
+                return None
+            flat = _cast(table[:, col + 1 : col + 1 + n].reshape(-1), prop.val_dtype)
+            values[prop.name] = None if flat is None else _List(counts.astype(np.int64), flat)
+            col += 1 + n
+        if col != table.shape[1] or any(v is None for v in values.values()):
             return None
         result[element.name] = values
         line += element.count
     return result
-
-
-def _split_table(table: np.ndarray, element: plyfile.PlyElement):
-    values: dict[str, np.ndarray | _ListData] = {}
-    col = 0
-    for prop in element.properties:
-        if col >= table.shape[1]:
-            return None
-        if _is_list(prop):
-            counts = table[:, col]
-            n = counts[0]
-            if not (counts == n).all() or n < 0 or n != int(n):
-                return None
-            items = table[:, col + 1 : col + 1 + int(n)]
-            if items.shape[1] != n:
-                return None
-            flat = _cast(items.reshape(-1), prop.val_dtype)
-            values[prop.name] = None if flat is None else _ListData(counts.astype(np.int64), flat)
-            col += 1 + int(n)
-        else:
-            values[prop.name] = _cast(table[:, col], prop.val_dtype)
-            col += 1
-    if col != table.shape[1] or any(v is None for v in values.values()):
-        return None
-    return values
 
 
 def _cast(values: np.ndarray, code: str) -> np.ndarray | None:
@@ -217,7 +188,7 @@ def _cast(values: np.ndarray, code: str) -> np.ndarray | None:
     return values.astype(code)
 
 
-def _plyfile_read(data: bytes, ply: plyfile.PlyData, path: Path, n_lines: int):
+def _plyfile_read(data: bytes, ply: plyfile.PlyData, path: Path, n_lines: int) -> dict:
     """Decode the whole body with plyfile; translate its errors into ReadErrors."""
     try:
         with warnings.catch_warnings():
@@ -233,9 +204,9 @@ def _plyfile_read(data: bytes, ply: plyfile.PlyData, path: Path, n_lines: int):
         for prop in element.properties:
             column = element.data[prop.name]
             if _is_list(prop):
-                counts = np.fromiter((len(v) for v in column), np.int64, len(column))
-                flat = (np.concatenate(list(column)) if len(column) else np.zeros(0))
-                values[prop.name] = _ListData(counts, flat.astype(prop.val_dtype))
+                counts = np.fromiter(map(len, column), np.int64, len(column))
+                flat = np.concatenate(list(column)) if len(column) else np.zeros(0)
+                values[prop.name] = _List(counts, flat.astype(prop.val_dtype))
             else:
                 values[prop.name] = np.asarray(column)
         result[element.name] = values
@@ -243,7 +214,7 @@ def _plyfile_read(data: bytes, ply: plyfile.PlyData, path: Path, n_lines: int):
 
 
 def _element_error(exc, data: bytes, ply: plyfile.PlyData, path: Path, n_lines: int):
-    """Build a ReadError naming the element, record, property and (ASCII) the line and value."""
+    """Build a ReadError naming the element, record, property and (ASCII) line and value."""
     element, row, prop = exc.element, exc.row, exc.prop
     if element is None or row is None:
         return ReadError(f"{path}: {exc}")
@@ -256,361 +227,219 @@ def _element_error(exc, data: bytes, ply: plyfile.PlyData, path: Path, n_lines: 
         f" property {prop.name!r}" if prop is not None else "")
     if not ply.text:
         return ReadError(f"{path}: {where}: {exc.message}")
-    names = [e.name for e in ply.elements]
-    lineno = n_lines + sum(e.count for e in ply.elements[: names.index(element.name)]) + row + 1
+    before = ply.elements[: [e.name for e in ply.elements].index(element.name)]
+    lineno = n_lines + sum(e.count for e in before) + row + 1
     lines = data.decode("ascii", errors="replace").splitlines()
     text = lines[lineno - 1].strip() if lineno <= len(lines) else ""
-    scalars = [p.name for p in element.properties if not _is_list(p)]
-    if exc.message == "malformed input" and prop is not None and scalars == [
-        p.name for p in element.properties
-    ]:
+    if (exc.message == "malformed input" and prop is not None
+            and not any(map(_is_list, element.properties))):
         tokens = text.split()
-        column = scalars.index(prop.name)
+        column = [p.name for p in element.properties].index(prop.name)
         if column < len(tokens):
             return ReadError(f"{path}: line {lineno}: {where}: {tokens[column]!r} is not a number")
     return ReadError(f"{path}: line {lineno}: {where}: {exc.message}: {text!r}")
 
 
-def _load(path: Path, need_faces: bool):
+def read_ply(path: Path, *, faces: bool = True) -> Mesh:
+    """Read a PLY mesh or point cloud: vertices and their other properties, faces, edges.
+
+    ``faces`` is (0, 3) without a ``face`` element (or with `faces` False); ``edges`` holds an
+    ``edge`` element's vertex1, vertex2.
+    """
     data = read_bytes(path)
     ply, offset, n_lines = _parse_header(data, path)
     names = [e.name for e in ply.elements]
     if "vertex" not in names:
         raise ReadError(
-            f"{path}: PLY file has no 'vertex' element (elements: {', '.join(names) or 'none'})"
-        )
+            f"{path}: PLY file has no 'vertex' element (elements: {', '.join(names) or 'none'})")
     vi = names.index("vertex")
     vertex = ply.elements[vi]
     for axis in "xyz":
         prop = next((p for p in vertex.properties if p.name == axis), None)
         if prop is None:
-            raise ReadError(
-                f"{path}: PLY element 'vertex' has no property {axis!r} "
-                f"(properties: {', '.join(p.name for p in vertex.properties)})"
-            )
+            raise ReadError(f"{path}: PLY element 'vertex' has no property {axis!r} "
+                            f"(properties: {', '.join(p.name for p in vertex.properties)})")
         if _is_list(prop):
             raise ReadError(f"{path}: PLY vertex property {axis!r} is a list, expected a scalar")
     if vertex.count == 0:
         raise ReadError(f"{path}: PLY element 'vertex' has 0 records, no points")
     _check_sizes(ply, len(data) - offset, path)
-    wanted = [vi] + [names.index(n) for n in ("face", "edge") if need_faces and n in names]
-    fast = _ascii_fast if ply.text else _binary_fast
-    args = (data, ply, offset, max(wanted)) if ply.text else (data, ply, offset, path, max(wanted))
-    elements = fast(*args)
+    upto = max([vi] + [names.index(n) for n in ("face", "edge") if faces and n in names])
+    elements = (_ascii_fast if ply.text else _binary_fast)(data, ply, offset, upto)
     if elements is None:
         elements = _plyfile_read(data, ply, path, n_lines)
-    values = elements["vertex"]
-    points = np.column_stack([np.asarray(values[a], dtype=np.float64) for a in "xyz"])
-    if ply.text:
-        first = n_lines + 1 + sum(e.count for e in ply.elements[:vi])
-        check_finite(points, path, lambda row: f"vertex {row} (line {first + row})")
-    else:
-        check_finite(points, path, lambda row: f"vertex {row}")
-    fmt = "ascii" if ply.text else "binary"
-    return fmt, elements, np.ascontiguousarray(points), "face" in names and need_faces
+    points = np.column_stack([np.asarray(elements["vertex"][a], np.float64) for a in "xyz"])
+    first = n_lines + 1 + sum(e.count for e in ply.elements[:vi])
+    check_finite(points, path, lambda row: f"vertex {row}" + (
+        f" (line {first + row})" if ply.text else ""))
+    mesh_faces, face_data = np.zeros((0, 3), np.int64), {}
+    if faces and "face" in names:
+        mesh_faces, face_data = _faces(elements["face"], len(points), path)
+    edges = _edges(elements.get("edge") if faces else None, len(points), path)
+    return Mesh(points, mesh_faces, vertex_data=_group_vertex_data(elements["vertex"]),
+                face_data=face_data, edges=edges)
 
 
-def read_ply_points(path: Path) -> PointCloud:
-    """Read the x, y, z of the ``vertex`` element of a PLY file, and its other properties.
-
-    Parameters
-    ----------
-    path : Path
-        The file.
-
-    Returns
-    -------
-    PointCloud
-        ``point_data`` holds the other vertex properties (``"color"`` (N, 3 or 4) uint8,
-        ``"normal"`` (N, 3), scalars such as ``"intensity"`` (N,)).
-    """
-    fmt, elements, points, _ = _load(path, need_faces=False)
-    logger.debug("%s: %s PLY, %d vertices", path, fmt, len(points))
-    return PointCloud(points, source=str(path), format="ply", n_rows=len(points),
-                      point_data=_group_vertex_data(elements["vertex"]))
+def _faces(values: dict, n_points: int, path: Path) -> tuple[np.ndarray, dict]:
+    """Fan-triangulated ``face`` lists and the scalar face properties, repeated per triangle."""
+    lists = [n for n, v in values.items() if isinstance(v, _List)]
+    key = next((n for n in ("vertex_indices", "vertex_index") if n in lists),
+               lists[0] if len(lists) == 1 else None)
+    if key is None:
+        raise ReadError(f"{path}: PLY element 'face' has no 'vertex_indices' list property "
+                        f"(properties: {', '.join(values)})")
+    counts, corners = values[key].counts, values[key].flat.astype(np.int64)
+    if (counts < 3).any():
+        row = int(np.flatnonzero(counts < 3)[0])
+        raise ReadError(f"{path}: PLY face {row} has {int(counts[row])} vertices; a face needs "
+                        "at least 3")
+    outside = (corners < 0) | (corners >= n_points)
+    if outside.any():
+        bad = int(np.repeat(np.arange(len(counts)), counts)[np.flatnonzero(outside)[0]])
+        start = int(counts[:bad].sum())
+        raise ReadError(f"{path}: PLY face {bad} has vertex indices "
+                        f"{corners[start : start + int(counts[bad])].tolist()}, out of range "
+                        f"for {n_points} vertices")
+    face_data = {n: np.repeat(v, counts - 2) for n, v in values.items() if n not in lists}
+    return fan_triangulate(counts, corners), face_data
 
 
 def _group_vertex_data(values: dict) -> dict[str, np.ndarray]:
-    names = [n for n, v in values.items() if n not in ("x", "y", "z") and isinstance(v, np.ndarray)]
+    """Vertex properties but x, y, z; normals, colours and ``name_0 .. name_{k-1}`` grouped."""
+    names = [n for n, v in values.items() if n not in ("x", "y", "z")
+             and not isinstance(v, _List)]
+    groups = {"normal": ["nx", "ny", "nz"],
+              "color": ["red", "green", "blue"] + ["alpha"] * ("alpha" in names)}
+    for name in names:
+        stem = name[:-2]
+        if name.endswith("_0") and stem not in names:
+            index = sorted(int(n[len(stem) + 1:]) for n in names
+                           if re.fullmatch(rf"{re.escape(stem)}_\d+", n))
+            if len(index) > 1 and index == list(range(len(index))):
+                groups.setdefault(stem, [f"{stem}_{i}" for i in index])
     out: dict[str, np.ndarray] = {}
     used: set[str] = set()
-
-    def take(key: str, group: list[str]) -> None:
-        out[key] = np.column_stack([np.asarray(values[g]) for g in group])
-        used.update(group)
-
-    if all(n in names for n in ("nx", "ny", "nz")):
-        take("normal", ["nx", "ny", "nz"])
-    rgb = ["red", "green", "blue"]
-    if all(n in names for n in rgb):
-        take("color", rgb + (["alpha"] if "alpha" in names else []))
-    # name_0, name_1, ... name_{k-1} back into one (N, k) array.
-    pattern = re.compile(r"^(.+)_(\d+)$")
-    stems: dict[str, list[int]] = {}
-    for n in names:
-        m = pattern.match(n)
-        if m and n not in used:
-            stems.setdefault(m.group(1), []).append(int(m.group(2)))
-    for stem, idx in stems.items():
-        if sorted(idx) == list(range(len(idx))) and len(idx) > 1 and stem not in names:
-            take(stem, [f"{stem}_{i}" for i in range(len(idx))])
-    for n in names:
-        if n not in used:
-            out[n] = np.array(values[n])
+    for key, group in groups.items():
+        if set(group) <= set(names) - used:
+            out[key] = np.column_stack([values[g] for g in group])
+            used.update(group)
+    out.update((n, values[n]) for n in names if n not in used)
     return {k: np.ascontiguousarray(v) for k, v in out.items()}
-
-
-def read_ply_mesh(path: Path) -> Mesh:
-    """Read a PLY mesh: vertices, fan-triangulated faces, extra vertex and face properties.
-
-    Parameters
-    ----------
-    path : Path
-        The file.
-
-    Returns
-    -------
-    Mesh
-        ``faces`` is (0, 3) when the file has no ``face`` element; ``edges`` holds an ``edge``
-        element's vertex1, vertex2.
-    """
-    fmt, elements, points, has_faces = _load(path, need_faces=True)
-    vertex_data = _group_vertex_data(elements["vertex"])
-    face_data: dict[str, np.ndarray] = {}
-    faces = np.zeros((0, 3), dtype=np.int64)
-    if has_faces:
-        face_values = elements["face"]
-        lists = [n for n, v in face_values.items() if isinstance(v, _ListData)]
-        key = next((n for n in ("vertex_indices", "vertex_index") if n in lists), None)
-        if key is None and len(lists) == 1:
-            key = lists[0]
-        if key is None:
-            raise ReadError(
-                f"{path}: PLY element 'face' has no 'vertex_indices' list property "
-                f"(properties: {', '.join(face_values)})"
-            )
-        lst = face_values[key]
-        if lst.counts.size and lst.counts.min() < 3:
-            row = int(np.flatnonzero(lst.counts < 3)[0])
-            raise ReadError(
-                f"{path}: PLY face {row} has {int(lst.counts[row])} vertices; a face needs at "
-                "least 3"
-            )
-        corners = lst.flat.astype(np.int64)
-        if corners.size and (corners.min() < 0 or corners.max() >= len(points)):
-            face_of = np.repeat(np.arange(len(lst.counts)), lst.counts)
-            bad = int(face_of[np.flatnonzero((corners < 0) | (corners >= len(points)))[0]])
-            start = int(lst.counts[:bad].sum())
-            raise ReadError(
-                f"{path}: PLY face {bad} has vertex indices "
-                f"{corners[start : start + int(lst.counts[bad])].tolist()}, out of range for "
-                f"{len(points)} vertices"
-            )
-        faces = fan_triangulate(lst.counts, corners)
-        per_triangle = lst.counts - 2  # face data repeats over the triangles of a polygon
-        for n, v in face_values.items():
-            if isinstance(v, np.ndarray):
-                face_data[n] = np.repeat(v, per_triangle)
-    edges = _edges(elements.get("edge"), len(points), path)
-    logger.debug("%s: %s PLY, %d vertices, %d faces, %d edges", path, fmt, len(points),
-                 len(faces), len(edges))
-    return Mesh(points, faces, vertex_data=vertex_data, face_data=face_data, edges=edges)
 
 
 def _edges(values: dict | None, n_points: int, path: Path) -> np.ndarray:
     """(E, 2) int64 rows of an ``edge`` element's vertex1, vertex2 ((0, 2) without one)."""
     if values is None:
         return np.zeros((0, 2), dtype=np.int64)
-    if not {"vertex1", "vertex2"} <= set(values) or any(
-        isinstance(values[k], _ListData) for k in ("vertex1", "vertex2")
-    ):
-        raise ReadError(
-            f"{path}: PLY element 'edge' needs scalar properties 'vertex1' and 'vertex2' "
-            f"(properties: {', '.join(values)})"
-        )
-    edges = np.column_stack([np.asarray(values[k]) for k in ("vertex1", "vertex2")])
+    if any(isinstance(values.get(k), (_List, type(None))) for k in ("vertex1", "vertex2")):
+        raise ReadError(f"{path}: PLY element 'edge' needs scalar properties 'vertex1' and "
+                        f"'vertex2' (properties: {', '.join(values)})")
+    edges = np.column_stack([values["vertex1"], values["vertex2"]])
     if not np.issubdtype(edges.dtype, np.integer):
         raise ReadError(f"{path}: PLY edge vertex indices must be integers; got {edges.dtype}")
     edges = edges.astype(np.int64)
-    outside = (edges < 0) | (edges >= n_points)
+    outside = ((edges < 0) | (edges >= n_points)).any(axis=1)
     if outside.any():
-        row = int(np.flatnonzero(outside.any(axis=1))[0])
-        raise ReadError(
-            f"{path}: PLY edge {row} has vertex indices {edges[row].tolist()}, out of range for "
-            f"{n_points} vertices"
-        )
+        row = int(np.flatnonzero(outside)[0])
+        raise ReadError(f"{path}: PLY edge {row} has vertex indices {edges[row].tolist()}, out "
+                        f"of range for {n_points} vertices")
     return edges
 
 
-# ----------------------------------------------------------------------------- writing
-
-_CODE_NAMES = {
-    "i1": "char",
-    "u1": "uchar",
-    "i2": "short",
-    "u2": "ushort",
-    "i4": "int",
-    "u4": "uint",
-    "f4": "float",
-    "f8": "double",
-}
+_CODE_NAMES = {"i1": "char", "u1": "uchar", "i2": "short", "u2": "ushort", "i4": "int",
+               "u4": "uint", "f4": "float", "f8": "double"}
 
 
 def _ply_code(values: np.ndarray) -> str | None:
-    kind = values.dtype.kind
-    if kind == "b":
-        return "u1"
-    if kind == "f":
-        return "f4" if values.dtype.itemsize <= 4 else "f8"
-    if kind in "iu":
-        code = f"{kind}{values.dtype.itemsize}"
-        if code in _CODE_NAMES:
-            return code
-        # 64-bit integers: PLY has none; keep them as int32 when the values fit.
-        if values.size == 0 or (values.min() >= -(2**31) and values.max() < 2**31):
-            return "i4"
+    """Return the PLY type of `values` (64-bit integers as int when they fit), or None."""
+    kind, size = values.dtype.kind, values.dtype.itemsize
+    if kind in "bf":
+        return "u1" if kind == "b" else "f4" if size <= 4 else "f8"
+    if kind in "iu" and f"{kind}{size}" in _CODE_NAMES:
+        return f"{kind}{size}"
+    if kind in "iu" and (values.size == 0 or (values.min() >= -(2**31)
+                                              and values.max() < 2**31)):
+        return "i4"
     return None
 
 
 def _columns(data: dict, n_rows: int, what: str) -> list[tuple[str, str, np.ndarray]]:
-    """Flatten per-element arrays into named PLY scalar properties."""
+    """Per-element arrays as (name, PLY type, column) scalar properties; warns for the rest."""
     cols: list[tuple[str, str, np.ndarray]] = []
     taken = {"x", "y", "z", "vertex_indices"}
     for key, raw in data.items():
         values = np.asarray(raw)
         code = _ply_code(values)
-        if values.ndim not in (1, 2) or len(values) != n_rows or code is None:
-            warnings.warn(
-                f"{what}[{key!r}] not written to PLY: expected a ({n_rows},) or ({n_rows}, k) "
-                f"array of numbers, got shape {values.shape} dtype {values.dtype}",
-                CrustmeshWarning,
-                stacklevel=5,
-            )
-            continue
         stem = re.sub(r"\s+", "_", str(key))
-        if values.ndim == 1:
-            names = [stem]
-            values = values[:, None]
-        elif stem == "normal" and values.shape[1] == 3:
+        width = values.shape[1] if values.ndim == 2 else 1
+        names = [stem] if values.ndim == 1 else [f"{stem}_{i}" for i in range(width)]
+        if stem == "normal" and width == 3 and values.ndim == 2:
             names = ["nx", "ny", "nz"]
-        elif stem in ("color", "colour") and values.shape[1] in (3, 4) and code == "u1":
-            names = ["red", "green", "blue", "alpha"][: values.shape[1]]
-        else:
-            names = [f"{stem}_{i}" for i in range(values.shape[1])]
-        if taken.intersection(names):
-            warnings.warn(
-                f"{what}[{key!r}] not written to PLY: its property names {names} clash with others",
-                CrustmeshWarning,
-                stacklevel=5,
-            )
+        if stem in ("color", "colour") and width in (3, 4) and code == "u1":
+            names = ["red", "green", "blue", "alpha"][:width]
+        problem = (f"expected a ({n_rows},) or ({n_rows}, k) array of numbers, got shape "
+                   f"{values.shape} dtype {values.dtype}"
+                   if values.ndim not in (1, 2) or len(values) != n_rows or code is None else
+                   f"its property names {names} clash with others"
+                   if taken.intersection(names) else None)
+        if problem:
+            warnings.warn(f"{what}[{key!r}] not written to PLY: {problem}", CrustmeshWarning,
+                          stacklevel=5)
             continue
         taken.update(names)
-        for i, name in enumerate(names):
-            cols.append((name, code, values[:, i]))
+        cols += [(name, code, column) for name, column in zip(
+            names, values.reshape(n_rows, width).T, strict=True)]
     return cols
 
 
-def _write(
-    fh: BinaryIO,
-    vertices: np.ndarray,
-    faces: np.ndarray | None,
-    vertex_data: dict,
-    face_data: dict,
-    binary: bool,
-    edges: np.ndarray | None = None,
-) -> None:
-    vcols = [(a, "f8", vertices[:, i]) for i, a in enumerate("xyz")]
-    vcols += _columns(vertex_data, len(vertices), "vertex_data")
-    fcols: list[tuple[str, str, np.ndarray]] = []
+def _write(fh: BinaryIO, vertices: np.ndarray, faces: np.ndarray | None, vertex_data: dict,
+           face_data: dict, binary: bool, edges: np.ndarray | None = None) -> None:
+    elements = [("vertex", [(a, "f8", vertices[:, i]) for i, a in enumerate("xyz")]
+                 + _columns(vertex_data, len(vertices), "vertex_data"))]
     if faces is not None:
         if len(vertices) > 2**31 - 1:
             raise InputError(f"PLY int indices cannot address {len(vertices)} vertices")
-        fcols = _columns(face_data, len(faces), "face_data")
-    fmt = "binary_little_endian" if binary else "ascii"
-    lines = ["ply", f"format {fmt} 1.0", "comment written by crustmesh"]
-    lines.append(f"element vertex {len(vertices)}")
-    lines += [f"property {_CODE_NAMES[code]} {name}" for name, code, _ in vcols]
-    if faces is not None:
-        lines.append(f"element face {len(faces)}")
-        lines.append("property list uchar int vertex_indices")
-        lines += [f"property {_CODE_NAMES[code]} {name}" for name, code, _ in fcols]
-    ecols = []
+        elements.append(("face", [("n", "u1", np.full(len(faces), 3))]
+                         + [(f"v{i}", "i4", faces[:, i]) for i in range(3)]
+                         + _columns(face_data, len(faces), "face_data")))
     if edges is not None and len(edges):
-        ecols = [(f"vertex{i + 1}", "i4", edges[:, i]) for i in range(2)]
-        lines.append(f"element edge {len(edges)}")
-        lines += [f"property int {name}" for name, _, _ in ecols]
-    lines.append("end_header")
-    fh.write(("\n".join(lines) + "\n").encode("ascii"))
-    if binary:
-        _write_binary_block(fh, vcols, len(vertices))
-        if faces is not None:
-            cols = [("n", "u1", np.full(len(faces), 3))]
-            cols += [(f"v{i}", "i4", faces[:, i]) for i in range(3)] + fcols
-            _write_binary_block(fh, cols, len(faces))
-        if ecols:
-            _write_binary_block(fh, ecols, len(edges))
-    else:
-        _write_ascii_block(fh, vcols)
-        if faces is not None:
-            cols = [("n", "i4", np.full(len(faces), 3))]
-            cols += [(f"v{i}", "i4", faces[:, i]) for i in range(3)] + fcols
-            _write_ascii_block(fh, cols)
-        if ecols:
-            _write_ascii_block(fh, ecols)
-
-
-def _write_binary_block(fh: BinaryIO, cols: list, n: int) -> None:
-    dtype = np.dtype([(f"c{i}", "<" + code) for i, (_, code, _) in enumerate(cols)])
-    block = np.empty(n, dtype=dtype)
-    for i, (_, _, values) in enumerate(cols):
-        block[f"c{i}"] = values
-    fh.write(block.tobytes())
-
-
-def _write_ascii_block(fh: BinaryIO, cols: list) -> None:
-    if not cols or len(cols[0][2]) == 0:
-        return
-    table = np.column_stack([np.asarray(v, dtype=np.float64) for _, _, v in cols])
-    fmt = ["%.17g" if code == "f8" else "%.9g" if code == "f4" else "%d" for _, code, _ in cols]
-    write_rows(fh, table, " ".join(fmt))
+        elements.append(("edge", [(f"vertex{i + 1}", "i4", edges[:, i]) for i in range(2)]))
+    lines = ["ply", f"format {'binary_little_endian' if binary else 'ascii'} 1.0",
+             "comment written by crustmesh"]
+    for name, cols in elements:
+        lines.append(f"element {name} {len(cols[0][2])}")
+        if name == "face":
+            lines.append("property list uchar int vertex_indices")
+            cols = cols[4:]
+        lines += [f"property {_CODE_NAMES[code]} {prop}" for prop, code, _ in cols]
+    fh.write(("\n".join(lines) + "\nend_header\n").encode("ascii"))
+    for _, cols in elements:
+        if binary:
+            block = np.empty(len(cols[0][2]), [(f"c{i}", "<" + c[1]) for i, c in enumerate(cols)])
+            for i, (_, _, values) in enumerate(cols):
+                block[f"c{i}"] = values
+            fh.write(block.data)
+        else:
+            fmt = " ".join("%.17g" if c == "f8" else "%.9g" if c == "f4" else "%d"
+                           for _, c, _ in cols)
+            write_rows(fh, np.column_stack([v.astype(np.float64) for _, _, v in cols]), fmt)
 
 
 def write_ply_mesh(fh: BinaryIO, mesh, *, binary: bool = True) -> None:
     """Write a mesh as PLY: double x y z, extra vertex/face properties, int index lists.
 
-    Loose edges (``mesh.edges``) become an ``edge`` element of int vertex1, vertex2.
-
-    Parameters
-    ----------
-    fh : BinaryIO
-        Open output.
-    mesh : MeshArrays
-        Validated vertices, faces, vertex_data, face_data.
-    binary : bool
-        Binary little-endian if True, else ASCII (17 significant digits: exact).
+    Loose edges (``mesh.edges``) become an ``edge`` element of int vertex1, vertex2. ASCII
+    output has 17 significant digits (exact).
     """
     _write(fh, mesh.vertices, mesh.faces, mesh.vertex_data, mesh.face_data, binary, mesh.edges)
 
 
-def write_ply_points(
-    fh: BinaryIO, points: np.ndarray, *, binary: bool = True, point_data: dict | None = None
-) -> None:
-    """Write points as a PLY ``vertex`` element of double x y z and their attributes.
-
-    Parameters
-    ----------
-    fh : BinaryIO
-        Open output.
-    points : (N, 3) ndarray of float64
-        Coordinates.
-    binary : bool
-        Binary little-endian if True, else ASCII.
-    point_data : dict of str to (N,) or (N, k) ndarray, optional
-        Extra vertex properties, as for a mesh's ``vertex_data``.
-    """
+def write_ply_points(fh: BinaryIO, points: np.ndarray, *, binary: bool = True,
+                     point_data: dict | None = None) -> None:
+    """Write (N, 3) points as a PLY ``vertex`` element with `point_data` as its properties."""
     _write(fh, points, None, point_data or {}, {}, binary)
 
 
-register_reader(".ply", name="ply", points=read_ply_points, mesh=read_ply_mesh)
+register_reader(".ply", name="ply", mesh=read_ply)
 register_writer(".ply", name="ply", points=write_ply_points, mesh=write_ply_mesh,
                 point_data=True)

@@ -1,13 +1,12 @@
 """The one table of file formats: extension -> reader and writer functions.
 
 Each format module registers its functions when it is imported (``crustmesh.io`` imports them
-all). Extensions are matched case-insensitively, with the leading dot.
+all). Extensions are matched case-insensitively, with the leading dot. Contracts:
 
-Function contracts:
-
-- points reader: ``(path: Path, **options) -> PointCloud``; the accepted options are named at
+- points reader: ``(path: Path, **options) -> PointCloud``; its options are named at
   registration (only ``variable`` exists today).
-- mesh reader: ``(path: Path) -> Mesh``.
+- mesh reader: ``(path: Path, *, faces: bool = True) -> Mesh``; ``faces=False`` may skip the
+  faces. A format registered with a mesh reader only reads points through it.
 - points writer: ``(fh: BinaryIO, points: (N, 3) float64 ndarray, *, binary: bool) -> None``,
   plus ``point_data: dict`` when registered with ``point_data=True``.
 - mesh writer: ``(fh: BinaryIO, mesh: MeshArrays, *, binary: bool) -> None``.
@@ -25,33 +24,20 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError, ReadError, WriteError
+from ._pointcloud import PointCloud
 
-__all__ = [
-    "FormatEntry",
-    "check_writable",
-    "lookup",
-    "register_reader",
-    "register_writer",
-    "supported_extensions",
-]
+__all__ = ["check_writable", "lookup", "register_reader", "register_writer",
+           "supported_extensions"]
 
 _KINDS = ("read_points", "read_mesh", "write_points", "write_mesh")
 
 
 @dataclass
 class FormatEntry:
-    """The functions registered for one file extension.
+    """The functions registered for one extension (None where an operation is unsupported).
 
-    Attributes
-    ----------
-    name : str
-        Short format name reported as ``PointCloud.format`` (for example ``"ply"``).
-    read_points, read_mesh, write_points, write_mesh : callable or None
-        The registered functions; None where the format does not support the operation.
-    points_options : frozenset of str
-        Keyword options the points reader accepts (besides the path).
-    point_data : bool
-        Whether the points writer stores per-point attributes (``point_data=``).
+    ``name`` is reported as ``PointCloud.format``; ``points_options`` are the keyword options
+    the points reader takes; ``point_data`` says whether the points writer stores attributes.
     """
 
     name: str
@@ -66,26 +52,25 @@ class FormatEntry:
 _FORMATS: dict[str, FormatEntry] = {}
 
 
-def _normalise(extension: str) -> str:
-    ext = extension.strip().lower()
-    if not ext:
-        raise InputError("extension must be a non-empty string such as '.ply'; got ''")
-    return ext if ext.startswith(".") else "." + ext
+def _entries(extensions: str | Iterable[str], name: str | None) -> list[FormatEntry]:
+    found = []
+    for extension in [extensions] if isinstance(extensions, str) else extensions:
+        ext = extension.strip().lower()
+        if not ext:
+            raise InputError("extension must be a non-empty string such as '.ply'; got ''")
+        ext = ext if ext.startswith(".") else "." + ext
+        entry = _FORMATS.setdefault(ext, FormatEntry(name=name or ext[1:]))
+        entry.name = name or entry.name
+        found.append(entry)
+    return found
 
 
-def _entry(extension: str, name: str | None) -> FormatEntry:
-    ext = _normalise(extension)
-    entry = _FORMATS.get(ext)
-    if entry is None:
-        entry = FormatEntry(name=name or ext[1:])
-        _FORMATS[ext] = entry
-    elif name is not None:
-        entry.name = name
-    return entry
-
-
-def _as_list(extensions: str | Iterable[str]) -> list[str]:
-    return [extensions] if isinstance(extensions, str) else list(extensions)
+def _points_through(mesh_reader: Callable[..., Any], entry: FormatEntry) -> Callable[..., Any]:
+    def read(path: Path) -> PointCloud:
+        mesh = mesh_reader(path, faces=False)
+        return PointCloud(mesh.vertices, source=str(path), format=entry.name,
+                          point_data=mesh.vertex_data)
+    return read
 
 
 def register_reader(
@@ -105,19 +90,18 @@ def register_reader(
     name : str, optional
         Format name reported in ``PointCloud.format``. Default: the extension without its dot.
     points : callable, optional
-        ``(path, **options) -> PointCloud``.
+        ``(path, **options) -> PointCloud``. Default: the vertices `mesh` reads.
     mesh : callable, optional
-        ``(path) -> Mesh``.
+        ``(path, *, faces=True) -> Mesh``.
     options : iterable of str
         Keyword options `points` accepts, such as ``("variable",)``.
     """
-    for ext in _as_list(extensions):
-        entry = _entry(ext, name)
-        if points is not None:
-            entry.read_points = points
-            entry.points_options = frozenset(options)
+    for entry in _entries(extensions, name):
         if mesh is not None:
             entry.read_mesh = mesh
+        if points is not None or mesh is not None:
+            entry.read_points = points or _points_through(mesh, entry)
+            entry.points_options = frozenset(options)
 
 
 def register_writer(
@@ -143,11 +127,9 @@ def register_writer(
     point_data : bool
         `points` also takes ``point_data`` (a dict of per-point arrays) and stores it.
     """
-    for ext in _as_list(extensions):
-        entry = _entry(ext, name)
+    for entry in _entries(extensions, name):
         if points is not None:
-            entry.write_points = points
-            entry.point_data = point_data
+            entry.write_points, entry.point_data = points, point_data
         if mesh is not None:
             entry.write_mesh = mesh
 
@@ -165,45 +147,28 @@ def supported_extensions(kind: str) -> tuple[str, ...]:
     tuple of str
     """
     if kind not in _KINDS:
-        listed = ", ".join(repr(k) for k in _KINDS)
-        raise InputError(f"kind must be one of {listed}; got {kind!r}")
+        raise InputError(f"kind must be one of {', '.join(map(repr, _KINDS))}; got {kind!r}")
     return tuple(sorted(ext for ext, entry in _FORMATS.items() if getattr(entry, kind)))
 
 
 def lookup(path: Path, kind: str) -> tuple[FormatEntry, Callable[..., Any]]:
-    """Find the function for `kind` registered for the extension of `path`.
-
-    Parameters
-    ----------
-    path : Path
-        The file; only its suffix is used.
-    kind : {"read_points", "read_mesh", "write_points", "write_mesh"}
-        The operation.
-
-    Returns
-    -------
-    entry : FormatEntry
-    function : callable
+    """Return the entry and the function for `kind` registered for the suffix of `path`.
 
     Raises
     ------
-    ReadError
-        For a read of an extension with no such reader.
-    WriteError
-        For a write of an extension with no such writer.
+    ReadError or WriteError
+        If there is none (for a read or a write); the message lists the supported extensions.
     """
-    error = ReadError if kind.startswith("read") else WriteError
-    supported = ", ".join(supported_extensions(kind))
     ext = path.suffix.lower()
     entry = _FORMATS.get(ext)
     if entry is None or getattr(entry, kind) is None:
-        shown = repr(ext) if ext else "no extension"
         hint = ""
-        if entry is not None:
-            other = [k for k in _KINDS if k.startswith(kind[:4]) and getattr(entry, k)]
-            if other:
-                hint = f" ({ext} files are supported by {' and '.join(other)})"
-        raise error(f"{path}: {kind} does not support {shown}{hint}; supported: {supported}")
+        other = [k for k in _KINDS if entry and k.startswith(kind[:4]) and getattr(entry, k)]
+        if other:
+            hint = f" ({ext} files are supported by {' and '.join(other)})"
+        error = ReadError if kind.startswith("read") else WriteError
+        raise error(f"{path}: {kind} does not support {repr(ext) if ext else 'no extension'}"
+                    f"{hint}; supported: {', '.join(supported_extensions(kind))}")
     return entry, getattr(entry, kind)
 
 
