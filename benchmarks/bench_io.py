@@ -1,6 +1,6 @@
 """Reading and writing large files with the installed `crustmesh.io`.
 
-Usage: python benchmarks/bench_io.py [--size 1M] [--repeats 3]
+Usage: python benchmarks/bench_io.py [--size 1M] [--repeats 3] [--libraries]
 
 Writes, in a temporary folder, N random points (with uchar colours) as binary PLY and as XYZ,
 and a mesh of N vertices and 2 N random triangles as ASCII PLY, binary PLY, binary STL, OFF and
@@ -8,6 +8,8 @@ OBJ, then reads each file back; prints the median seconds of `repeats` runs of e
 and checks that the file reads back as written. To compare two versions, run it with each
 one's interpreter (for example the main checkout's ``.venv/bin/python`` and this checkout's)
 and put the two tables side by side: the script imports whichever crustmesh is installed.
+With --libraries it also times meshio writing and reading the same STL, OFF and OBJ meshes
+(plain calls, no validation): the reason crustmesh keeps its own vectorised paths there.
 """
 
 from __future__ import annotations
@@ -39,6 +41,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--size", default="1M")
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--libraries", action="store_true", help="also time meshio")
     args = parser.parse_args()
     (n,) = parse_sizes(args.size)
     rng = np.random.default_rng(0)
@@ -50,7 +53,8 @@ def main() -> None:
     colors = rng.integers(0, 256, (n, 3)).astype(np.uint8)
     print(f"crustmesh {crustmesh.__version__} from {Path(crustmesh.__file__).parent}")
     print(f"{n} points / vertices, {len(faces)} triangles; median of {args.repeats} runs")
-    print(f"{'case':<18} {'write s':>8} {'read s':>8}")
+    print(f"{'case':<18} {'write s':>8} {'read s':>8}"
+          + (f" {'meshio write':>12} {'meshio read':>11}" if args.libraries else ""))
     with tempfile.TemporaryDirectory() as tmp:
         for label, name, binary, is_mesh in CASES:
             path = Path(tmp) / name
@@ -68,7 +72,18 @@ def main() -> None:
             if not np.array_equal(got, vertices) or (
                     is_mesh and not np.array_equal(back.vertices[back.faces], vertices[faces])):
                 raise SystemExit(f"{label}: {path.name} does not read back as written")
-            print(f"{label:<18} {write_s:>8.2f} {read_s:>8.2f}", flush=True)
+            extra = ""
+            if args.libraries and path.suffix in (".stl", ".off", ".obj"):
+                import meshio
+
+                theirs = meshio.Mesh(vertices, [("triangle", faces)])
+                other = Path(tmp) / f"meshio{path.suffix}"
+                options = {"binary": True} if path.suffix == ".stl" else {}
+                write_m = median_time(partial(meshio.write, other, theirs, **options), args.repeats)
+                read_m = median_time(partial(meshio.read, path), args.repeats)
+                extra = f" {write_m:>12.2f} {read_m:>11.2f}"
+                other.unlink()
+            print(f"{label:<18} {write_s:>8.2f} {read_s:>8.2f}{extra}", flush=True)
             path.unlink()
 
 
