@@ -16,7 +16,7 @@ can be added with `register_reader` / `register_writer`.
 from __future__ import annotations
 
 # Each format module registers itself on import.
-from . import _las, _mat, _npy, _obj, _off, _pcd, _ply, _stl, _xyz  # noqa: F401
+from . import _arrays, _las, _obj, _off, _pcd, _ply, _stl, _xyz  # noqa: F401
 from ._api import MeshArrays, read_mesh, read_points, write_mesh, write_points
 from ._atomic import atomic_output, write_text_atomic
 from ._las import LasBackendError
