@@ -183,3 +183,19 @@ def test_power_crust_drops_point_data(tmp_path, rng):
     mesh = crustmesh.reconstruct(cloud, "powercrust")
     assert "color" not in mesh.vertex_data and mesh.n_faces > 0
     assert "color" in crustmesh.reconstruct(cloud, "crust").vertex_data
+
+
+def test_point_data_of_the_wrong_length_is_refused():
+    import crustmesh
+    from crustmesh.errors import InputError
+
+    class Cloud:  # any object with (N, 3) points and a point_data dict, such as a PointCloud
+        def __init__(self, points, point_data):
+            self.points, self.point_data = points, point_data
+
+        def __array__(self, dtype=None, copy=None):
+            return self.points
+
+    points = datasets.sphere(500, rng=4).points
+    with pytest.raises(InputError, match=r"point_data\['color'\] must have 500 rows; got 3"):
+        crustmesh.reconstruct(Cloud(points, {"color": np.zeros((3, 3), np.uint8)}))

@@ -140,7 +140,7 @@ def reconstruct(
     (2000, True)
     """
     pts = as_points(points)
-    point_data = dict(getattr(points, "point_data", None) or {})
+    point_data = _point_data_of(points, len(pts))
     frame = Frame.of(pts)  # work on O(1) coordinates; results are mapped back on return
     samples, pts = pts, frame.forward(pts)
     check_choice(method, "method", METHODS)
@@ -212,7 +212,11 @@ def reconstruct(
     }
     if bad is not None:
         vertex_data.update(bad_pole=bad.bad, lfs_bound=bad.lfs_bound)
-    _add_point_data(vertex_data, point_data, len(pts))
+    for key, values in point_data.items():
+        if key in vertex_data:
+            logger.warning("point_data[%r] not kept: the mesh's own %r takes its place", key, key)
+        else:
+            vertex_data[key] = values
     filtered: dict = {}
     if filter_name == "umbrella":
         from ..filtering import filter_crust
@@ -260,18 +264,14 @@ def reconstruct(
     return require_faces(frame.mesh_back(mesh, None if denoise else samples))
 
 
-def _add_point_data(vertex_data: dict, point_data: dict, n_points: int) -> None:
-    """Add the input's per-point attributes to `vertex_data`, whose rows are the input rows."""
+def _point_data_of(points, n_points: int) -> dict[str, np.ndarray]:
+    """Return the per-point attributes `points` carries (a PointCloud's), checked row for row."""
+    point_data = {k: np.asarray(v) for k, v in (getattr(points, "point_data", None) or {}).items()}
     for key, values in point_data.items():
-        values = np.asarray(values)
-        if len(values) != n_points:
-            raise InputError(
-                f"points.point_data[{key!r}] must have {n_points} rows; got {len(values)}"
-            )
-        if key in vertex_data:
-            logger.warning("point_data[%r] not kept: the mesh's own %r takes its place", key, key)
-            continue
-        vertex_data[key] = values
+        if values.ndim == 0 or len(values) != n_points:
+            raise InputError(f"points.point_data[{key!r}] must have {n_points} rows; got "
+                             f"{len(values) if values.ndim else 'a scalar'}")
+    return point_data
 
 
 def _power_crust_mesh(
