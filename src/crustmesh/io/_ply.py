@@ -37,6 +37,7 @@ from ._common import (
     read_bytes,
     write_rows,
 )
+from ._pointcloud import PointCloud
 from ._registry import register_reader, register_writer
 
 _END_HEADER = re.compile(rb"^end_header[ \t]*(\r\n|\n|\r|$)", re.MULTILINE)
@@ -246,6 +247,18 @@ def read_ply(path: Path, *, faces: bool = True) -> Mesh:
     ``faces`` is (0, 3) without a ``face`` element (or with `faces` False); ``edges`` holds an
     ``edge`` element's vertex1, vertex2.
     """
+    points, mesh_faces, vertex_data, face_data, edges = _load(path, faces)
+    return Mesh(points, mesh_faces, vertex_data=vertex_data, face_data=face_data, edges=edges)
+
+
+def read_ply_points(path: Path) -> PointCloud:
+    """Read the ``vertex`` element of a PLY file (without building a Mesh)."""
+    points, _, vertex_data, _, _ = _load(path, False)
+    return PointCloud(np.ascontiguousarray(points), source=str(path), format="ply",
+                      point_data=vertex_data)
+
+
+def _load(path: Path, faces: bool) -> tuple:
     data = read_bytes(path)
     ply, offset, n_lines = _parse_header(data, path)
     names = [e.name for e in ply.elements]
@@ -276,8 +289,7 @@ def read_ply(path: Path, *, faces: bool = True) -> Mesh:
     if faces and "face" in names:
         mesh_faces, face_data = _faces(elements["face"], len(points), path)
     edges = _edges(elements.get("edge") if faces else None, len(points), path)
-    return Mesh(points, mesh_faces, vertex_data=_group_vertex_data(elements["vertex"]),
-                face_data=face_data, edges=edges)
+    return points, mesh_faces, _group_vertex_data(elements["vertex"]), face_data, edges
 
 
 def _faces(values: dict, n_points: int, path: Path) -> tuple[np.ndarray, dict]:
@@ -440,6 +452,6 @@ def write_ply_points(fh: BinaryIO, points: np.ndarray, *, binary: bool = True,
     _write(fh, points, None, point_data or {}, {}, binary)
 
 
-register_reader(".ply", name="ply", mesh=read_ply)
+register_reader(".ply", name="ply", points=read_ply_points, mesh=read_ply)
 register_writer(".ply", name="ply", points=write_ply_points, mesh=write_ply_mesh,
                 point_data=True)
