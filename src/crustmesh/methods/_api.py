@@ -50,8 +50,12 @@ def reconstruct(
 
     Parameters
     ----------
-    points : (N, 3) array_like of float
-        Samples of a surface, in any units; exact duplicates are merged and counted.
+    points : (N, 3) array_like of float, or PointCloud
+        Samples of a surface, in any units; exact duplicates are merged and counted. A
+        `crustmesh.io.PointCloud` brings its ``point_data`` (colours, intensity, normals ...):
+        the crust and the cocone add it to ``vertex_data`` under the same names, row for row,
+        since their vertices are the input points (names the method itself uses are kept for
+        the method's values). The power crust's vertices are not input points: it drops them.
     method : {"auto", "crust", "cocone", "powercrust"}
         "auto" measures the noise of the samples against their spacing and chooses the method
         and its options (`crustmesh.methods.choose`; the choice and the reason are in
@@ -144,6 +148,7 @@ def reconstruct(
     (2000, True)
     """
     pts = as_points(points)
+    point_data = _point_data_of(points, len(pts))
     frame = Frame.of(pts)  # work on O(1) coordinates; results are mapped back on return
     samples, pts = pts, frame.forward(pts)
     check_choice(method, "method", METHODS)
@@ -184,6 +189,9 @@ def reconstruct(
     if method == "powercrust":
         mesh = _power_crust_mesh(pts, threshold, bad_pole_policy, merge_tolerance,
                                  small_pole_ratio)
+        if point_data:
+            logger.info("powercrust: point_data %s dropped: its vertices are not the input "
+                        "points", sorted(point_data))
         mesh.diagnostics = mesh.diagnostics.replace(
             denoise_steps=n_steps or None,
             auto_reason=auto_reason,
@@ -227,6 +235,11 @@ def reconstruct(
     }
     if bad is not None:
         vertex_data.update(bad_pole=bad.bad, lfs_bound=bad.lfs_bound)
+    for key, values in point_data.items():
+        if key in vertex_data:
+            logger.warning("point_data[%r] not kept: the mesh's own %r takes its place", key, key)
+        else:
+            vertex_data[key] = values
     filtered: dict = {}
     if filter_name == "umbrella":
         from ..filtering import filter_crust
@@ -279,6 +292,16 @@ def reconstruct(
     )
     mesh = Mesh(pts, faces, vertex_data=vertex_data, diagnostics=diagnostics)
     return require_faces(frame.mesh_back(mesh, None if n_steps else samples))
+
+
+def _point_data_of(points, n_points: int) -> dict[str, np.ndarray]:
+    """Return the per-point attributes `points` carries (a PointCloud's), checked row for row."""
+    point_data = {k: np.asarray(v) for k, v in (getattr(points, "point_data", None) or {}).items()}
+    for key, values in point_data.items():
+        if values.ndim == 0 or len(values) != n_points:
+            raise InputError(f"points.point_data[{key!r}] must have {n_points} rows; got "
+                             f"{len(values) if values.ndim else 'a scalar'}")
+    return point_data
 
 
 def _power_crust_mesh(
