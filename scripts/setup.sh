@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets up crustmesh on a fresh Debian/Ubuntu machine: system packages, a virtual environment in
 # .venv and the package built from this checkout. With --test it adds what the tests need
-# (pytest, hypothesis, ruff, matplotlib, laspy and headless Chromium for the report's browser test).
+# (pytest, hypothesis, ruff, matplotlib, the interop libraries Open3D, trimesh, PyVista, pandas
+# and laspy, and headless Chromium for the report's browser test).
 # python-lzf (compressed PCD) builds from source with g++ and python3-dev where it has no wheel.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,7 +14,9 @@ sudo=""
 [ "$(id -u)" -ne 0 ] && sudo="sudo"
 packages=(g++ cmake make libcgal-dev libtbb-dev libgmp-dev libmpfr-dev libboost-dev
           python3 python3-venv python3-dev)
-[ "$with_tests" -eq 1 ] && packages+=(chromium)
+# chromium: the report's browser test; libgl1 libegl1 libusb-1.0-0 libgomp1: what Open3D's
+# wheel links (the interop tests run against it).
+[ "$with_tests" -eq 1 ] && packages+=(chromium libgl1 libegl1 libusb-1.0-0 libgomp1)
 export DEBIAN_FRONTEND=noninteractive
 $sudo apt-get update -qq
 $sudo apt-get install -y -qq --no-install-recommends "${packages[@]}" >/dev/null

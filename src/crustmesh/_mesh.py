@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -64,6 +65,54 @@ class Mesh:
     def from_arrays(cls, vertices: ArrayLike, faces: ArrayLike) -> Mesh:
         """Build a mesh from bare arrays."""
         return cls(np.asarray(vertices), np.asarray(faces))
+
+    @classmethod
+    def from_trimesh(cls, mesh: Any) -> Mesh:
+        """Build a mesh from a ``trimesh.Trimesh``, keeping its per-vertex data.
+
+        See `crustmesh.interop.from_trimesh`.
+        """
+        from .interop import from_trimesh
+
+        return from_trimesh(mesh)
+
+    @classmethod
+    def from_open3d(cls, mesh: Any) -> Mesh:
+        """Build a mesh from an Open3D ``TriangleMesh``, keeping its vertex colours and normals.
+
+        See `crustmesh.interop.from_open3d`.
+        """
+        from .interop import from_open3d
+
+        return from_open3d(mesh)
+
+    @classmethod
+    def from_pyvista(cls, mesh: Any) -> Mesh:
+        """Build a mesh from a ``pyvista.PolyData``, keeping its point and cell arrays.
+
+        See `crustmesh.interop.from_pyvista`.
+        """
+        from .interop import from_pyvista
+
+        return from_pyvista(mesh)
+
+    def to_trimesh(self) -> Any:
+        """Return this mesh as a ``trimesh.Trimesh`` (`crustmesh.interop.to_trimesh`)."""
+        from .interop import to_trimesh
+
+        return to_trimesh(self)
+
+    def to_open3d(self) -> Any:
+        """Return this mesh as an Open3D ``TriangleMesh`` (`crustmesh.interop.to_open3d`)."""
+        from .interop import to_open3d
+
+        return to_open3d(self)
+
+    def to_pyvista(self) -> Any:
+        """Return this mesh as a ``pyvista.PolyData`` (`crustmesh.interop.to_pyvista`)."""
+        from .interop import to_pyvista
+
+        return to_pyvista(self)
 
     @property
     def n_vertices(self) -> int:

@@ -15,8 +15,9 @@ def as_points(points: ArrayLike, name: str = "points", min_rows: int = 1) -> np.
 
     Parameters
     ----------
-    points : (N, 3) array_like of float
-        Coordinates.
+    points : (N, 3) array_like of float, or a point cloud of a supported library
+        Coordinates; Open3D, trimesh, PyVista, laspy and pandas objects give theirs
+        (`crustmesh.interop`).
     name : str
         Parameter name used in error messages.
     min_rows : int
@@ -31,8 +32,14 @@ def as_points(points: ArrayLike, name: str = "points", min_rows: int = 1) -> np.
     TypeError
         If the values are not numbers.
     ValueError
-        If the shape is wrong or a coordinate is NaN or infinite.
+        If the shape is wrong, a coordinate is NaN or infinite, or a point cloud object lacks
+        its coordinates (the message names its type and what is missing).
     """
+    if not isinstance(points, np.ndarray):
+        from .interop import coordinates, is_foreign
+
+        if is_foreign(points):
+            points = coordinates(points, name)
     try:
         arr = np.asarray(points, dtype=np.float64)
     except (TypeError, ValueError) as exc:

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import interop
 from ..errors import BackendUnavailableError, ReadError
 from ._common import check_finite
 from ._pointcloud import PointCloud
@@ -75,20 +76,9 @@ def read_las(path: Path) -> PointCloud:
         raise ReadError(f"{path}: LAS file holds 0 points")
     check_finite(points, path, lambda row: f"point {row}")
     logger.debug("%s: %d LAS points", path, len(points))
+    # Every dimension but X, Y, Z; red, green, blue as one uint8 (N, 3) "color".
     return PointCloud(points, source=str(path), format=path.suffix.lower().lstrip("."),
-                      n_rows=len(points), point_data=_point_data(las))
-
-
-def _point_data(las) -> dict[str, np.ndarray]:
-    """Every LAS dimension but X, Y, Z; red, green, blue as one uint8 (N, 3) ``"color"``."""
-    names = list(las.point_format.dimension_names)
-    data = {n: np.ascontiguousarray(np.asarray(las[n])) for n in names
-            if n not in ("X", "Y", "Z", "red", "green", "blue")}
-    if {"red", "green", "blue"} <= set(names):
-        color = np.column_stack([np.asarray(las[c]) for c in ("red", "green", "blue")])
-        # LAS stores 16-bit colour; some writers put 8-bit values in it unscaled.
-        data["color"] = (color >> 8 if color.max(initial=0) > 255 else color).astype(np.uint8)
-    return data
+                      n_rows=len(points), point_data=interop.point_data(las))
 
 
 register_reader((".las", ".laz"), name="las", points=read_las)

@@ -8,6 +8,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .. import interop
 from .._diagnostics import Diagnostics, topology_fields
 from .._memory import check_memory
 from .._mesh import Mesh
@@ -45,8 +46,13 @@ def reconstruct(
 
     Parameters
     ----------
-    points : (N, 3) array_like of float
-        Samples of a surface, in any units; exact duplicates are merged and counted.
+    points : (N, 3) array_like of float, or a point cloud
+        Samples of a surface, in any units; exact duplicates are merged and counted. An Open3D,
+        trimesh, PyVista, laspy or pandas point cloud, or a `PointCloud` from `read_points`,
+        gives its coordinates, and its per-point attributes (colours, normals, intensity,
+        other columns: `crustmesh.interop.point_data`) become ``vertex_data`` of the crust and
+        the cocone (whose vertices are the input points) where crustmesh has no entry of that
+        name.
     method : {"crust", "cocone", "powercrust"}
         "crust": Delaunay triangles of samples and poles between samples (Amenta, Bern &
         Kamvysselis), the mesh's vertices are the input points. "cocone": the Delaunay
@@ -247,8 +253,12 @@ def reconstruct(
         timings=dict(timer.timings),
         warnings=tuple(warnings),
     )
-    mesh = Mesh(pts, faces, vertex_data=vertex_data, diagnostics=diagnostics)
-    return require_faces(frame.mesh_back(mesh, None if denoise else samples))
+    mesh = require_faces(Mesh(pts, faces, vertex_data=vertex_data, diagnostics=diagnostics))
+    frame.mesh_back(mesh, None if denoise else samples)
+    # After mapping back: the source's attributes are in its own units already.
+    for key, values in interop.point_data(points).items():
+        mesh.vertex_data.setdefault(key, values)
+    return mesh
 
 
 def _power_crust_mesh(
