@@ -1,13 +1,16 @@
 """crustmesh: watertight surface reconstruction from point clouds with Voronoi poles.
 
-The main entry point is `reconstruct`; `datasets` holds analytic test shapes.
+The main entry point is `reconstruct`; `normals` gives oriented normals of the samples,
+`interop` the conversions from and to Open3D, trimesh, PyVista, pandas and laspy, and
+`datasets` analytic test shapes.
 """
 
 from importlib.metadata import PackageNotFoundError, version
 
-from . import datasets, io
+from . import datasets, interop, io
 from ._diagnostics import Diagnostics
 from ._mesh import Mesh
+from ._normals import normals
 from .delaunay import Triangulation, delaunay_tetrahedra
 from .errors import (
     BackendUnavailableError,
@@ -46,6 +49,8 @@ __all__ = [
     "compute_poles",
     "datasets",
     "delaunay_tetrahedra",
+    "normals",
+    "interop",
     "io",
     "read_mesh",
     "read_points",

@@ -56,6 +56,7 @@ _SUBCOMMANDS = (
     "_reconstruct_cmd",
     "_demo_cmd",
     "_poles_cmd",
+    "_normals_cmd",
     "_quality_cmd",
     "_report_cmd",
     "_info_cmd",
