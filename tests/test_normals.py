@@ -60,6 +60,23 @@ def test_consistent_on_a_height_field():
     _consistent(crustmesh.normals(np.column_stack([xy, z])), truth)
 
 
+@pytest.mark.parametrize("method", ["crust", "cocone"])
+def test_a_real_range_scan_faces_its_scanner(shared_data, method):
+    # bun000.ply is one Stanford range scan of the bunny, taken from +z: the visible surface
+    # faces the scanner. Its crust has several open pieces, which the umbrella filter orients
+    # one by one (one of 382 vertices inward); normals() turns them to agree.
+    path = shared_data / "bun000.ply"
+    if not path.exists():
+        pytest.skip(f"{path} not found")
+    points = crustmesh.read_points(path).points
+    n = crustmesh.normals(points, method)
+    assert np.mean(n[:, 2] > 0) >= 0.995
+    from scipy.spatial import cKDTree
+
+    _, neighbours = cKDTree(points).query(points, k=10)
+    assert np.mean(np.einsum("ij,ikj->ik", n, n[neighbours[:, 1:]]) < 0) < 1e-3
+
+
 def test_samples_in_no_face_get_their_nearest_vertex_orientation():
     sample = datasets.torus(5000, rng=7)
     points = np.concatenate([sample.points, sample.points[:100]])  # duplicates join no face

@@ -1,16 +1,17 @@
 """`normals`: oriented unit normals of surface samples, from the reconstructed surface.
 
 A normal's direction is easy to estimate locally (the pole vector, a plane fit); its sign is
-not: orienting by propagation over a neighbour graph, as Open3D's
-``orient_normals_consistent_tangent_plane`` does, is slow and flips whole regions across thin
-parts. The reconstruction settles the sign globally instead: the umbrella filter's mesh is
-consistently oriented, each closed component outward, so every sample that is a mesh vertex
-takes the mesh's normal there. That normal (the angle-weighted average of the faces around the
-vertex) is also the more accurate direction: it measured closer to the true normals than the
-pole vectors on the built-in shapes, and unlike the pole vector of a convex-hull sample (the
-mean of its hull facets' normals) it stays right at the border of an open scan. Samples that are not
-vertices of any face keep their pole vector, turned to agree with the normal of the nearest
-mesh vertex (duplicates and hull samples take that normal as it is).
+not: propagating it over a neighbour graph, as Open3D's
+``orient_normals_consistent_tangent_plane`` does, is a global problem of its own. The
+reconstruction settles the sign instead: the umbrella filter's mesh is consistently oriented,
+each closed component outward, so every sample that is a mesh vertex takes the mesh's normal
+there. The filter orients open components one by one, so the smaller open ones are turned to
+agree with their neighbours. The mesh's normal (the angle-weighted average of the faces around
+the vertex) is also the more accurate direction: it measured closer to the true normals than
+the pole vectors on the built-in shapes, and unlike the pole vector of a convex-hull sample
+(the mean of its hull facets' normals) it stays right at the border of an open scan. Samples
+that are not vertices of any face keep their pole vector, turned to agree with the normal of
+the nearest mesh vertex (duplicates and hull samples take that normal as it is).
 """
 
 from __future__ import annotations
@@ -35,7 +36,7 @@ NORMAL_METHODS = ("crust", "cocone")
 
 def normals(
     points: ArrayLike,
-    method: Literal["crust", "cocone"] = "crust",
+    method: Literal["crust", "cocone"] = "cocone",
     *,
     backend: Literal["auto", "cgal", "scipy"] = "auto",
 ) -> np.ndarray:
@@ -49,17 +50,20 @@ def normals(
         not read.
     method : {"crust", "cocone"}
         The reconstruction that orients the normals (`reconstruct` with its umbrella filter).
-        "cocone" takes about half the time. Default: "crust".
+        The cocone takes about half the crust's time, and its normals measured as outward and
+        within a fraction of a degree as the crust's on the built-in shapes; the crust is the
+        stronger reconstruction at sharp creases. Default: "cocone".
     backend : {"auto", "cgal", "scipy"}
         Delaunay backend, as for `reconstruct`. Default: "auto".
 
     Returns
     -------
     (N, 3) ndarray of float64
-        One unit normal per input row. On a closed surface they point out of the solid; on an
-        open scan they agree with each other across every connected piece of the mesh, and
-        each piece points to the side from which a ray from +x first meets it (the umbrella
-        filter's rule), the outside for a piece of a closed surface.
+        One unit normal per input row. On a closed surface they point out of the solid. On an
+        open scan they agree with each other: the largest piece of the mesh points to the side
+        from which a ray from +x first meets it (the umbrella filter's rule, the outside for a
+        cap of a closed surface), and every other open piece is turned to agree with the
+        nearest vertices of the largest and of the closed pieces.
 
     Raises
     ------
@@ -98,14 +102,15 @@ def normals(
 
 def _orient(pts: np.ndarray, mesh) -> np.ndarray:
     """Return the mesh's vertex normals, and turned pole vectors where a sample has none."""
+    from scipy.spatial import cKDTree
+
     out = vertex_normals(mesh.vertices, mesh.faces)
     in_mesh = np.isfinite(out[:, 0])
+    _align_open_pieces(pts, mesh.faces, out, in_mesh)
     missing = np.flatnonzero(~in_mesh)
     if len(missing):
         if not in_mesh.any():  # pragma: no cover - reconstruct refuses a mesh without faces
             raise DegenerateInputError("no sample is a vertex of the reconstructed mesh")
-        from scipy.spatial import cKDTree
-
         used = np.flatnonzero(in_mesh)
         distance, nearest = cKDTree(pts[used]).query(pts[missing], workers=-1)
         reference = out[used[nearest]]
@@ -117,6 +122,45 @@ def _orient(pts: np.ndarray, mesh) -> np.ndarray:
         logger.info("normals: %d of %d samples are in no face; oriented by their nearest "
                     "mesh vertex", len(missing), len(pts))
     return out
+
+
+def _align_open_pieces(
+    pts: np.ndarray, faces: np.ndarray, out: np.ndarray, in_mesh: np.ndarray
+) -> None:
+    """Flip, in `out`, the open components that disagree with the rest of the mesh.
+
+    The umbrella filter orients every component on its own; for a closed one that is outward,
+    for an open one (a piece of a scan) it is only the side a ray from +x meets first. The
+    largest component and the closed ones are kept; every other open component is flipped
+    when the sum over its vertices of the dot product with the normal of the nearest kept
+    vertex is negative.
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
+    n = len(pts)
+    edges = np.sort(faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+    graph = coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(n, n))
+    n_labels, label = connected_components(graph, directed=False)
+    if n_labels - int((~in_mesh).sum()) <= 1:
+        return
+    unique, count = np.unique(edges, axis=0, return_counts=True)
+    open_label = np.zeros(n_labels, bool)
+    open_label[label[unique[count == 1, 0]]] = True
+    size = np.bincount(label[in_mesh], minlength=n_labels)
+    keep = in_mesh & (~open_label[label] | (label == np.argmax(size)))
+    other = np.flatnonzero(in_mesh & ~keep)
+    if not len(other):
+        return
+    kept = np.flatnonzero(keep)
+    _, nearest = cKDTree(pts[kept]).query(pts[other], workers=-1)
+    agreement = np.einsum("ij,ij->i", out[other], out[kept[nearest]])
+    vote = np.bincount(label[other], agreement, minlength=n_labels)
+    flip = vote < 0
+    out[flip[label] & in_mesh] *= -1
+    logger.info("normals: %d open pieces of the mesh flipped to agree with the largest",
+                int(flip.sum()))
 
 
 def vertex_normals(vertices: ArrayLike, faces: ArrayLike) -> np.ndarray:

@@ -22,7 +22,7 @@ def test_writes_outward_normals_as_ply_properties(torus, tmp_path, capsys):
     sample, path, color = torus
     out = tmp_path / "with-normals.ply"
     assert main(["normals", str(path), "-o", str(out)]) == 0
-    assert "4000 outward unit normals" in capsys.readouterr().out
+    assert "4000 outward unit normals from the cocone" in capsys.readouterr().out
     header = out.read_bytes().split(b"end_header")[0].decode()
     assert "property double nx\nproperty double ny\nproperty double nz" in header
     cloud = read_points(out)
@@ -36,7 +36,7 @@ def test_writes_outward_normals_as_ply_properties(torus, tmp_path, capsys):
 def test_quiet_and_ascii(torus, tmp_path, capsys):
     _, path, _ = torus
     out = tmp_path / "n.ply"
-    assert main(["-q", "normals", str(path), "-o", str(out), "--ascii", "--method", "cocone"]) == 0
+    assert main(["-q", "normals", str(path), "-o", str(out), "--ascii", "--method", "crust"]) == 0
     assert capsys.readouterr().out == ""
     assert b"format ascii" in out.read_bytes()[:100]
 

@@ -25,9 +25,9 @@ def register(subparsers) -> None:
     parser.add_argument("input", type=Path, help="point file")
     parser.add_argument("-o", "--output", type=Path, required=True,
                         help="point file to write (.ply)")
-    parser.add_argument("--method", choices=("crust", "cocone"), default="crust",
-                        help="the reconstruction that orients them (default: crust; cocone "
-                        "takes about half the time)")
+    parser.add_argument("--method", choices=("crust", "cocone"), default="cocone",
+                        help="the reconstruction that orients them (default: cocone, about "
+                        "half the crust's time)")
     parser.add_argument("--backend", choices=BACKENDS, default="auto", help="default: auto")
     parser.add_argument("--ascii", action="store_true", help="write ASCII PLY (default: binary)")
     parser.set_defaults(run=run)
