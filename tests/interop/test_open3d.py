@@ -73,3 +73,26 @@ def test_invalid_input(sphere, sphere_mesh):
                vertex_data={"color": np.zeros(sphere_mesh.n_vertices)})
     with pytest.raises(InputError, match=r"vertex_data\['color'\] must be a \(N, 3\) or \(N, 4\)"):
         bad.to_open3d()
+
+
+def test_write_points_keeps_an_open3d_clouds_colours_and_normals(sphere, tmp_path):
+    cloud = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(sphere.points))
+    cloud.normals = o3d.utility.Vector3dVector(sphere.normals)
+    cloud.colors = o3d.utility.Vector3dVector(np.full((len(sphere.points), 3), 0.2))
+    crustmesh.write_points(tmp_path / "c.ply", cloud)
+    back = crustmesh.read_points(tmp_path / "c.ply")
+    np.testing.assert_array_equal(back.points, sphere.points)
+    np.testing.assert_array_equal(back.point_data["normal"], sphere.normals)
+    np.testing.assert_array_equal(back.point_data["color"], np.full((len(sphere.points), 3), 51))
+
+
+def test_from_a_tensor_triangle_mesh():
+    legacy = o3d.geometry.TriangleMesh.create_torus()
+    legacy.compute_vertex_normals()
+    mesh = Mesh.from_open3d(o3d.t.geometry.TriangleMesh.from_legacy(legacy))
+    np.testing.assert_allclose(mesh.vertices, np.asarray(legacy.vertices))
+    np.testing.assert_array_equal(mesh.faces, np.asarray(legacy.triangles))
+    np.testing.assert_allclose(mesh.vertex_data["normal"], np.asarray(legacy.vertex_normals),
+                               rtol=1e-6)
+    topo = crustmesh.quality.mesh_topology(mesh.faces, mesh.n_vertices)
+    assert topo.is_watertight and topo.genus == 1

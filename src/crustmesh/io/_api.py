@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .. import interop
 from .._mesh import Mesh
 from .._validation import as_faces, as_points
 from ..errors import CrustmeshWarning, InputError, InputTypeError, WriteError
@@ -245,9 +246,10 @@ def write_points(
     path : str or os.PathLike
         ``.ply`` (a vertex-only PLY), ``.xyz`` or ``.pts`` (one ``x y z`` line per point, 17
         significant digits), or ``.npy``.
-    points : (N, 3) array_like of float, or PointCloud
+    points : (N, 3) array_like of float, PointCloud, or a point cloud of another library
         The points, for example poles or medial-axis vertices. Must be finite. A `PointCloud`
-        brings its ``point_data`` unless `point_data` is given.
+        brings its ``point_data`` unless `point_data` is given, and so do Open3D, trimesh,
+        PyVista, laspy and pandas point clouds (`crustmesh.interop.point_data`).
     binary : bool
         PLY only: binary little-endian if True, ASCII if False. Default: True.
     point_data : dict of str to (N,) or (N, k) array_like, optional
@@ -269,7 +271,7 @@ def write_points(
     file = _path(path)
     entry, writer = lookup(file, "write_points")
     if point_data is None:
-        point_data = getattr(points, "point_data", None) or {}
+        point_data = interop.point_data(points)
     try:
         array = as_points(points, "points", min_rows=0)
         data = {key: np.asarray(values) for key, values in point_data.items()}
