@@ -8,6 +8,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .. import interop
 from .._diagnostics import Diagnostics, topology_fields
 from .._memory import check_memory
 from .._mesh import Mesh
@@ -50,12 +51,13 @@ def reconstruct(
 
     Parameters
     ----------
-    points : (N, 3) array_like of float, or PointCloud
-        Samples of a surface, in any units; exact duplicates are merged and counted. A
-        `crustmesh.io.PointCloud` brings its ``point_data`` (colours, intensity, normals ...):
-        the crust and the cocone add it to ``vertex_data`` under the same names, row for row,
-        since their vertices are the input points (names the method itself uses are kept for
-        the method's values). The power crust's vertices are not input points: it drops them.
+    points : (N, 3) array_like of float, or a point cloud
+        Samples of a surface, in any units; exact duplicates are merged and counted. An Open3D,
+        trimesh, PyVista, laspy or pandas point cloud, or a `PointCloud` from `read_points`,
+        gives its coordinates, and its per-point attributes (colours, normals, intensity,
+        other columns: `crustmesh.interop.point_data`) become ``vertex_data`` of the crust and
+        the cocone (whose vertices are the input points) where crustmesh has no entry of that
+        name.
     method : {"auto", "crust", "cocone", "powercrust"}
         "auto" measures the noise of the samples against their spacing and chooses the method
         and its options (`crustmesh.methods.choose`; the choice and the reason are in
@@ -148,7 +150,7 @@ def reconstruct(
     (2000, True)
     """
     pts = as_points(points)
-    point_data = _point_data_of(points, len(pts))
+    point_data = interop.point_data(points)
     frame = Frame.of(pts)  # work on O(1) coordinates; results are mapped back on return
     samples, pts = pts, frame.forward(pts)
     check_choice(method, "method", METHODS)
@@ -293,15 +295,6 @@ def reconstruct(
     mesh = Mesh(pts, faces, vertex_data=vertex_data, diagnostics=diagnostics)
     return require_faces(frame.mesh_back(mesh, None if n_steps else samples))
 
-
-def _point_data_of(points, n_points: int) -> dict[str, np.ndarray]:
-    """Return the per-point attributes `points` carries (a PointCloud's), checked row for row."""
-    point_data = {k: np.asarray(v) for k, v in (getattr(points, "point_data", None) or {}).items()}
-    for key, values in point_data.items():
-        if values.ndim == 0 or len(values) != n_points:
-            raise InputError(f"points.point_data[{key!r}] must have {n_points} rows; got "
-                             f"{len(values) if values.ndim else 'a scalar'}")
-    return point_data
 
 
 def _power_crust_mesh(
