@@ -188,14 +188,9 @@ def test_power_crust_drops_point_data(tmp_path, rng):
 def test_point_data_of_the_wrong_length_is_refused():
     import crustmesh
     from crustmesh.errors import InputError
+    from crustmesh.io import PointCloud
 
-    class Cloud:  # any object with (N, 3) points and a point_data dict, such as a PointCloud
-        def __init__(self, points, point_data):
-            self.points, self.point_data = points, point_data
-
-        def __array__(self, dtype=None, copy=None):
-            return self.points
-
-    points = datasets.sphere(500, rng=4).points
-    with pytest.raises(InputError, match=r"point_data\['color'\] must have 500 rows; got 3"):
-        crustmesh.reconstruct(Cloud(points, {"color": np.zeros((3, 3), np.uint8)}))
+    cloud = PointCloud(datasets.sphere(500, rng=4).points, source="sphere", format="npy")
+    cloud.point_data["color"] = np.zeros((3, 3), np.uint8)  # changed after it was checked
+    with pytest.raises(InputError, match=r"'color' data has 3 rows for 500 points"):
+        crustmesh.reconstruct(cloud)
