@@ -79,6 +79,9 @@ nb::dict run(const PointsArray& points, const FlagsArray& exclude,
   out["faces"] = owned(std::move(r.faces), {n_faces, 3});
   out["face_polygon"] = owned(std::move(r.face_polygon), {n_faces});
   out["polygon_poles"] = owned(std::move(r.polygon_poles), {n_polygons, 2});
+  const std::size_t n_corners = r.polygon_vertices.size();
+  out["polygon_offsets"] = owned(std::move(r.polygon_offsets), {n_polygons + 1});
+  out["polygon_vertices"] = owned(std::move(r.polygon_vertices), {n_corners});
   out["shape_triangles"] = owned(std::move(r.shape_triangles), {n_triangles, 3});
   out["shape_edges"] = owned(std::move(r.shape_edges), {n_edges, 2});
   out["n_delaunay_cells"] = r.n_delaunay_cells;
@@ -110,7 +113,8 @@ void bind(nb::module_& m) {
         "Returns a dict of NumPy"
         " arrays: sample_poles (N, 2), bad_samples (N,), pole_points (P, 3), pole_radii, pole_labels (1 inner,\n"
         "0 outer), pole_stage, pole_hidden (P,), vertices (V, 3), faces (F, 3), face_polygon\n"
-        "(F,), polygon_poles (Q, 2) (inner, outer; -1 for a bounding site), shape_triangles\n"
+        "(F,), polygon_poles (Q, 2) (inner, outer; -1 for a bounding site), the power faces as\n"
+        "polygons (polygon_offsets (Q + 1,) into polygon_vertices), shape_triangles\n"
         "(T, 3), shape_edges (E, 2), counts and timings. Raises ValueError on bad input,\n"
         "ArithmeticError when the points span less than 3D.");
 }

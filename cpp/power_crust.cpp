@@ -621,6 +621,8 @@ void extract_power_crust(Regular& rt, PowerCrustResult& out) {
       flat.push_back(good ? 0 : 1);
       out.n_flat_vertices += good ? 0 : 1;
     }
+    for (const auto& rc : ring) out.polygon_vertices.push_back(rc->info());
+    out.polygon_offsets.push_back(static_cast<std::int64_t>(out.polygon_vertices.size()));
     for (std::size_t k = 1; k + 1 < ring.size(); ++k) {
       out.faces.insert(out.faces.end(),
                        {ring[0]->info(), ring[k]->info(), ring[k + 1]->info()});

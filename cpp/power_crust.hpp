@@ -53,6 +53,10 @@ struct PowerCrustResult {
   std::vector<std::int64_t> faces;            // (f, 3) fan triangles, normal toward the outside
   std::vector<std::int64_t> face_polygon;     // (f,) power face each triangle comes from
   std::vector<std::int64_t> polygon_poles;    // (q, 2) inner pole, outer pole of each power face
+  // The power faces as polygons: polygon i is polygon_vertices[polygon_offsets[i] ..
+  // polygon_offsets[i + 1]), counterclockwise seen from outside (faces fans them from its first).
+  std::vector<std::int64_t> polygon_offsets{0};  // (q + 1,)
+  std::vector<std::int64_t> polygon_vertices;    // (sum of polygon sizes,)
   // Power shape: regular-triangulation simplices whose vertices are all inner poles.
   std::vector<std::int64_t> shape_triangles;  // (t, 3) pole ids
   std::vector<std::int64_t> shape_edges;      // (e, 2) pole ids, edges in no such triangle

@@ -39,6 +39,7 @@ def reconstruct(
     merge_tolerance: float | None = None,
     small_pole_ratio: float = 4.0,
     denoise: int = 0,
+    decimate: bool | int = False,
     backend: Literal["auto", "cgal", "scipy"] = "auto",
 ) -> Mesh:
     """Reconstruct a triangle mesh from surface samples.
@@ -91,6 +92,9 @@ def reconstruct(
         turn the crust from hundreds of holes into one watertight surface of the true genus.
         It also rounds sharp edges and thin or sparsely sampled parts, so it is off by default.
         The crust's vertices are then the moved samples. Default: 0.
+    decimate : bool or int
+        For the power crust: decimate its surface to about this many vertices (True: the number
+        of distinct samples); see `crustmesh.methods._power_crust.power_crust`. Default: False.
     backend : {"auto", "cgal", "scipy"}
         Delaunay backend. Default: "auto" (CGAL when built). Filtering and the power crust
         always need the native module.
@@ -148,6 +152,8 @@ def reconstruct(
     if merge_tolerance is not None:
         merge_tolerance = check_range(merge_tolerance, "merge_tolerance", 0.0, 1.0)
     small_pole_ratio = check_range(small_pole_ratio, "small_pole_ratio", 0.0)
+    if decimate is not False and method != "powercrust":
+        raise InputError(f"decimate applies to method='powercrust' only; got method={method!r}")
     if method == "powercrust" and backend == "scipy":
         raise InputError("method='powercrust' needs the CGAL backend; got backend='scipy'")
     check_memory(len(pts), method)  # refuse before the work rather than be OOM-killed in it
@@ -161,7 +167,7 @@ def reconstruct(
                     float(np.linalg.norm(pts - original, axis=1).max()))
     if method == "powercrust":
         mesh = _power_crust_mesh(pts, threshold, bad_pole_policy, merge_tolerance,
-                                 small_pole_ratio)
+                                 small_pole_ratio, decimate)
         mesh.diagnostics = mesh.diagnostics.replace(
             denoise_steps=int(denoise) or None,
             timings={**timer.timings, **mesh.diagnostics.timings},
@@ -257,6 +263,7 @@ def _power_crust_mesh(
     policy: str,
     merge_tolerance: float | None,
     small_pole_ratio: float,
+    decimate: bool | int = False,
 ) -> Mesh:
     """Return the power crust as a Mesh (with its power shape), leaving out bad and small poles."""
     from ._power_crust import power_crust
@@ -270,7 +277,7 @@ def _power_crust_mesh(
     options = {} if merge_tolerance is None else {"merge_tolerance": merge_tolerance}
     result = power_crust(
         pts, noise_threshold=threshold, bad_pole_policy=policy, min_pole_radius=min_radius,
-        **options,
+        decimate=decimate, **options,
     )
     surface = result.surface
     surface.medial_axis = result.medial_axis

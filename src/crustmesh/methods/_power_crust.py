@@ -17,6 +17,7 @@ from ..delaunay import first_copies, require_native, use_parallel
 from ..errors import DegenerateInputError, InputError, InputTypeError
 from ..poles import POLICIES
 from ..quality import mesh_topology
+from ._power_crust_cleanup import CleanedCrust, clean_power_crust, sample_spacing
 
 logger = logging.getLogger(__name__)
 
@@ -36,13 +37,14 @@ class PowerCrustResult:
     Attributes
     ----------
     surface : Mesh
-        The power crust: the power-diagram faces between inner and outer poles, fanned into
-        triangles and oriented outward (normals from the inner toward the outer pole). Its
-        vertices are power-diagram vertices (V, 3), **not** the input samples: the surface runs
-        through (or, after pole merging, close to) the samples. ``face_data`` holds
-        ``"inner_pole"`` and ``"outer_pole"`` (K,) rows of `poles` (-1 for an outer bounding
-        site, which good input never produces) and ``"power_face"`` (K,), the power-diagram
-        face each triangle was cut from. ``diagnostics`` reports the topology and timings.
+        The power crust: the power-diagram faces between inner and outer poles, triangulated
+        and oriented outward (normals from the inner toward the outer pole); cleaned (see
+        `power_crust`'s ``cleanup``) unless asked otherwise. Its vertices are power-diagram
+        vertices (V, 3), **not** the input samples: the surface runs through (or, after pole
+        merging, close to) the samples. ``face_data`` holds ``"inner_pole"`` and
+        ``"outer_pole"`` (K,) rows of `poles` (-1 for an outer bounding site, which good input
+        never produces) and ``"power_face"`` (K,), the power-diagram face each triangle was cut
+        from. ``diagnostics`` reports the topology and timings.
     medial_axis : Mesh
         The power shape: vertices are the inner poles (M, 3) with ``vertex_data["radius"]``
         (M,), their polar radii; faces are the regular-triangulation triangles joining three
@@ -70,6 +72,8 @@ class PowerCrustResult:
         Input rows that failed the bad-pole test (all False when it was off).
     timings : dict of str to float
         Seconds per stage.
+    cleanup : dict of str to int
+        What the clean-up did (`CleanedCrust.counts`); empty without it.
     """
 
     surface: Mesh
@@ -83,6 +87,7 @@ class PowerCrustResult:
     sample_poles: np.ndarray
     bad_samples: np.ndarray
     timings: dict[str, float] = field(default_factory=dict)
+    cleanup: dict[str, int] = field(default_factory=dict)
 
     @property
     def n_inner(self) -> int:
@@ -121,6 +126,8 @@ def power_crust(
     merge_tolerance: float = 0.25,
     deep_cos: float = 0.0,
     second_pass_deep_cos: float = -0.5,
+    cleanup: bool = True,
+    decimate: bool | int = False,
     backend: Literal["auto", "cgal"] = "auto",
 ) -> PowerCrustResult:
     """Reconstruct a watertight surface and a medial-axis approximation with the Power Crust.
@@ -148,6 +155,12 @@ def power_crust(
        and every vertex has a single fan, so it is also combinatorially a closed 2-manifold
        (geometrically, vertices of nearly degenerate cells can coincide). The power shape is
        the set of regular-triangulation triangles and edges joining inner poles.
+    5. With `cleanup`, the polygons are cleaned into triangles other tools accept
+       (`crustmesh.methods._power_crust_cleanup`): polygon edges shorter than 1e-3 times the
+       sample spacing (the median nearest-neighbour distance) are contracted, each polygon is
+       triangulated for its largest smallest angle, and faces with an angle below 1 degree are
+       repaired by edge collapses and flips that keep the topology, fold no face and cross no
+       face nearby, moving the surface by at most 0.25 times the spacing.
 
     Parameters
     ----------
@@ -192,6 +205,14 @@ def power_crust(
         poles the confident propagation could not reach are left; -0.5 (balls meeting at up to
         120 degrees) still rejects the shallow intersections of inner/outer pairs. Must lie in
         [-1, 1]. Default: -0.5.
+    cleanup : bool
+        Clean the triangles (step 5). False returns each power face fanned from one vertex, as
+        the power diagram gives it: zero-area faces and needles included. Default: True.
+    decimate : bool or int
+        After the clean-up, collapse edges (CGAL's Surface_mesh_simplification, Lindstrom-Turk
+        cost, link condition kept) until the surface has about this many vertices; True means
+        the number of distinct samples (the power crust has several times as many). Needs
+        `cleanup`. Default: False.
     backend : {"auto", "cgal"}
         The regular triangulation needs CGAL (the native module); "auto" uses it and raises
         `BackendUnavailableError` when it is missing. Default: "auto".
@@ -249,6 +270,7 @@ def power_crust(
     with timer.stage("prepare"):
         pts = as_points(points)
         check_choice(backend, "backend", BACKENDS)
+        target_vertices = _as_target(decimate, cleanup)
         merge_tolerance = check_range(merge_tolerance, "merge_tolerance", 0.0, 1.0)
         deep_cos = check_range(deep_cos, "deep_cos", 0.0, 1.0)
         second_pass_deep_cos = check_range(second_pass_deep_cos, "second_pass_deep_cos", -1.0, 1.0)
@@ -283,10 +305,20 @@ def power_crust(
     timings.update(raw["timings"])
 
     timer = StageTimer()
+    cleaned = None
+    if cleanup and len(raw["faces"]):
+        with timer.stage("cleanup"):
+            cleaned = clean_power_crust(
+                raw["vertices"], raw["polygon_offsets"], raw["polygon_vertices"],
+                sample_spacing(unique_pts),
+                target_vertices=len(unique_pts) if target_vertices is True else target_vertices,
+            )
     with timer.stage("topology"):
-        surface, medial_axis, medial_edges, inner, warnings = _assemble(raw)
+        surface, medial_axis, medial_edges, inner, warnings = _assemble(raw, cleaned)
         topology = mesh_topology(surface.faces, surface.n_vertices)
     timings.update(timer.timings)
+    if cleaned is not None:
+        timings.update(cleaned.timings)
 
     if not len(surface.faces):
         warnings.append(
@@ -331,7 +363,21 @@ def power_crust(
         sample_poles=raw["sample_poles"][row_to_unique],
         bad_samples=raw["bad_samples"][row_to_unique].astype(bool),
         timings=timings,
+        cleanup={} if cleaned is None else cleaned.counts,
     )
+
+
+def _as_target(decimate: bool | int, cleanup: bool) -> bool | int:
+    """`decimate` checked: False/0 (off), True (the sample count) or a vertex count >= 4."""
+    if isinstance(decimate, (bool, np.bool_)):
+        target: bool | int = bool(decimate)
+    elif isinstance(decimate, (int, np.integer)) and decimate >= 4:
+        target = int(decimate)
+    else:
+        raise InputError(f"decimate must be True, False or a vertex count >= 4; got {decimate!r}")
+    if target is not False and not cleanup:
+        raise InputError("decimate needs cleanup=True; got cleanup=False")
+    return target
 
 
 def _as_min_radius(min_pole_radius: ArrayLike | None, n: int) -> np.ndarray | None:
@@ -366,13 +412,18 @@ def _as_exclude(exclude_poles: ArrayLike | None, n: int) -> np.ndarray:
     return np.ascontiguousarray(arr)
 
 
-def _assemble(raw: dict) -> tuple[Mesh, Mesh, np.ndarray, np.ndarray, list[str]]:
-    """Build the surface and medial-axis meshes from the native result."""
+def _assemble(
+    raw: dict, cleaned: CleanedCrust | None
+) -> tuple[Mesh, Mesh, np.ndarray, np.ndarray, list[str]]:
+    """Build the surface (`cleaned` when given) and medial-axis meshes from the native result."""
     polygon_poles = raw["polygon_poles"]
-    face_polygon = raw["face_polygon"]
+    if cleaned is None:
+        vertices, faces, face_polygon = raw["vertices"], raw["faces"], raw["face_polygon"]
+    else:
+        vertices, faces, face_polygon = cleaned.vertices, cleaned.faces, cleaned.face_polygon
     surface = Mesh(
-        raw["vertices"],
-        raw["faces"],
+        vertices,
+        faces,
         face_data={
             "inner_pole": polygon_poles[face_polygon, 0],
             "outer_pole": polygon_poles[face_polygon, 1],
