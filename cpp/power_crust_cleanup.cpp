@@ -42,14 +42,16 @@ inline std::uint64_t edge_key(std::int64_t a, std::int64_t b) {
   return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint64_t>(b);
 }
 
-// Smallest interior angle of the triangle (a, b, c) in radians; 0 when it is degenerate.
+// Smallest interior angle of the triangle (a, b, c) in radians, the one opposite its shortest
+// edge; 0 when it is degenerate.
 double min_angle(const Point& a, const Point& b, const Point& c) {
-  const auto angle = [](const Point& o, const Point& p, const Point& q) {
-    const auto u = p - o, v = q - o;
-    return std::atan2(std::sqrt(CGAL::cross_product(u, v).squared_length()), u * v);
-  };
-  const double x = angle(a, b, c), y = angle(b, c, a), z = angle(c, a, b);
-  const double m = std::min({x, y, z});
+  const double ab = CGAL::squared_distance(a, b), bc = CGAL::squared_distance(b, c),
+               ca = CGAL::squared_distance(c, a);
+  const Point& o = bc <= ab && bc <= ca ? a : (ca <= ab ? b : c);
+  const Point& p = &o == &a ? b : (&o == &b ? c : a);
+  const Point& q = &o == &a ? c : (&o == &b ? a : b);
+  const auto u = p - o, v = q - o;
+  const double m = std::atan2(std::sqrt(CGAL::cross_product(u, v).squared_length()), u * v);
   return std::isfinite(m) ? m : 0.0;
 }
 
@@ -76,15 +78,13 @@ Rings contract(const std::int64_t* offsets, std::size_t n_polygons, const std::i
     }
     while (ring.size() > 1 && ring.back() == ring.front()) ring.pop_back();
     if (ring.size() < 3) continue;
-    std::vector<std::int64_t> sorted(ring);
-    std::sort(sorted.begin(), sorted.end());
-    const auto dup = std::adjacent_find(sorted.begin(), sorted.end());
-    if (dup != sorted.end()) {
-      for (auto it = dup; it + 1 != sorted.end(); ++it) {
-        if (*it == *(it + 1)) bad[*it] = 1;
+    bool pinched = false;
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      for (std::size_t j = i + 1; j < ring.size(); ++j) {
+        if (ring[i] == ring[j]) bad[ring[i]] = 1, pinched = true;
       }
-      continue;
     }
+    if (pinched) continue;
     out.corners.insert(out.corners.end(), ring.begin(), ring.end());
     out.offsets.push_back(static_cast<std::int64_t>(out.corners.size()));
     out.polygon.push_back(static_cast<std::int64_t>(p));
@@ -245,8 +245,10 @@ bool triangulate_polygon(const std::vector<Point>& points, const std::int64_t* r
     return true;
   }
   const double none = -1.0;
-  std::vector<double> best(k * k, none);
-  std::vector<std::int32_t> apex(k * k, -1);
+  thread_local std::vector<double> best;
+  thread_local std::vector<std::int32_t> apex;
+  best.assign(k * k, none);
+  apex.assign(k * k, -1);
   const auto at = [k](std::size_t i, std::size_t j) { return i * k + j; };
   for (std::size_t i = 0; i + 1 < k; ++i) best[at(i, i + 1)] = 4.0;  // polygon edges: no limit
   for (std::size_t len = 2; len < k; ++len) {
@@ -398,13 +400,14 @@ class Repair {
 
   // Repairs the bad faces, worst first, in passes until none changes. Returns faces left bad.
   std::size_t run(CleanupResult& out) {
+    // A collapse makes no face bad that was not, and face indices survive both moves, so each
+    // pass looks only at the faces the last one left bad and those a flip rebuilt.
     std::vector<std::pair<double, FaceIndex>> bad;
-    for (int pass = 0; pass < 16; ++pass) {
-      bad.clear();
-      for (FaceIndex f : mesh_.faces()) {
-        const double a = face_angle(f);
-        if (a < threshold_) bad.emplace_back(a, f);
-      }
+    for (FaceIndex f : mesh_.faces()) {
+      const double a = face_angle(f);
+      if (a < threshold_) bad.emplace_back(a, f);
+    }
+    for (int pass = 0; pass < 16 && !bad.empty(); ++pass) {
       std::sort(bad.begin(), bad.end());
       std::size_t changed = 0;
       for (const auto& [angle, f] : bad) {
@@ -412,11 +415,20 @@ class Repair {
         if (fix(f, out)) ++changed;
         if ((changed & 0xFFF) == 0) poll_interrupt();
       }
+      for (const auto& [angle, f] : bad) flipped_.push_back(f);
+      std::sort(flipped_.begin(), flipped_.end());
+      flipped_.erase(std::unique(flipped_.begin(), flipped_.end()), flipped_.end());
+      std::vector<std::pair<double, FaceIndex>> left;
+      for (FaceIndex f : flipped_) {
+        if (mesh_.is_removed(f)) continue;
+        const double a = face_angle(f);
+        if (a < threshold_) left.emplace_back(a, f);
+      }
+      flipped_.clear();
+      bad.swap(left);
       if (changed == 0) break;
     }
-    std::size_t left = 0;
-    for (FaceIndex f : mesh_.faces()) left += face_angle(f) < threshold_;
-    return left;
+    return bad.size();
   }
 
  private:
@@ -621,12 +633,15 @@ class Repair {
     std::vector<FaceIndex> skip{mesh_.face(h), mesh_.face(o)};
     std::sort(skip.begin(), skip.end());
     if (crosses({t0, t1}, testable(neighbourhood({a, b, c, d}, skip)))) return false;
+    flipped_.push_back(mesh_.face(h));
+    flipped_.push_back(mesh_.face(o));
     CGAL::Euler::flip_edge(h, mesh_);
     return true;
   }
 
   TriangleMesh& mesh_;
   double threshold_, max_move2_, max_move_;
+  std::vector<FaceIndex> flipped_;  // faces rebuilt by flips in this pass
 };
 
 }  // namespace
