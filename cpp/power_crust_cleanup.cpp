@@ -410,10 +410,11 @@ class Repair {
     for (int pass = 0; pass < 16 && !bad.empty(); ++pass) {
       std::sort(bad.begin(), bad.end());
       std::size_t changed = 0;
+      std::size_t visited = 0;
       for (const auto& [angle, f] : bad) {
+        if ((++visited & 0xFFF) == 0) poll_interrupt();
         if (mesh_.is_removed(f) || face_angle(f) >= threshold_) continue;
         if (fix(f, out)) ++changed;
-        if ((changed & 0xFFF) == 0) poll_interrupt();
       }
       for (const auto& [angle, f] : bad) flipped_.push_back(f);
       std::sort(flipped_.begin(), flipped_.end());
