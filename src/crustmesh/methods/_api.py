@@ -198,6 +198,8 @@ def reconstruct(
         mesh = _power_crust_mesh(pts, threshold, bad_pole_policy, merge_tolerance,
                                  small_pole_ratio, decimate)
         if point_data:
+            logger.info("powercrust: point_data %s dropped: its vertices are not the input "
+                        "points", sorted(point_data))
         mesh.diagnostics = mesh.diagnostics.replace(
             denoise_steps=n_steps or None,
             auto_reason=auto_reason,
