@@ -69,7 +69,15 @@ def reconstruct(
         of two, same vertices, same filter. "powercrust": the boundary of the union of inner
         polar balls' power cells (Amenta, Choi & Kolluri); its vertices are
         power-diagram vertices near the surface, and ``mesh.medial_axis`` holds the power shape.
-        Default: "crust".
+        Default: "auto".
+    holes : {"fill", "keep"} or None
+        For the crust and the cocone: "fill" closes the boundary loops of at most 60 edges
+        that the umbrellas and their completion leave, with minimum-area patches that cross no
+        face; "keep" adds no patch (a range scan, a scene). Larger loops stay open either way,
+        and all are reported in ``diagnostics.openings``. Candidate triangles that span an
+        opening with empty balls (a sphere with a cap cut off) are crust triangles and stay.
+        The power crust's surface bounds a solid and is always closed: "keep" is refused for
+        it. Default: None, "fill".
     filter : {"umbrella", "none"} or None
         For the crust and the cocone: "umbrella" turns the candidate triangles into a
         manifold, oriented surface (`crustmesh.filtering.filter_crust`); None or "none" returns
@@ -254,7 +262,7 @@ def reconstruct(
 
         with timer.stage("filter"):
             result = filter_crust(pts, faces, poles.vectors, max_angle_deg=max_angle_deg,
-                                  fill_holes=holes == "fill")
+                                  **({"max_hole_edges": 0} if holes == "keep" else {}))
         faces = result.faces
         vertex_data["no_umbrella"] = result.no_umbrella
         filtered = {

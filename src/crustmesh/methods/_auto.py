@@ -93,7 +93,7 @@ def choose(points: np.ndarray) -> Choice:
     floor = float(np.percentile(near.sigma, 10)) / spacing
     wide = float(np.percentile(estimate_noise(points, k=48, at=at).sigma, 10)) / spacing
     if floor < FLOOR or wide > SCALE_RATIO * level:
-        why = (f"noise {level:.2f} x spacing, 10% of samples below {floor:.2f}"
+        why = (f"noise {level:.2f} x spacing; a tenth of the samples fit within {floor:.2f}"
                if floor < FLOOR else
                f"fit residuals grow with the neighbourhood ({wide:.2f} vs {level:.2f} x "
                "spacing): sharp edges or sparse parts, not noise")
