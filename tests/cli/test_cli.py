@@ -193,3 +193,17 @@ def test_info_reports_the_native_module(native, capsys):
     out = capsys.readouterr().out
     assert "native module       built" in out
     assert f"CGAL                {native.cgal_version}" in out
+
+
+def test_decimate_brings_the_power_crust_to_the_sample_count(tmp_path, capsys):
+    path = tmp_path / "s.xyz"
+    write_points(path, datasets.sphere(3000, rng=3).points)
+    out = tmp_path / "s.ply"
+    args = ["reconstruct", str(path), "-o", str(out), "--method", "powercrust"]
+    assert main([*args, "--decimate"]) == 0
+    assert "watertight yes" in capsys.readouterr().out
+    assert abs(read_mesh(out).n_vertices - 3000) <= 60
+    assert main([*args, "--decimate", "1500"]) == 0
+    assert abs(read_mesh(out).n_vertices - 1500) <= 30
+    assert main(["reconstruct", str(path), "-o", str(out), "--method", "crust", "--decimate"]) == 2
+    assert "decimate applies to method='powercrust' only" in capsys.readouterr().err

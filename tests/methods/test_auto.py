@@ -109,5 +109,10 @@ def test_a_range_scan_keeps_its_openings_when_asked(shared_file):
     kept = crustmesh.reconstruct(points, holes="keep").diagnostics
     assert filled.openings and max(filled.openings) > 60  # the scan's outline stays open
     assert len(kept.openings) > len(filled.openings)
-    assert kept.n_faces < filled.n_faces and min(kept.openings) < min(filled.openings)
+    from collections import Counter
+
+    assert kept.n_faces < filled.n_faces
+    extra = Counter(kept.openings) - Counter(filled.openings)  # the loops "fill" patched
+    assert not Counter(filled.openings) - Counter(kept.openings)
+    assert extra and max(extra) <= 60
     assert kept.n_boundary_edges == sum(kept.openings)

@@ -87,6 +87,16 @@ def add_reconstruction_options(parser) -> None:
         "edges; default: chosen by --method auto from the noise, else 0)",
     )
     parser.add_argument(
+        "--decimate",
+        nargs="?",
+        const=True,
+        default=False,
+        type=int,
+        metavar="N",
+        help="with --method powercrust: decimate the surface to about N vertices (without N: "
+        "the number of distinct samples)",
+    )
+    parser.add_argument(
         "--medial-axis",
         type=Path,
         metavar="FILE.ply",
@@ -145,6 +155,7 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
         merge_tolerance=args.merge_tolerance,
         small_pole_ratio=args.small_pole_ratio,
         denoise=args.denoise,
+        decimate=args.decimate,
         backend=args.backend,
     )
     write_mesh(args.output, mesh)
