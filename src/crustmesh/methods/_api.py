@@ -172,8 +172,10 @@ def reconstruct(
         raise InputError(f"denoise must be an integer >= 0; got {denoise!r}")
     schedule = ((16, int(denoise)),) if denoise else ()  # (neighbours, steps) pairs
     auto_reason, auto_noise = None, None
+    timer = StageTimer()
     if method == "auto":
-        choice = choose(pts)
+        with timer.stage("auto"):
+            choice = choose(pts)
         method, auto_reason, auto_noise = choice.method, choice.reason, choice.noise_level
         schedule = choice.schedule if denoise is None else schedule
         logger.info("auto: %s: %s", method, auto_reason)
@@ -194,7 +196,6 @@ def reconstruct(
         raise InputError("method='powercrust' needs the CGAL backend; got backend='scipy'")
     check_memory(len(pts), method)  # refuse before the work rather than be OOM-killed in it
 
-    timer = StageTimer()
     if schedule:
         original = pts
         with timer.stage("denoise"):

@@ -19,7 +19,7 @@ import numpy as np
 from ..analysis import estimate_noise
 
 #: Samples the noise is estimated at (their neighbours come from all samples).
-NOISE_QUERIES = 20000
+NOISE_QUERIES = 4000
 #: Noise shows in every sample's fit residual, while sharp edges and sparse parts raise only
 #: some: the samples are noisy when the 10th percentile of residual over median spacing
 #: (16 neighbours) reaches FLOOR and a fit to 48 neighbours misses them by about as much as
@@ -91,7 +91,9 @@ def choose(points: np.ndarray) -> Choice:
         return Choice("crust", (), None, "most samples are duplicates: noise not measured")
     level = float(np.median(near.sigma)) / spacing
     floor = float(np.percentile(near.sigma, 10)) / spacing
-    wide = float(np.percentile(estimate_noise(points, k=48, at=at).sigma, 10)) / spacing
+    wide = 0.0
+    if floor >= FLOOR:
+        wide = float(np.percentile(estimate_noise(points, k=48, at=at).sigma, 10)) / spacing
     if floor < FLOOR or wide > SCALE_RATIO * level:
         why = (f"noise {level:.2f} x spacing; a tenth of the samples fit within {floor:.2f}"
                if floor < FLOOR else
