@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Sets up crustmesh on a fresh Debian/Ubuntu machine: system packages, a virtual environment in
 # .venv and the package built from this checkout. With --test it adds what the tests need
-# (pytest, hypothesis, ruff, matplotlib, laspy and headless Chromium for the report's browser test).
+# (pytest, hypothesis, ruff, matplotlib, laspy, dask.distributed and headless Chromium for the report's browser test).
 # python-lzf (compressed PCD) builds from source with g++ and python3-dev where it has no wheel.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -31,11 +31,15 @@ def test_reconstruct_refuses_before_the_work(little_memory, monkeypatch):
     points = datasets.sphere(n, rng=0).points
     with pytest.raises(MemoryLimitError, match=r"100,000 points with method='crust' needs about "
                                                r".* GB .* only 0\.1 GB is available \(a test\)\. "
-                                               r"Tiles \(--tiles\) are not available yet; reduce "
-                                               r"the input \(e\.g\. subsample"):
+                                               r"Reduce the input \(e\.g\. subsample it\) or "
+                                               r"free memory; or use method 'cocone' with tiles "
+                                               r"\(--method cocone --tiles auto"):
         crustmesh.reconstruct(points)
     with pytest.raises(MemoryLimitError, match="method='powercrust'"):
         crustmesh.reconstruct(points, "powercrust")
+    with pytest.raises(MemoryLimitError, match=r"method='cocone' .* Reconstruct it in tiles "
+                                               r"\(--tiles auto"):
+        crustmesh.reconstruct(points, "cocone")
 
 
 def test_small_inputs_and_the_switch_pass(little_memory, monkeypatch):

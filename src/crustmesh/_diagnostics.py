@@ -18,7 +18,10 @@ class Diagnostics:
     poles the power crust left out as smaller than the noise. `noise_level` is the estimated
     noise over the sample spacing (`crustmesh.analysis.estimate_noise`), when it was computed;
     `denoise_steps` the projection steps applied to the samples first, when asked for;
-    `n_candidates` the candidate triangles before filtering (the raw crust, or the cocone's).
+    `n_candidates` the candidate triangles before filtering (the raw crust, or the cocone's);
+    `tiling`, for a tiled run (`crustmesh.tiles`), the tile count ("n_tiles"), the points
+    triangulated over all tiles ("points_triangulated"), the most rounds a tile needed
+    ("max_rounds") and the largest peak resident memory of a worker in bytes ("peak_worker_rss").
     """
 
     method: str
@@ -45,6 +48,7 @@ class Diagnostics:
     euler_characteristic: int | None = None
     genus: int | None = None
     n_vertices_unused: int | None = None
+    tiling: dict[str, int] = field(default_factory=dict)
     timings: dict[str, float] = field(default_factory=dict)
     warnings: tuple[str, ...] = ()
 

@@ -85,9 +85,17 @@ def check_memory(n_points: int, method: str) -> None:
         f"{needed / 1e9:.1f} GB ({FIXED_BYTES[method] / 1e6:.0f} MB and "
         f"{BYTES_PER_POINT[method]:,} bytes per point, measured, plus {SAFETY - 1:.0%} head "
         f"room), but only {available / 1e9:.1f} GB is available "
-        f"({source}). Tiles (--tiles) are not available yet; reduce the input (e.g. subsample "
-        f"it) or free memory. {ENV_SWITCH}=0 skips this check."
+        f"({source}). {_remedy(method)} {ENV_SWITCH}=0 skips this check."
     )
+
+
+def _remedy(method: str) -> str:
+    """Return the advice for too little memory with `method`."""
+    if method == "cocone":
+        return ("Reconstruct it in tiles (--tiles auto, or tiles='auto' in Python; "
+                "crustmesh[distributed]), reduce the input (e.g. subsample it) or free memory.")
+    return ("Reduce the input (e.g. subsample it) or free memory; or use method 'cocone' with "
+            "tiles (--method cocone --tiles auto; crustmesh[distributed]).")
 
 
 def _read(path: Path) -> str | None:

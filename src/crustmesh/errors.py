@@ -29,6 +29,10 @@ class MemoryLimitError(CrustmeshError, MemoryError):
     """The work would not fit in the memory available; it was refused before it started."""
 
 
+class TileError(CrustmeshError, RuntimeError):
+    """A tile of a tiled reconstruction failed on every try; the message names it and its bounds."""
+
+
 class ReadError(InputError):
     """A file could not be read; the message names the file, the line or field, and the value."""
 

@@ -8,7 +8,12 @@ import time
 
 
 class _StageProgress(logging.Handler):
-    """Writes "stage ..." / "stage done in t s" lines for `crustmesh.stages` records."""
+    """Writes "stage ..." / "stage done in t s" lines for `crustmesh.stages` records.
+
+    A record's ``event`` is "start", "end", "progress" (a step within a stage, such as a
+    finished tile, shown until the next line) or "note" (a line that stays, such as a retried
+    tile).
+    """
 
     def __init__(self, stream) -> None:
         super().__init__(logging.INFO)
@@ -22,7 +27,9 @@ class _StageProgress(logging.Handler):
         if record.event == "start":
             self.started[stage] = time.perf_counter()
             self.stream.write(f"\r\033[K  {stage} ...")
-        else:
+        elif record.event == "progress":  # a step within the stage: overwritten by the next
+            self.stream.write(f"\r\033[K  {record.getMessage()}")
+        else:  # "end", or a "note" that stays on the screen
             self.stream.write(f"\r\033[K  {record.getMessage()}\n")
         self.stream.flush()
 

@@ -89,6 +89,34 @@ def add_reconstruction_options(parser) -> None:
     parser.add_argument(
         "--json", metavar="FILE", help="write the diagnostics as JSON ('-': stdout)"
     )
+    parser.add_argument(
+        "--tiles",
+        type=_tile_count,
+        metavar="N|auto",
+        help="cocone only: reconstruct in N tiles on Dask ('auto': enough for the memory of a "
+        "worker), with the same faces as in one piece; needs crustmesh[distributed]",
+    )
+    parser.add_argument(
+        "--scheduler",
+        metavar="threads|processes|ADDRESS",
+        help="with --tiles: local threads, local worker processes (default), or a running Dask "
+        "scheduler's address (tcp://host:8786) whose workers share the temporary folder",
+    )
+
+
+def _tile_count(text: str):
+    """Parse --tiles: a positive integer or 'auto'."""
+    import argparse
+
+    if text == "auto":
+        return text
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive integer or 'auto'; got {text!r}")
+    return value
 
 
 def run(args) -> int:
@@ -134,6 +162,8 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0,
         small_pole_ratio=args.small_pole_ratio,
         denoise=args.denoise,
         backend=args.backend,
+        tiles=args.tiles,
+        scheduler=args.scheduler,
     )
     if point_data and args.method != "powercrust":
         mesh.vertex_data.update({k: v for k, v in point_data.items() if k not in mesh.vertex_data})
@@ -178,6 +208,10 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0,
                 f"{d.n_boundary_edges} boundary edges, {d.n_components} component(s), "
                 f"genus {d.genus})"
             )
+        if d.tiling:
+            lines.append(f"tiles      {d.tiling['n_tiles']} ({d.tiling['points_triangulated']} "
+                         f"points triangulated with their halos, up to "
+                         f"{d.tiling['max_rounds']} round(s) per tile)")
         if d.denoise_steps:
             lines.append(f"denoised   {d.denoise_steps} step(s): vertices are the moved samples")
         if d.noise_level is not None:

@@ -40,6 +40,8 @@ def reconstruct(
     small_pole_ratio: float = 4.0,
     denoise: int = 0,
     backend: Literal["auto", "cgal", "scipy"] = "auto",
+    tiles: int | Literal["auto"] | None = None,
+    scheduler=None,
 ) -> Mesh:
     """Reconstruct a triangle mesh from surface samples.
 
@@ -94,6 +96,17 @@ def reconstruct(
     backend : {"auto", "cgal", "scipy"}
         Delaunay backend. Default: "auto" (CGAL when built). Filtering and the power crust
         always need the native module.
+    tiles : int, "auto" or None
+        Cut the cloud into this many tiles (k-d median splits, each with a halo grown until
+        its triangles are certified to be the whole cloud's), compute the candidates tile by
+        tile on Dask and run the filter once on their union (`crustmesh.tiles`). "auto" picks
+        the count from the point count and the memory per worker. Only the cocone supports
+        tiles; needs ``crustmesh[distributed]``. Default: None (one piece, no Dask).
+    scheduler : {"threads", "processes"}, str, distributed.Client or None
+        Where the tiles run: "threads" (one local worker process's threads), "processes" (a
+        local cluster of worker processes), the address of a running Dask scheduler
+        ("tcp://host:8786"; its workers must see the same files), or a Client. Default: None,
+        "processes". Only with `tiles`.
 
     Returns
     -------
@@ -116,7 +129,10 @@ def reconstruct(
     ValueError
         An option outside its range; the message names it.
     MemoryLimitError
-        The estimated peak memory exceeds what is available (`crustmesh._memory`).
+        The estimated peak memory exceeds what is available (`crustmesh._memory`); with
+        tiles, the peak of one tile exceeds the memory of one worker.
+    TileError
+        A tile failed on every retry (the message names its number and bounds).
 
     References
     ----------
@@ -150,6 +166,15 @@ def reconstruct(
     small_pole_ratio = check_range(small_pole_ratio, "small_pole_ratio", 0.0)
     if method == "powercrust" and backend == "scipy":
         raise InputError("method='powercrust' needs the CGAL backend; got backend='scipy'")
+    if tiles is not None:
+        from ..tiles import reconstruct_tiled
+
+        return reconstruct_tiled(
+            samples, method, filter=filter_name, max_angle_deg=max_angle_deg, denoise=denoise,
+            backend=backend, tiles=tiles, scheduler=scheduler,
+        )
+    if scheduler is not None:
+        raise InputError(f"scheduler needs tiles; got scheduler={scheduler!r} and tiles=None")
     check_memory(len(pts), method)  # refuse before the work rather than be OOM-killed in it
 
     timer = StageTimer()
@@ -194,7 +219,6 @@ def reconstruct(
             )
         counts = {"n_poles": bad.n_poles, "n_merged_poles": bad.n_poles - n_inserted,
                   "n_bad_poles": bad.n_dropped}
-    n_candidates = len(faces)
     vertex_data = {
         "pole_vector": poles.vectors,
         "polar_radius": poles.radii,
@@ -204,12 +228,75 @@ def reconstruct(
     }
     if bad is not None:
         vertex_data.update(bad_pole=bad.bad, lfs_bound=bad.lfs_bound)
+    mesh = finish_surface(
+        pts, faces, vertex_data, method=method, filter=filter_name, max_angle_deg=max_angle_deg,
+        timer=timer, backend=tri.backend, n_duplicates=tri.n_duplicates,
+        n_tetrahedra=n_tetrahedra, counts=counts, denoise=int(denoise),
+    )
+    return require_faces(frame.mesh_back(mesh, None if denoise else samples))
+
+
+def finish_surface(
+    pts: np.ndarray,
+    faces: np.ndarray,
+    vertex_data: dict,
+    *,
+    method: str,
+    filter: str,
+    max_angle_deg: float,
+    timer: StageTimer,
+    backend: str,
+    n_duplicates: int,
+    n_tetrahedra: int | None,
+    counts: dict,
+    denoise: int = 0,
+    extra: dict | None = None,
+) -> Mesh:
+    """Filter candidate triangles into a surface and describe it: the stages after the method.
+
+    Shared by `reconstruct` and the tiled runner (`crustmesh.tiles`), which computes the
+    candidates tile by tile and runs these global stages once on their union.
+
+    Parameters
+    ----------
+    pts : (N, 3) ndarray of float64
+        The samples in working coordinates.
+    faces : (K, 3) ndarray of int64
+        Candidate triangles as rows of `pts`, vertices ascending, rows in lexicographic order.
+    vertex_data : dict of str to ndarray
+        Per-sample data; must hold "pole_vector" (N, 3). "no_umbrella" is added when filtered.
+    method, filter : str
+        The method's name and "umbrella" or "none".
+    max_angle_deg : float
+        The umbrella filter's normal test angle, degrees.
+    timer : StageTimer
+        Collects the filter, topology and noise stages; its timings go into the diagnostics.
+    backend : str
+        The Delaunay backend used.
+    n_duplicates : int
+        Input rows merged into an earlier exact copy.
+    n_tetrahedra : int or None
+        Finite Delaunay tetrahedra of the samples.
+    counts : dict
+        Further `Diagnostics` fields of the method (pole counts).
+    denoise : int
+        Denoising steps applied to the samples first. Default: 0.
+    extra : dict, optional
+        Further `Diagnostics` fields (the tiled runner's).
+
+    Returns
+    -------
+    Mesh
+        In working coordinates (the caller maps it back).
+    """
+    n_candidates = len(faces)
     filtered: dict = {}
-    if filter_name == "umbrella":
+    if filter == "umbrella":
         from ..filtering import filter_crust
 
         with timer.stage("filter"):
-            result = filter_crust(pts, faces, poles.vectors, max_angle_deg=max_angle_deg)
+            result = filter_crust(pts, faces, vertex_data["pole_vector"],
+                                  max_angle_deg=max_angle_deg)
         faces = result.faces
         vertex_data["no_umbrella"] = result.no_umbrella
         filtered = {
@@ -217,9 +304,9 @@ def reconstruct(
             "n_holes_filled": result.n_holes_filled,
         }
     with timer.stage("topology"):
-        topology_fields = _topology_fields(faces, len(pts), tri.n_duplicates)
+        topology_fields = _topology_fields(faces, len(pts), n_duplicates)
     warnings, noise_level = [], None
-    if filter_name == "umbrella" and not topology_fields["is_watertight"] and len(pts) > 16:
+    if filter == "umbrella" and not topology_fields["is_watertight"] and len(pts) > 16:
         with timer.stage("noise"):
             noise_level = estimate_noise(pts).relative
         if noise_level > NOISY:
@@ -233,9 +320,9 @@ def reconstruct(
 
     diagnostics = Diagnostics(
         method=method,
-        backend=tri.backend,
+        backend=backend,
         n_points=len(pts),
-        n_duplicates=tri.n_duplicates,
+        n_duplicates=n_duplicates,
         n_tetrahedra=n_tetrahedra,
         **counts,
         n_candidates=n_candidates,
@@ -243,12 +330,12 @@ def reconstruct(
         **filtered,
         **topology_fields,
         noise_level=noise_level,
-        denoise_steps=int(denoise) or None,
+        denoise_steps=denoise or None,
+        **(extra or {}),
         timings=dict(timer.timings),
         warnings=tuple(warnings),
     )
-    mesh = Mesh(pts, faces, vertex_data=vertex_data, diagnostics=diagnostics)
-    return require_faces(frame.mesh_back(mesh, None if denoise else samples))
+    return Mesh(pts, faces, vertex_data=vertex_data, diagnostics=diagnostics)
 
 
 def _power_crust_mesh(
