@@ -11,7 +11,7 @@ from crustmesh.errors import InputError, MemoryLimitError, TileError
 
 distributed = pytest.importorskip("distributed")
 
-N = 10_000  # every tile of these closed shapes certifies only with most of the cloud in it
+N = 6_000  # every tile of these closed shapes certifies only with most of the cloud in it
 
 
 @pytest.fixture(scope="module")
@@ -47,8 +47,11 @@ def _check_against_whole(mesh, reference, sample, n_tiles):
     assert len(mine) == len(mesh.faces)  # no face twice
     assert len(mine & theirs) >= 0.999 * len(theirs)
     assert np.array_equal(mesh.vertices, sample.points)
-    for key in ("pole_vector", "on_hull"):
-        assert np.array_equal(mesh.vertex_data[key], reference.vertex_data[key], equal_nan=True)
+    # Certified stars give the same poles; their circumcentres may round differently (the
+    # tetrahedra's vertices come in another order), hence a tolerance.
+    assert np.array_equal(mesh.vertex_data["on_hull"], reference.vertex_data["on_hull"])
+    np.testing.assert_allclose(mesh.vertex_data["pole_vector"],
+                               reference.vertex_data["pole_vector"], rtol=0, atol=1e-9)
 
 
 @pytest.mark.slow

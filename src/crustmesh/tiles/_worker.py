@@ -128,8 +128,9 @@ def run_tile(spec: TileSpec) -> TileSummary:
     test. The tile holds every point of its region, its core's box grown by a halo of
     `HALO_SPACINGS` spacings at first; a ball of a failing star that reaches beyond it is checked
     against the points of the other tiles it meets (the huge empty balls outside a convex part
-    pass). The region then grows to hold the balls that hold points (its halo doubles where a
-    hull facet is not the cloud's or a tetrahedron is flat), and the tile is computed again.
+    pass). The cloud's hull vertices beyond a hull facet of the tile that is not the cloud's
+    join the halo; while a ball holds a point or a tetrahedron is flat, the halo's width
+    doubles. Then the tile is computed again; once it held half the cloud, with the whole cloud.
     After `MAX_ROUNDS` the region is the whole cloud's box.
 
     Parameters
@@ -151,12 +152,13 @@ def run_tile(spec: TileSpec) -> TileSummary:
     g_lo, g_hi = spec.bounds
     width = HALO_SPACINGS * _spacing(np.asarray(points[begin:end]))
     lo, hi = np.maximum(core_lo - width, g_lo), np.minimum(core_hi + width, g_hi)
+    extra = np.empty(0, dtype=np.int64)  # file positions of the cloud's hull vertices taken in
     n_queried = 0
     for rounds in range(1, MAX_ROUNDS + 2):
         if rounds > MAX_ROUNDS:
             lo, hi = g_lo, g_hi
         whole = bool((lo <= g_lo).all() and (hi >= g_hi).all())
-        positions = _gather(spec, points, rows_file, lo, hi)
+        positions = _gather(spec, points, rows_file, lo, hi, extra)
         _check_memory(spec, len(positions), rounds)
         local = np.ascontiguousarray(points[positions])
         rows = np.asarray(rows_file[positions])
@@ -167,27 +169,30 @@ def run_tile(spec: TileSpec) -> TileSummary:
         tets = tri.tetrahedra
         if whole:
             break
-        cert = certify_stars(local, tets, tri.hull_facets, _required(tets, core, tri.vertex_map),
+        hull_facets = tri.hull_facets
+        cert = certify_stars(local, tets, hull_facets, _required(tets, core, tri.vertex_map),
                              (lo, hi), (g_lo, g_hi), spec.hull_points, spec.hull_rows, rows)
         if cert.ok:
             break
         n_queried += len(cert.balls)
-        holding = _holding(spec, points, cert.centres, cert.radii)
+        holding = _holding(spec, points, cert.centres, cert.radii, lo, hi)
         if not (holding.any() or len(cert.facets) or cert.flat):
             break  # every ball reaching beyond the region is empty of the cloud's points
         logger.debug("tile %d round %d: %d stars uncertified, %d balls hold points",
                      spec.number, rounds, int(cert.failed.sum()), int(holding.sum()))
         tri.release()
+        beyond = np.empty(0, dtype=np.int64)
+        if len(cert.facets):  # the cloud's hull vertices beyond them make the tile's hull right
+            beyond = np.setdiff1d(spec.hull_positions[_beyond(local, hull_facets[cert.facets],
+                                                              spec.hull_points)], positions)
+            extra = np.union1d(extra, beyond)
         grown_lo, grown_hi = lo, hi
-        if holding.any():
-            reach = cert.radii[holding, None]
-            grown_lo = np.minimum(lo, (cert.centres[holding] - reach).min(axis=0) - width)
-            grown_hi = np.maximum(hi, (cert.centres[holding] + reach).max(axis=0) + width)
-        if len(cert.facets) or cert.flat:  # no ball to grow by: double the halo
+        if holding.any() or cert.flat or not len(beyond):
             margin = 2.0 * np.maximum(core_lo - lo, hi - core_hi).max()
-            grown_lo, grown_hi = np.minimum(grown_lo, core_lo - margin), np.maximum(
-                grown_hi, core_hi + margin)
+            grown_lo, grown_hi = core_lo - margin, core_hi + margin
         lo, hi = np.maximum(grown_lo, g_lo), np.minimum(grown_hi, g_hi)
+        if len(positions) > spec.offsets[-1] // 2:  # at half the cloud, the whole costs no more
+            lo, hi = g_lo, g_hi
     owned = core[faces[:, 0]]  # vertex rows ascend with the local order: column 0 is lowest
     faces = faces[owned]
     n_tetrahedra = int(core[tets.min(axis=1)].sum())
@@ -208,6 +213,17 @@ def run_tile(spec: TileSpec) -> TileSummary:
     )
 
 
+def _beyond(points: np.ndarray, facets: np.ndarray, hull_points: np.ndarray) -> np.ndarray:
+    """(H,) bool: the cloud's hull vertices strictly beyond the plane of one of `facets`."""
+    hit = np.zeros(len(hull_points), dtype=bool)
+    for start in range(0, len(facets), 512):
+        f = facets[start : start + 512]
+        a, b, c = points[f[:, 0]], points[f[:, 1]], points[f[:, 2]]
+        normal = np.cross(b - a, c - a)
+        hit |= (hull_points @ normal.T - np.einsum("ij,ij->i", a, normal) > 0).any(axis=1)
+    return hit
+
+
 def _check_memory(spec: TileSpec, n_points: int, rounds: int) -> None:
     """Refuse to triangulate more points than the tile's memory holds."""
     needed = estimate_peak(n_points, "cocone")
@@ -220,22 +236,30 @@ def _check_memory(spec: TileSpec, n_points: int, rounds: int) -> None:
         )
 
 
-def _holding(spec: TileSpec, points, centres: np.ndarray, radii: np.ndarray) -> np.ndarray:
+def _holding(spec: TileSpec, points, centres: np.ndarray, radii: np.ndarray, lo: np.ndarray,
+             hi: np.ndarray) -> np.ndarray:
     """(b,) bool: the ball (b, 3), (b,) holds a point of the cloud strictly inside.
 
-    Reads, one at a time, the cores whose boxes the balls meet, each through a k-d tree.
+    Reads, one at a time, the cores whose boxes the balls meet and that reach out of the region
+    [lo, hi], and queries their points outside it through a k-d tree (the tile's own points lie
+    in no ball of its Delaunay triangulation).
     """
     from scipy.spatial import cKDTree
 
     inner = radii * (1 - SLACK_REL) - SLACK_ABS
     holding = np.zeros(len(centres), dtype=bool)
-    for u in range(len(spec.lower)):
+    outside = ~((spec.lower >= lo).all(axis=1) & (spec.upper <= hi).all(axis=1))
+    for u in np.flatnonzero(outside):
         gap = np.maximum(np.maximum(spec.lower[u] - centres, centres - spec.upper[u]), 0.0)
         meets = np.flatnonzero((np.einsum("ij,ij->i", gap, gap) < inner * inner) & ~holding)
         if not len(meets):
             continue
         a, b = int(spec.offsets[u]), int(spec.offsets[u + 1])
-        distance, _ = cKDTree(np.asarray(points[a:b])).query(
+        chunk = np.asarray(points[a:b])
+        chunk = chunk[~((chunk >= lo) & (chunk <= hi)).all(axis=1)]
+        if not len(chunk):
+            continue
+        distance, _ = cKDTree(chunk).query(
             centres[meets], k=1, distance_upper_bound=float(inner[meets].max()))
         holding[meets[distance < inner[meets]]] = True
     return holding
@@ -274,13 +298,14 @@ def _spacing(core: np.ndarray) -> float:
     return float(np.median(distance[:, 1]))
 
 
-def _gather(spec: TileSpec, points, rows_file, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-    """File positions of every point inside [lo, hi], in input-row order.
+def _gather(spec: TileSpec, points, rows_file, lo: np.ndarray, hi: np.ndarray,
+            extra: np.ndarray) -> np.ndarray:
+    """File positions of every point inside [lo, hi] and of `extra`, in input-row order.
 
     Reads only the cores whose boxes meet the region. Input-row order makes the first copy of
     a duplicate, and the lowest vertex of a triangle, the same here as in the whole cloud.
     """
-    parts = []
+    parts = [extra]
     meets = (spec.lower <= hi).all(axis=1) & (spec.upper >= lo).all(axis=1)
     for u in np.flatnonzero(meets):
         a, b = int(spec.offsets[u]), int(spec.offsets[u + 1])
@@ -289,5 +314,5 @@ def _gather(spec: TileSpec, points, rows_file, lo: np.ndarray, hi: np.ndarray) -
             continue
         chunk = np.asarray(points[a:b])
         parts.append(a + np.flatnonzero(((chunk >= lo) & (chunk <= hi)).all(axis=1)))
-    positions = np.concatenate(parts)
+    positions = np.unique(np.concatenate(parts))
     return positions[np.argsort(np.asarray(rows_file[positions]), kind="stable")]
