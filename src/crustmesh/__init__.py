@@ -18,6 +18,7 @@ from .errors import (
     InputTypeError,
     MemoryLimitError,
     ReadError,
+    TileError,
     WriteError,
 )
 from .io import read_mesh, read_points, write_mesh, write_points
@@ -41,6 +42,7 @@ __all__ = [
     "Mesh",
     "Poles",
     "ReadError",
+    "TileError",
     "Triangulation",
     "WriteError",
     "compute_poles",
