@@ -73,6 +73,18 @@ def test_threads_scheduler_and_auto(samples, whole):
     _check_against_whole(mesh, whole["torus"], samples["torus"], 1)
 
 
+def test_duplicates_are_merged_as_in_one_piece(samples):
+    points = samples["knot"].points
+    rng = np.random.default_rng(1)
+    copies = points[rng.choice(len(points), 300, replace=False)]
+    cloud = np.concatenate([points, copies])[rng.permutation(len(points) + len(copies))]
+    reference = crustmesh.reconstruct(cloud, "cocone")
+    mesh = crustmesh.reconstruct(cloud, "cocone", tiles=6, scheduler="threads")
+    assert mesh.diagnostics.n_duplicates == reference.diagnostics.n_duplicates == 300
+    assert _face_set(mesh.faces) == _face_set(reference.faces)
+    assert mesh.diagnostics.is_watertight
+
+
 def test_a_failing_tile_is_retried_and_reported(monkeypatch, caplog, samples, whole, tmp_path):
     import uuid
 

@@ -110,6 +110,8 @@ def reconstruct_tiled(
         If dask.distributed is not installed.
     TileError
         A tile failed `retries` + 1 times; the message names it and its bounds.
+    MemoryLimitError
+        A tile's core, or the points it needs to certify it, would not fit a worker slot.
     """
     if method not in TILED_METHODS:
         raise InputError(
