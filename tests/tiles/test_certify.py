@@ -28,7 +28,7 @@ def test_certified_stars_match_the_whole_triangulation(cloud):
     else:
         points = datasets.torus(4000, rng=7).points
     whole = _stars(Delaunay(points).simplices, np.arange(len(points)))
-    hull_rows = ConvexHull(points).vertices
+    cloud_hull = np.sort(ConvexHull(points).simplices, axis=1)
     bounds = (points.min(axis=0), points.max(axis=0))
     layout = split_points(points, 8)
     checked = failed = 0
@@ -49,7 +49,7 @@ def test_certified_stars_match_the_whole_triangulation(cloud):
             nearest, _ = cKDTree(points).query(centres)
             empty = nearest >= radii * (1 - 1e-9) - 1e-12
         cert = certify_stars(local, tets, tri.hull_facets, required, (lo, hi), bounds,
-                             points[hull_rows], hull_rows, rows, empty=empty)
+                             cloud_hull, rows, empty=empty)
         stars = _stars(tets, rows)
         for v in np.flatnonzero(~cert.failed):
             assert stars[rows[v]] == whole[rows[v]], f"certified star of row {rows[v]} differs"

@@ -4,9 +4,10 @@ A tile holds every point of the cloud inside its region, a box B, and knows that
 outside the cloud's bounding box G. A tetrahedron of the tile's triangulation is then one of the
 whole cloud's when its circumscribed ball meets G only inside B (no point it lacks can be in
 the ball), or when a query over the other tiles' points finds the ball empty; a convex-hull
-facet of the tile is one of the whole cloud's when no vertex of the cloud's convex hull lies
-beyond its plane. A sample's Voronoi cell, its poles and its pole vector are exact once every
-tetrahedron and hull facet around it (its *star*) is certified.
+facet of the tile is one of the whole cloud's when it is a triangle of the cloud's convex hull
+(computed once for the whole cloud; coplanar hull faces triangulated differently fail, which
+only costs a larger halo). A sample's Voronoi cell, its poles and its pole vector are exact
+once every tetrahedron and hull facet around it (its *star*) is certified.
 """
 
 from __future__ import annotations
@@ -19,10 +20,9 @@ from ..poles import circumcentres
 
 __all__ = ["Certificate", "certify_stars"]
 
-#: Relative and absolute slack on circumradii and on hull-plane distances, in working
+#: Relative and absolute slack on circumradii, in working
 #: coordinates (extent in [0.5, 1)): rounding may only make a test fail, never pass.
 SLACK_REL, SLACK_ABS = 1e-9, 1e-12
-_CHUNK = 512  # hull facets per block of the (H, block) height table
 
 
 @dataclass(frozen=True)
@@ -66,8 +66,7 @@ def certify_stars(
     required: np.ndarray,
     region: tuple[np.ndarray, np.ndarray],
     bounds: tuple[np.ndarray, np.ndarray],
-    hull_points: np.ndarray,
-    hull_rows: np.ndarray,
+    cloud_hull: np.ndarray,
     rows: np.ndarray,
     empty: np.ndarray | None = None,
 ) -> Certificate:
@@ -87,10 +86,8 @@ def certify_stars(
         Lower and upper corner of B: the tile holds every point of the cloud inside it.
     bounds : tuple of two (3,) ndarray
         Lower and upper corner of G, the cloud's bounding box.
-    hull_points : (H, 3) ndarray of float64
-        The vertices of the cloud's convex hull.
-    hull_rows : (H,) ndarray of int64
-        Their rows in the whole cloud.
+    cloud_hull : (F, 3) ndarray of int64
+        The triangles of the cloud's convex hull as rows of the whole cloud, each row sorted.
     rows : (n,) ndarray of int64
         Row of each local point in the whole cloud.
     empty : (m,) ndarray of bool, optional
@@ -113,7 +110,7 @@ def certify_stars(
     bad[tetrahedra[~ball_ok].ravel()] = True
     watched = required[hull_facets].any(axis=1)
     facet_ok = np.ones(len(hull_facets), dtype=bool)
-    facet_ok[watched] = _on_cloud_hull(points, hull_facets[watched], hull_points, hull_rows, rows)
+    facet_ok[watched] = _on_cloud_hull(rows[hull_facets[watched]], cloud_hull)
     bad[hull_facets[~facet_ok].ravel()] = True
     failed = required & bad
     failing = ~ball_ok & failed[tetrahedra].any(axis=1)
@@ -143,21 +140,10 @@ def _meets_outside(centres: np.ndarray, reach: np.ndarray, lo: np.ndarray, hi: n
     return meets
 
 
-def _on_cloud_hull(points: np.ndarray, facets: np.ndarray, hull_points: np.ndarray,
-                   hull_rows: np.ndarray, rows: np.ndarray) -> np.ndarray:
-    """(k,) bool: every hull vertex of the cloud, the facet's own aside, lies below its plane."""
-    ok = np.empty(len(facets), dtype=bool)
-    for start in range(0, len(facets), _CHUNK):
-        f = facets[start : start + _CHUNK]
-        a, b, c = points[f[:, 0]], points[f[:, 1]], points[f[:, 2]]
-        normal = np.cross(b - a, c - a)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            normal /= np.linalg.norm(normal, axis=1, keepdims=True)
-        height = hull_points @ normal.T - np.einsum("ij,ij->i", a, normal)  # (H, k)
-        corners = rows[f]
-        own = (hull_rows[:, None] == corners[:, 0]) | (hull_rows[:, None] == corners[:, 1])
-        own |= hull_rows[:, None] == corners[:, 2]
-        height[own] = -np.inf
-        beyond = (height >= -SLACK_ABS) | np.isnan(height)
-        ok[start : start + len(f)] = ~beyond.any(axis=0)
-    return ok
+def _on_cloud_hull(facets: np.ndarray, cloud_hull: np.ndarray) -> np.ndarray:
+    """(k,) bool: the triangles (k, 3) of cloud rows are triangles of the cloud's hull (F, 3)."""
+    key = np.dtype([("a", np.int64), ("b", np.int64), ("c", np.int64)])
+    known = np.sort(np.ascontiguousarray(cloud_hull, dtype=np.int64).view(key).ravel())
+    asked = np.ascontiguousarray(np.sort(facets, axis=1), dtype=np.int64).view(key).ravel()
+    slot = np.minimum(np.searchsorted(known, asked), max(len(known) - 1, 0))
+    return known[slot] == asked if len(known) else np.zeros(len(asked), dtype=bool)

@@ -141,6 +141,11 @@ def reconstruct_tiled(
                 specs = _write_tiles(work, layout, folder, backend, slot_memory)
             with timer.stage("tiles"):
                 summaries = _run(client, specs, int(retries))
+        whole = sum(s.n_points == len(work) for s in summaries)
+        if whole and layout.n_tiles > 1:
+            logger.warning("tiles: %d of %d tiles certified their cores only with the whole cloud "
+                           "(their samples' Voronoi cells reach across the object): the tiles "
+                           "saved no memory there", whole, layout.n_tiles)
         with timer.stage("stitch"):
             stitched = stitch_tiles((np.load(spec.out_path) for spec in specs), len(work))
         tiling = {
@@ -241,7 +246,7 @@ def _write_tiles(work: np.ndarray, layout, folder: Path, backend: str,
     points_file.flush()
     rows_file.flush()
     del points_file, rows_file
-    hull_rows = _hull_rows(work)
+    hull_rows, hull_facets = _hull(work)
     position = np.empty_like(layout.order)
     position[layout.order] = np.arange(len(work))
     bounds = np.stack([work.min(axis=0), work.max(axis=0)])
@@ -249,31 +254,41 @@ def _write_tiles(work: np.ndarray, layout, folder: Path, backend: str,
         TileSpec(number=t, points_path=str(points_path), rows_path=str(rows_path),
                  out_path=str(folder / f"tile-{t:05d}.npz"), offsets=layout.offsets,
                  lower=layout.lower, upper=layout.upper, bounds=bounds,
-                 hull_points=work[hull_rows], hull_rows=hull_rows,
+                 hull_points=work[hull_rows], hull_facets=hull_facets,
                  hull_positions=position[hull_rows], backend=backend, memory=memory)
         for t in range(layout.n_tiles)
     ]
 
 
-def _hull_rows(work: np.ndarray) -> np.ndarray:
-    """(H,) rows of the vertices of the convex hull of `work`, chunk by chunk (hull of hulls)."""
+def _hull(work: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Return the convex hull of `work`: its vertices' rows (H,) and triangles (F, 3), sorted.
+
+    Chunk by chunk (the hull of the chunks' hulls), so the driver never runs Qhull on more than
+    a million points at once.
+    """
     from scipy.spatial import ConvexHull, QhullError
 
     rows = np.arange(len(work))
+    chunk_size = _HULL_CHUNK
     while True:
         parts = []
-        for start in range(0, len(rows), _HULL_CHUNK):
-            chunk = rows[start : start + _HULL_CHUNK]
+        for start in range(0, len(rows), chunk_size):
+            chunk = rows[start : start + chunk_size]
             try:
-                parts.append(chunk[ConvexHull(work[chunk]).vertices])
+                hull = ConvexHull(work[chunk])
             except QhullError as exc:
                 if len(chunk) == len(rows):
                     raise DegenerateInputError(
                         "the points have no 3D convex hull (all coplanar or collinear)") from exc
                 parts.append(chunk)  # a flat chunk: keep all its points as candidates
+                continue
+            if len(chunk) == len(rows):
+                facets = np.sort(chunk[hull.simplices], axis=1)
+                return np.sort(chunk[hull.vertices]), facets
+            parts.append(chunk[hull.vertices])
         merged = np.sort(np.concatenate(parts))
-        if len(rows) <= _HULL_CHUNK:
-            return merged
+        if len(merged) == len(rows):  # no chunk lost a point (all on the hull): all at once
+            chunk_size = len(rows)
         rows = merged
 
 

@@ -51,8 +51,8 @@ class TileSpec:
         The cloud's bounding box G.
     hull_points : (H, 3) ndarray of float64
         Vertices of the cloud's convex hull.
-    hull_rows : (H,) ndarray of int64
-        Their input rows.
+    hull_facets : (F, 3) ndarray of int64
+        Triangles of the cloud's convex hull as input rows, each row sorted.
     hull_positions : (H,) ndarray of int64
         Their rows in the files.
     backend : str
@@ -70,7 +70,7 @@ class TileSpec:
     upper: np.ndarray
     bounds: np.ndarray
     hull_points: np.ndarray
-    hull_rows: np.ndarray
+    hull_facets: np.ndarray
     hull_positions: np.ndarray
     backend: str = "auto"
     memory: int | None = None
@@ -171,15 +171,15 @@ def run_tile(spec: TileSpec) -> TileSummary:
             break
         hull_facets = tri.hull_facets
         cert = certify_stars(local, tets, hull_facets, _required(tets, core, tri.vertex_map),
-                             (lo, hi), (g_lo, g_hi), spec.hull_points, spec.hull_rows, rows)
+                             (lo, hi), (g_lo, g_hi), spec.hull_facets, rows)
         if cert.ok:
             break
         n_queried += len(cert.balls)
-        holding = _holding(spec, points, cert.centres, cert.radii, lo, hi)
-        if not (holding.any() or len(cert.facets) or cert.flat):
+        holding = _any_point_in(spec, points, cert.centres, cert.radii, lo, hi)
+        if not (holding or len(cert.facets) or cert.flat):
             break  # every ball reaching beyond the region is empty of the cloud's points
-        logger.debug("tile %d round %d: %d stars uncertified, %d balls hold points",
-                     spec.number, rounds, int(cert.failed.sum()), int(holding.sum()))
+        logger.debug("tile %d round %d: %d stars uncertified%s", spec.number, rounds,
+                     int(cert.failed.sum()), ", a ball holds points" if holding else "")
         tri.release()
         beyond = np.empty(0, dtype=np.int64)
         if len(cert.facets):  # the cloud's hull vertices beyond them make the tile's hull right
@@ -187,7 +187,7 @@ def run_tile(spec: TileSpec) -> TileSummary:
                                                               spec.hull_points)], positions)
             extra = np.union1d(extra, beyond)
         grown_lo, grown_hi = lo, hi
-        if holding.any() or cert.flat or not len(beyond):
+        if holding or cert.flat or not len(beyond):
             margin = 2.0 * np.maximum(core_lo - lo, hi - core_hi).max()
             grown_lo, grown_hi = core_lo - margin, core_hi + margin
         lo, hi = np.maximum(grown_lo, g_lo), np.minimum(grown_hi, g_hi)
@@ -236,22 +236,21 @@ def _check_memory(spec: TileSpec, n_points: int, rounds: int) -> None:
         )
 
 
-def _holding(spec: TileSpec, points, centres: np.ndarray, radii: np.ndarray, lo: np.ndarray,
-             hi: np.ndarray) -> np.ndarray:
-    """(b,) bool: the ball (b, 3), (b,) holds a point of the cloud strictly inside.
+def _any_point_in(spec: TileSpec, points, centres: np.ndarray, radii: np.ndarray,
+                  lo: np.ndarray, hi: np.ndarray) -> bool:
+    """Return True when a ball (b, 3), (b,) holds a point of the cloud strictly inside.
 
     Reads, one at a time, the cores whose boxes the balls meet and that reach out of the region
     [lo, hi], and queries their points outside it through a k-d tree (the tile's own points lie
-    in no ball of its Delaunay triangulation).
+    in no ball of its Delaunay triangulation); stops at the first point found.
     """
     from scipy.spatial import cKDTree
 
     inner = radii * (1 - SLACK_REL) - SLACK_ABS
-    holding = np.zeros(len(centres), dtype=bool)
     outside = ~((spec.lower >= lo).all(axis=1) & (spec.upper <= hi).all(axis=1))
     for u in np.flatnonzero(outside):
         gap = np.maximum(np.maximum(spec.lower[u] - centres, centres - spec.upper[u]), 0.0)
-        meets = np.flatnonzero((np.einsum("ij,ij->i", gap, gap) < inner * inner) & ~holding)
+        meets = np.flatnonzero(np.einsum("ij,ij->i", gap, gap) < inner * inner)
         if not len(meets):
             continue
         a, b = int(spec.offsets[u]), int(spec.offsets[u + 1])
@@ -259,10 +258,11 @@ def _holding(spec: TileSpec, points, centres: np.ndarray, radii: np.ndarray, lo:
         chunk = chunk[~((chunk >= lo) & (chunk <= hi)).all(axis=1)]
         if not len(chunk):
             continue
-        distance, _ = cKDTree(chunk).query(
-            centres[meets], k=1, distance_upper_bound=float(inner[meets].max()))
-        holding[meets[distance < inner[meets]]] = True
-    return holding
+        distance, _ = cKDTree(chunk).query(centres[meets], k=1,
+                                           distance_upper_bound=float(inner[meets].max()))
+        if (distance < inner[meets]).any():
+            return True
+    return False
 
 
 _POLE_ATTRIBUTES = {"pole_vector": "vectors", "polar_radius": "radii",
