@@ -23,7 +23,10 @@ class Diagnostics:
     `n_stray_components` the pieces of a few triangles next to a bigger sheet that were merged
     into it, `n_samples_inserted` the samples in no face that were inserted into the sheet;
     `openings` the edge counts of the boundary loops, longest first; `auto_reason` why
-    ``method="auto"`` chose `method`.
+    ``method="auto"`` chose `method`;
+    `tiling`, for a tiled run (`crustmesh.tiles`), the tile count ("n_tiles"), the points
+    triangulated over all tiles ("points_triangulated"), the most rounds a tile needed
+    ("max_rounds") and the largest peak resident memory of a worker in bytes ("peak_worker_rss").
     """
 
     method: str
@@ -55,6 +58,7 @@ class Diagnostics:
     genus: int | None = None
     openings: tuple[int, ...] | None = None
     n_vertices_unused: int | None = None
+    tiling: dict[str, int] = field(default_factory=dict)
     timings: dict[str, float] = field(default_factory=dict)
     warnings: tuple[str, ...] = ()
 

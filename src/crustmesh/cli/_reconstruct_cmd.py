@@ -112,6 +112,34 @@ def add_reconstruction_options(parser) -> None:
     parser.add_argument(
         "--json", metavar="FILE", help="write the diagnostics as JSON ('-': stdout)"
     )
+    parser.add_argument(
+        "--tiles",
+        type=_tile_count,
+        metavar="N|auto",
+        help="cocone only: reconstruct in N tiles on Dask ('auto': enough for the memory of a "
+        "worker), with the same faces as in one piece; needs crustmesh[distributed]",
+    )
+    parser.add_argument(
+        "--scheduler",
+        metavar="threads|processes|ADDRESS",
+        help="with --tiles: local threads, local worker processes (default), or a running Dask "
+        "scheduler's address (tcp://host:8786) whose workers share the temporary folder",
+    )
+
+
+def _tile_count(text: str):
+    """Parse --tiles: a positive integer or 'auto'."""
+    import argparse
+
+    if text == "auto":
+        return text
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive integer or 'auto'; got {text!r}")
+    return value
 
 
 def run(args) -> int:
@@ -157,6 +185,8 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
         denoise=args.denoise,
         decimate=args.decimate,
         backend=args.backend,
+        tiles=args.tiles,
+        scheduler=args.scheduler,
     )
     write_mesh(args.output, mesh)
     medial_axis = getattr(mesh, "medial_axis", None)
@@ -210,6 +240,10 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
                          f"sheet, {d.n_samples_inserted or 0} skipped sample(s) inserted")
         if d.n_vertices_unused:
             lines.append(f"left out   {d.n_vertices_unused} sample(s) in no face")
+        if d.tiling:
+            lines.append(f"tiles      {d.tiling['n_tiles']} ({d.tiling['points_triangulated']} "
+                         f"points triangulated with their halos, up to "
+                         f"{d.tiling['max_rounds']} round(s) per tile)")
         if d.denoise_steps:
             lines.append(f"denoised   {d.denoise_steps} step(s): vertices are the moved samples")
         if d.noise_level is not None:

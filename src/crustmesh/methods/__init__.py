@@ -1,7 +1,9 @@
 """Surface reconstruction methods of the crust family."""
 
-from ._api import HOLES, METHODS, reconstruct
+from ._api import HOLES, METHODS, finish_surface, reconstruct
 from ._auto import Choice, choose
+from ._cocone import cocone_triangles
 from ._crust import crust_triangles
 
-__all__ = ["HOLES", "METHODS", "Choice", "choose", "crust_triangles", "reconstruct"]
+__all__ = ["HOLES", "METHODS", "Choice", "choose", "cocone_triangles", "crust_triangles",
+           "finish_surface", "reconstruct"]
