@@ -116,3 +116,16 @@ def test_a_range_scan_keeps_its_openings_when_asked(shared_file):
     assert not Counter(filled.openings) - Counter(kept.openings)
     assert extra and max(extra) <= 60
     assert kept.n_boundary_edges == sum(kept.openings)
+
+
+@pytest.mark.slow
+def test_heavy_noise_on_a_100k_torus():
+    """Noise of 0.5% of the diagonal is 3.3 x the spacing of 100k torus samples: no peer tool
+    measured got this right (issue 12). Measured: genus 1, mean distance 0.14 sigma."""
+    sample = datasets.torus(100000, noise=0.005, rng=0)
+    mesh = crustmesh.reconstruct(sample.points)
+    d = mesh.diagnostics
+    assert d.is_watertight and d.genus == 1 and d.n_components == 1
+    assert "64 neighbours" in d.auto_reason
+    distance = sample.shape.distance(mesh.vertices)
+    assert distance.mean() < 0.5 * 0.005 * sample.shape.bbox_diagonal()

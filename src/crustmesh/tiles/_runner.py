@@ -37,6 +37,7 @@ _progress = logging.getLogger("crustmesh.stages")
 #: from beyond the tile's halo and a certificate of its own; the power crust labels poles
 #: globally. Both are refused with tiles.
 TILED_METHODS = ("cocone",)
+#: The local schedulers `reconstruct_tiled` starts itself (an address or a Client also works).
 SCHEDULERS = ("threads", "processes")
 #: Tries after the first for a failing tile.
 RETRIES = 2
