@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
 
@@ -159,25 +157,20 @@ def _big_file(path, rng, n_blocks):
     return np.tile(block, (n_blocks, 1))
 
 
-def test_million_lines_are_fast(tmp_path, rng):
+def test_a_million_lines_read_exactly(tmp_path, rng):
+    # The reading speed is measured by benchmarks/bench_io.py, not here.
     path = tmp_path / "big.xyz"
     points = _big_file(path, rng, 100)
-    start = time.perf_counter()
-    cloud = read_points(path)
-    elapsed = time.perf_counter() - start
-    np.testing.assert_array_equal(cloud.points, points)
-    assert elapsed < 5.0, f"1M lines took {elapsed:.2f} s"
+    np.testing.assert_array_equal(read_points(path).points, points)
 
 
-def test_error_at_the_end_of_a_big_file_is_located_quickly(tmp_path, rng):
+def test_error_at_the_end_of_a_big_file_is_located(tmp_path, rng):
     path = tmp_path / "big.pts"
     _big_file(path, rng, 50)
     with open(path, "a") as fh:
         fh.write("1 2 oops\n")
-    start = time.perf_counter()
     with pytest.raises(ReadError, match=r"line 500001, column 3: 'oops'"):
         read_points(path)
-    assert time.perf_counter() - start < 5.0
 
 
 def test_python_float_syntax_that_loadtxt_rejects_is_accepted(tmp_path):

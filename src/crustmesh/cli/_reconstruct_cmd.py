@@ -213,9 +213,6 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
             f"duplicates {d.n_duplicates} merged",
             f"method     {d.method} on {d.backend}"
             + (f" (auto: {d.auto_reason})" if d.auto_reason else ""),
-            f"poles      {d.n_poles} ({d.n_bad_poles} bad"
-            + (f", {d.n_small_poles} below the noise" if d.n_small_poles else "")
-            + f" left out, {d.n_merged_poles} merged into nearby larger ones)",
             f"triangles  {d.n_faces}"
             + (
                 f" (from {d.n_candidates} candidate triangles)"
@@ -223,6 +220,10 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
                 else ""
             ),
         ]
+        if d.n_poles is not None:  # the cocone reads pole vectors only and counts no pole
+            lines.insert(3, f"poles      {d.n_poles} ({d.n_bad_poles} bad"
+                         + (f", {d.n_small_poles} below the noise" if d.n_small_poles else "")
+                         + f" left out, {d.n_merged_poles} merged into nearby larger ones)")
         if d.is_watertight is not None:
             lines.append(
                 f"watertight {'yes' if d.is_watertight else 'no'}"
