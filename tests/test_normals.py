@@ -63,8 +63,9 @@ def test_consistent_on_a_height_field():
 @pytest.mark.parametrize("method", ["crust", "cocone"])
 def test_a_real_range_scan_faces_its_scanner(shared_data, method):
     # bun000.ply is one Stanford range scan of the bunny, taken from +z: the visible surface
-    # faces the scanner. Its crust has several open pieces, which the umbrella filter orients
-    # one by one (one of 382 vertices inward); normals() turns them to agree.
+    # faces the scanner. Its crust has several open pieces; the filter orients each by a ray
+    # and then turns the open ones to agree with the sheet next to them (before that, one of
+    # 382 vertices faced inward: 98.9% here).
     path = shared_data / "bun000.ply"
     if not path.exists():
         pytest.skip(f"{path} not found")

@@ -106,7 +106,6 @@ def _orient(pts: np.ndarray, mesh) -> np.ndarray:
 
     out = vertex_normals(mesh.vertices, mesh.faces)
     in_mesh = np.isfinite(out[:, 0])
-    _align_open_pieces(pts, mesh.faces, out, in_mesh)
     missing = np.flatnonzero(~in_mesh)
     if len(missing):
         if not in_mesh.any():  # pragma: no cover - reconstruct refuses a mesh without faces
@@ -122,45 +121,6 @@ def _orient(pts: np.ndarray, mesh) -> np.ndarray:
         logger.info("normals: %d of %d samples are in no face; oriented by their nearest "
                     "mesh vertex", len(missing), len(pts))
     return out
-
-
-def _align_open_pieces(
-    pts: np.ndarray, faces: np.ndarray, out: np.ndarray, in_mesh: np.ndarray
-) -> None:
-    """Flip, in `out`, the open components that disagree with the rest of the mesh.
-
-    The umbrella filter orients every component on its own; for a closed one that is outward,
-    for an open one (a piece of a scan) it is only the side a ray from +x meets first. The
-    largest component and the closed ones are kept; every other open component is flipped
-    when the sum over its vertices of the dot product with the normal of the nearest kept
-    vertex is negative.
-    """
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-    from scipy.spatial import cKDTree
-
-    n = len(pts)
-    edges = np.sort(faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
-    graph = coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(n, n))
-    n_labels, label = connected_components(graph, directed=False)
-    if n_labels - int((~in_mesh).sum()) <= 1:
-        return
-    unique, count = np.unique(edges, axis=0, return_counts=True)
-    open_label = np.zeros(n_labels, bool)
-    open_label[label[unique[count == 1, 0]]] = True
-    size = np.bincount(label[in_mesh], minlength=n_labels)
-    keep = in_mesh & (~open_label[label] | (label == np.argmax(size)))
-    other = np.flatnonzero(in_mesh & ~keep)
-    if not len(other):
-        return
-    kept = np.flatnonzero(keep)
-    _, nearest = cKDTree(pts[kept]).query(pts[other], workers=-1)
-    agreement = np.einsum("ij,ij->i", out[other], out[kept[nearest]])
-    vote = np.bincount(label[other], agreement, minlength=n_labels)
-    flip = vote < 0
-    out[flip[label] & in_mesh] *= -1
-    logger.info("normals: %d open pieces of the mesh flipped to agree with the largest",
-                int(flip.sum()))
 
 
 def vertex_normals(vertices: ArrayLike, faces: ArrayLike) -> np.ndarray:

@@ -80,3 +80,24 @@ def test_open_components_are_left_alone():
     faces = np.concatenate([mesh.faces, cap])
     out, n_reversed = orient_nested_shells(points, faces)
     assert n_reversed == 0 and np.array_equal(out, faces)
+
+
+def test_open_pieces_agree_with_the_sheet_next_to_them():
+    """A half-cylinder's two strips, split by a gap: the smaller one, reversed, is turned back."""
+    from crustmesh.filtering._nesting import orient_open_pieces
+
+    theta = np.linspace(0, np.pi, 40)
+    z = np.linspace(0, 1, 12)
+    t, h = np.meshgrid(theta, z, indexing="ij")
+    points = np.column_stack([np.cos(t).ravel(), np.sin(t).ravel(), h.ravel()])
+    index = np.arange(len(points)).reshape(len(theta), len(z))
+    quads = [(index[i, j], index[i + 1, j], index[i + 1, j + 1], index[i, j + 1])
+             for i in range(len(theta) - 1) for j in range(len(z) - 1) if i != 25]
+    faces = np.array([f for a, b, c, d in quads for f in ((a, b, c), (a, c, d))])
+    small = np.any(faces >= index[26, 0], axis=1)  # the strip beyond the gap at i = 25
+    flipped = faces.copy()
+    flipped[small] = flipped[small][:, ::-1]
+    out, n_reversed = orient_open_pieces(points, flipped)
+    assert n_reversed == 1 and np.array_equal(out, faces)
+    again, none = orient_open_pieces(points, faces)
+    assert none == 0 and np.array_equal(again, faces)

@@ -98,7 +98,7 @@ from .._spatial import spatial_order
 from .._validation import as_faces, as_points
 from ..delaunay import require_native
 from ..errors import InputError
-from ._nesting import orient_nested_shells
+from ._nesting import orient_nested_shells, orient_open_pieces
 from ._strays import merge_stray_pieces
 
 logger = logging.getLogger(__name__)
@@ -121,7 +121,8 @@ class FilterResult:
         Kept faces as rows of the input points, consistently oriented, outward (counter-clockwise
         seen from the outside of the solid): a closed shell inside an odd number of other closed
         shells (the inner wall of a hollow object) faces inward, every other component has
-        positive signed volume when closed.
+        positive signed volume when closed; open pieces other than the largest agree with the
+        sheet nearest to them.
     removed : dict of str to int
         Input faces removed, per rule, each face counted once under the first rule that removed
         it: "degenerate", "duplicate", "normal", "sharp_edge", "outer_sheet", "umbrella" (a
@@ -368,7 +369,11 @@ def filter_crust(
     timings["strays"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     oriented, n_inner_shells = orient_nested_shells(pts, oriented)
+    oriented, n_open_flipped = orient_open_pieces(pts, oriented)
     timings["nesting"] = time.perf_counter() - t0
+    if n_open_flipped:
+        logger.info("filter_crust: %d open pieces turned to agree with the sheet next to them",
+                    n_open_flipped)
     no_umbrella = ~np.asarray(out["has_umbrella"]).astype(bool)[inv]
     # Back to the input's numbering; candidates in input order, then the hole patches.
     source = np.asarray(source)

@@ -1,9 +1,12 @@
-"""Orientation of nested shells: a closed shell inside an odd number of others faces inward.
+"""Orientation across components: nested shells, and open pieces next to the main sheet.
 
 The umbrella filter orients every component on its own, outward as seen from infinity. A hollow
 object (a tank, a pipe's wall, a scanned cup with its inside) then has its inner wall facing the
-solid. The generalised winding number of each closed shell, evaluated at points of the others,
-tells which shells lie inside which; the shells at odd nesting depth are reversed.
+solid: the generalised winding number of each closed shell, evaluated at points of the others,
+tells which shells lie inside which, and the shells at odd nesting depth are reversed. An open
+component (a piece of a range scan) has no outside; the ray decides only which side it meets
+first, so an open piece other than the largest component is turned to agree with the normals
+of the sheet nearest to it.
 """
 
 from __future__ import annotations
@@ -37,14 +40,7 @@ def orient_nested_shells(points: np.ndarray, faces: np.ndarray) -> tuple[np.ndar
     """
     if len(faces) == 0:
         return faces, 0
-    n = len(points)
-    _, label = connected_components(
-        coo_matrix(
-            (np.ones(2 * len(faces)), (np.repeat(faces[:, 0], 2), faces[:, 1:].ravel())),
-            shape=(n, n),
-        ),
-        directed=False,
-    )
+    label = _vertex_components(len(points), faces)
     face_shell = label[faces[:, 0]]
     shells = [s for s in np.unique(face_shell) if _is_closed(faces[face_shell == s])]
     if len(shells) < 2:
@@ -72,6 +68,74 @@ def orient_nested_shells(points: np.ndarray, faces: np.ndarray) -> tuple[np.ndar
     rows = np.concatenate([members[s] for s in odd])
     out[rows] = out[rows][:, ::-1]
     return out, len(odd)
+
+
+def orient_open_pieces(points: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, int]:
+    """Reverse the open components whose normals disagree with the sheet nearest to them.
+
+    The largest component and the closed ones keep their orientation. Every other open
+    component votes with the dot products of its vertex normals and those of the nearest kept
+    vertex; a negative sum reverses it.
+
+    Parameters
+    ----------
+    points : (N, 3) ndarray of float64
+        Vertex positions.
+    faces : (K, 3) ndarray of int64
+        An oriented manifold mesh.
+
+    Returns
+    -------
+    faces : (K, 3) ndarray of int64
+        The same faces, those of the disagreeing open pieces reversed (a copy when any is).
+    n_reversed : int
+        Open pieces reversed.
+    """
+    from scipy.spatial import cKDTree
+
+    if len(faces) == 0:
+        return faces, 0
+    label = _vertex_components(len(points), faces)
+    face_label = label[faces[:, 0]]
+    n_labels = int(face_label.max()) + 1
+    edges = np.sort(faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+    unique, count = np.unique(edges, axis=0, return_counts=True)
+    is_open = np.zeros(n_labels, bool)
+    is_open[label[unique[count == 1, 0]]] = True
+    size = np.bincount(face_label, minlength=n_labels)
+    movable = is_open & (np.arange(n_labels) != np.argmax(size))
+    if not movable.any():
+        return faces, 0
+    normal = _vertex_normals(points, faces)
+    used = np.unique(faces)
+    kept, other = used[~movable[label[used]]], used[movable[label[used]]]
+    _, nearest = cKDTree(points[kept]).query(points[other], workers=-1)
+    agreement = np.einsum("ij,ij->i", normal[other], normal[kept[nearest]])
+    flip = np.bincount(label[other], agreement, minlength=n_labels) < 0
+    if not flip.any():
+        return faces, 0
+    out = faces.copy()
+    rows = flip[face_label]
+    out[rows] = out[rows][:, ::-1]
+    return out, int(flip.sum())
+
+
+def _vertex_components(n: int, faces: np.ndarray) -> np.ndarray:
+    """(N,) connected-component label of each vertex, vertices sharing a face connected."""
+    graph = coo_matrix(
+        (np.ones(2 * len(faces)), (np.repeat(faces[:, 0], 2), faces[:, 1:].ravel())), shape=(n, n)
+    )
+    return connected_components(graph, directed=False)[1]
+
+
+def _vertex_normals(points: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """(N, 3) area-weighted vertex normals (unnormalised; zero for vertices in no face)."""
+    corners = points[faces]
+    face_normal = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+    normal = np.zeros_like(points)
+    for k in range(3):
+        np.add.at(normal, faces[:, k], face_normal)
+    return normal
 
 
 def _is_closed(faces: np.ndarray) -> bool:
