@@ -190,3 +190,15 @@ def test_malformed(tmp_path, text, message):
     path.write_text(text)
     with pytest.raises(ReadError, match=message):
         read_points(path)
+
+
+@pytest.mark.parametrize("data", ["binary", "ascii", "binary_compressed"])
+def test_a_field_larger_than_the_file_is_refused(tmp_path, data):
+    # Found by tests/io/test_fuzz.py: COUNT 10^12 made NumPy's dtype constructor fail.
+    path = tmp_path / "huge.pcd"
+    head = header(["x", "y", "z", "rgb"], [4] * 4, ["F", "F", "F", "U"], [1, 1, 1, 10**12], 6,
+                  data)
+    path.write_bytes(head + b"\0" * 96)
+    with pytest.raises(ReadError, match=r"field 'rgb': SIZE 4 x COUNT 1000000000000 bytes per "
+                                        r"point is more than the whole file"):
+        read_points(path)

@@ -77,6 +77,9 @@ def _header(raw: bytes, path: Path) -> tuple[list[_Field], int, str, int, int]:
             raise ReadError(f"{path}: PCD field {name!r}: SIZE {size!r} and COUNT {count!r} must "
                             "be >= 1 (integers)")
         field = _Field(name, int(size), kind.upper(), int(count))
+        if field.size * field.count > len(raw):
+            raise ReadError(f"{path}: PCD field {name!r}: SIZE {size} x COUNT {count} bytes per "
+                            f"point is more than the whole file ({len(raw)} bytes)")
         # Fields other than x, y, z are skipped by their byte size, whatever their type.
         if name in ("x", "y", "z") and (field.type, field.size) not in _TYPES:
             raise ReadError(f"{path}: PCD field {name!r}: unsupported TYPE {kind!r} SIZE {size!r} "
