@@ -5,7 +5,7 @@ import pytest
 
 import crustmesh
 from crustmesh import datasets
-from crustmesh.filtering._nesting import _winding_numbers, orient_nested_shells
+from crustmesh.filtering._nesting import _winding_numbers, orient_components
 from crustmesh.quality import mesh_topology
 
 
@@ -78,14 +78,12 @@ def test_open_components_are_left_alone():
     n = len(mesh.vertices)
     cap = mesh.faces[np.all(mesh.vertices[mesh.faces][:, :, 2] > 0, axis=1)] + n  # open, inside
     faces = np.concatenate([mesh.faces, cap])
-    out, n_reversed = orient_nested_shells(points, faces)
-    assert n_reversed == 0 and np.array_equal(out, faces)
+    out, n_inner, n_open = orient_components(points, faces)
+    assert n_inner == 0 and n_open == 0 and np.array_equal(out, faces)
 
 
 def test_open_pieces_agree_with_the_sheet_next_to_them():
     """A half-cylinder's two strips, split by a gap: the smaller one, reversed, is turned back."""
-    from crustmesh.filtering._nesting import orient_open_pieces
-
     theta = np.linspace(0, np.pi, 40)
     z = np.linspace(0, 1, 12)
     t, h = np.meshgrid(theta, z, indexing="ij")
@@ -97,7 +95,7 @@ def test_open_pieces_agree_with_the_sheet_next_to_them():
     small = np.any(faces >= index[26, 0], axis=1)  # the strip beyond the gap at i = 25
     flipped = faces.copy()
     flipped[small] = flipped[small][:, ::-1]
-    out, n_reversed = orient_open_pieces(points, flipped)
-    assert n_reversed == 1 and np.array_equal(out, faces)
-    again, none = orient_open_pieces(points, faces)
+    out, n_inner, n_reversed = orient_components(points, flipped)
+    assert n_inner == 0 and n_reversed == 1 and np.array_equal(out, faces)
+    again, _, none = orient_components(points, faces)
     assert none == 0 and np.array_equal(again, faces)

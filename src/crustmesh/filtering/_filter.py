@@ -98,7 +98,7 @@ from .._spatial import spatial_order
 from .._validation import as_faces, as_points
 from ..delaunay import require_native
 from ..errors import InputError
-from ._nesting import orient_nested_shells, orient_open_pieces
+from ._nesting import orient_components
 from ._strays import merge_stray_pieces
 
 logger = logging.getLogger(__name__)
@@ -368,8 +368,7 @@ def filter_crust(
     source = np.concatenate([source[strays.kept], np.full(len(strays.new_faces), -1)])
     timings["strays"] = time.perf_counter() - t0
     t0 = time.perf_counter()
-    oriented, n_inner_shells = orient_nested_shells(pts, oriented)
-    oriented, n_open_flipped = orient_open_pieces(pts, oriented)
+    oriented, n_inner_shells, n_open_flipped = orient_components(pts, oriented)
     timings["nesting"] = time.perf_counter() - t0
     if n_open_flipped:
         logger.info("filter_crust: %d open pieces turned to agree with the sheet next to them",

@@ -21,8 +21,8 @@ _QUERIES = 5
 _BLOCK = 1 << 16
 
 
-def orient_nested_shells(points: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, int]:
-    """Reverse the closed shells that lie inside an odd number of other closed shells.
+def orient_components(points: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, int, int]:
+    """Turn inner shells inward and open pieces to agree with the sheet next to them.
 
     Parameters
     ----------
@@ -34,18 +34,39 @@ def orient_nested_shells(points: np.ndarray, faces: np.ndarray) -> tuple[np.ndar
     Returns
     -------
     faces : (K, 3) ndarray of int64
-        The same faces, those of inner shells at odd depth reversed (a copy when any is).
-    n_reversed : int
-        Shells reversed.
+        The same faces, with the closed shells inside an odd number of other closed shells
+        reversed, and the open components (but the largest) whose normals disagree with the
+        nearest vertices of the rest (a copy when any is).
+    n_inner_shells : int
+        Closed shells reversed.
+    n_open_pieces : int
+        Open components reversed.
     """
     if len(faces) == 0:
-        return faces, 0
+        return faces, 0, 0
+    # Reversing a component changes neither the components nor which of them are open.
     label = _vertex_components(len(points), faces)
-    face_shell = label[faces[:, 0]]
-    shells = [s for s in np.unique(face_shell) if _is_closed(faces[face_shell == s])]
+    face_label = label[faces[:, 0]]
+    n_labels = int(face_label.max()) + 1
+    edges = np.sort(faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+    unique, count = np.unique(edges, axis=0, return_counts=True)
+    is_open = np.zeros(n_labels, bool)
+    is_open[label[unique[count == 1, 0]]] = True
+    present = np.bincount(face_label, minlength=n_labels) > 0
+    faces, n_inner = _orient_nested(points, faces, face_label, np.flatnonzero(present & ~is_open))
+    faces, n_open = _orient_open(points, faces, label, face_label, is_open)
+    return faces, n_inner, n_open
+
+
+def _orient_nested(points: np.ndarray, faces: np.ndarray, face_label: np.ndarray,
+                   shells: np.ndarray) -> tuple[np.ndarray, int]:
+    """Reverse the closed `shells` (component labels) inside an odd number of the others."""
     if len(shells) < 2:
         return faces, 0
-    members = {s: np.flatnonzero(face_shell == s) for s in shells}
+    order = np.argsort(face_label, kind="stable")
+    starts = np.searchsorted(face_label[order], shells)
+    stops = np.searchsorted(face_label[order], shells, side="right")
+    members = {s: order[a:b] for s, a, b in zip(shells, starts, stops, strict=True)}
     boxes = {}
     for s in shells:
         corners = points[np.unique(faces[members[s]])]
@@ -70,38 +91,16 @@ def orient_nested_shells(points: np.ndarray, faces: np.ndarray) -> tuple[np.ndar
     return out, len(odd)
 
 
-def orient_open_pieces(points: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, int]:
-    """Reverse the open components whose normals disagree with the sheet nearest to them.
+def _orient_open(points: np.ndarray, faces: np.ndarray, label: np.ndarray,
+                 face_label: np.ndarray, is_open: np.ndarray) -> tuple[np.ndarray, int]:
+    """Reverse the open components but the largest that disagree with the sheet nearest them.
 
-    The largest component and the closed ones keep their orientation. Every other open
-    component votes with the dot products of its vertex normals and those of the nearest kept
-    vertex; a negative sum reverses it.
-
-    Parameters
-    ----------
-    points : (N, 3) ndarray of float64
-        Vertex positions.
-    faces : (K, 3) ndarray of int64
-        An oriented manifold mesh.
-
-    Returns
-    -------
-    faces : (K, 3) ndarray of int64
-        The same faces, those of the disagreeing open pieces reversed (a copy when any is).
-    n_reversed : int
-        Open pieces reversed.
+    Each votes with the dot products of its vertex normals and those of the nearest vertex of
+    the kept components (the largest and the closed ones); a negative sum reverses it.
     """
     from scipy.spatial import cKDTree
 
-    if len(faces) == 0:
-        return faces, 0
-    label = _vertex_components(len(points), faces)
-    face_label = label[faces[:, 0]]
-    n_labels = int(face_label.max()) + 1
-    edges = np.sort(faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
-    unique, count = np.unique(edges, axis=0, return_counts=True)
-    is_open = np.zeros(n_labels, bool)
-    is_open[label[unique[count == 1, 0]]] = True
+    n_labels = len(is_open)
     size = np.bincount(face_label, minlength=n_labels)
     movable = is_open & (np.arange(n_labels) != np.argmax(size))
     if not movable.any():
@@ -136,13 +135,6 @@ def _vertex_normals(points: np.ndarray, faces: np.ndarray) -> np.ndarray:
     for k in range(3):
         np.add.at(normal, faces[:, k], face_normal)
     return normal
-
-
-def _is_closed(faces: np.ndarray) -> bool:
-    """Whether every edge of (F, 3) `faces` lies in exactly two of them."""
-    edges = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), axis=1)
-    _, counts = np.unique(edges, axis=0, return_counts=True)
-    return bool(np.all(counts == 2))
 
 
 def _winding_numbers(points: np.ndarray, faces: np.ndarray, queries: np.ndarray) -> np.ndarray:
