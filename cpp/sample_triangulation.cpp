@@ -40,21 +40,26 @@ SampleTriangulation::SampleTriangulation(const double* xyz, std::size_t n_rows,
     }
     points.emplace_back(x, y, z);
   }
-  // Rank the samples in CGAL's spatial-sort order (deterministic: its shuffle has a fixed seed).
-  std::vector<std::size_t> order(n_samples);
-  for (std::size_t i = 0; i < n_samples; ++i) order[i] = i;
+  // Insert samples and extra sites together in CGAL's spatial-sort order (deterministic: its
+  // shuffle has a fixed seed) and rank the samples in that order. Measured on a 300k torus with
+  // its 3.4k merged poles: 2.4 s together, against 7 s for the samples and 10 s more for the
+  // poles inserted after them (each pole's conflict region is a slab of interior slivers).
+  const std::size_t n_points = n_samples + n_extra;
+  std::vector<std::size_t> order(n_points);
+  for (std::size_t i = 0; i < n_points; ++i) order[i] = i;
   using Map = CGAL::Pointer_property_map<Point>::type;
   const CGAL::Spatial_sort_traits_adapter_3<Kernel, Map> traits(CGAL::make_property_map(points));
   CGAL::spatial_sort(order.begin(), order.end(), traits);
-  row_of_rank_.resize(n_samples);
+  row_of_rank_.reserve(n_samples);
   IndexedPoints ranked;
-  ranked.reserve(n_samples + n_extra);
-  for (std::size_t r = 0; r < n_samples; ++r) {
-    row_of_rank_[r] = rows[order[r]];
-    ranked.emplace_back(points[order[r]], static_cast<std::int64_t>(r));
-  }
-  for (std::size_t k = 0; k < n_extra; ++k) {
-    ranked.emplace_back(points[n_samples + k], static_cast<std::int64_t>(n_samples + k));
+  ranked.reserve(n_points);
+  for (const std::size_t i : order) {
+    if (i < n_samples) {
+      ranked.emplace_back(points[i], static_cast<std::int64_t>(row_of_rank_.size()));
+      row_of_rank_.push_back(rows[i]);
+    } else {
+      ranked.emplace_back(points[i], static_cast<std::int64_t>(i));
+    }
   }
   std::vector<Point>().swap(points);
   poll_interrupt();
@@ -62,13 +67,16 @@ SampleTriangulation::SampleTriangulation(const double* xyz, std::size_t n_rows,
     dt_ = build_delaunay_in_parallel(ranked);
   } else {
     // Already in spatial order: insert one by one, each from the last vertex (what CGAL's range
-    // insertion does after sorting), polling for interruption.
+    // insertion does after sorting), polling for interruption. A site on a sample leaves the
+    // sample's vertex as it is.
     dt_ = std::make_unique<Delaunay>();
     Delaunay::Vertex_handle hint;
     InterruptPoller poller(1u << 14);
+    const auto ns = static_cast<std::int64_t>(n_samples);
     for (const auto& [p, info] : ranked) {
+      const std::size_t before = dt_->number_of_vertices();
       hint = dt_->insert(p, hint);
-      hint->info() = info;
+      if (dt_->number_of_vertices() > before || info < ns) hint->info() = info;
       poller.tick();
     }
   }
