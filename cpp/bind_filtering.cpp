@@ -72,6 +72,39 @@ void bind(nb::module_& m) {
       "n_filled_faces, n_holes_filled, timings [(step, seconds)].");
 
   m.def(
+      "face_geometry",
+      [](const PointsArray& points, const FacesArray& faces, const PointsArray& normals,
+         double cos_limit, bool all_vertices) {
+        const std::size_t n = points.shape(0), nf = faces.shape(0);
+        if (normals.shape(0) != n) {
+          throw std::invalid_argument("normals must have one row per point");
+        }
+        for (std::size_t k = 0; k < 3 * nf; ++k) {
+          const std::int64_t v = faces.data()[k];
+          if (v < 0 || static_cast<std::size_t>(v) >= n) {
+            throw std::invalid_argument("faces row " + std::to_string(k / 3) + " has index " +
+                                        std::to_string(v) + " outside [0, " +
+                                        std::to_string(n) + ")");
+          }
+        }
+        filtering::FaceGeometry out;
+        {
+          nb::gil_scoped_release release;
+          out = filtering::face_geometry(points.data(), n, faces.data(), nf, normals.data(),
+                                         cos_limit, all_vertices);
+        }
+        nb::dict result;
+        result["flat"] = owned(std::move(out.flat), {nf});
+        result["alive"] = owned(std::move(out.alive), {nf});
+        result["cost"] = owned(std::move(out.cost), {nf});
+        return result;
+      },
+      nb::arg("points"), nb::arg("faces"), nb::arg("normals"), nb::arg("cos_limit"),
+      nb::arg("all_vertices"),
+      "The filter's per-face steps: flat (F,) uint8 (repeated vertex or no area), alive (F,)\n"
+      "uint8 (normal test), cost (F,) float64 (circumradius over spacing plus alignment).");
+
+  m.def(
       "fill_holes",
       [](const PointsArray& points, const FacesArray& faces, std::size_t max_edges) {
         const std::size_t n = points.shape(0), nf = faces.shape(0);

@@ -56,6 +56,22 @@ void check_faces(const Index* faces, std::size_t n_faces, std::size_t n_vertices
 
 Adjacency build_adjacency(const Index* faces, std::size_t n_faces, std::size_t n_vertices);
 
+// ---- face_geometry.cpp -----------------------------------------------------------------------
+
+// Per candidate face, the filter's steps 1-2 (see crustmesh.filtering): flat[f] = 1 when f
+// repeats a vertex or its area is below 1e-12 of its longest edge squared; alive[f] = 1 when
+// the largest (all_vertices: smallest) |cos| between its normal and its vertices' pole vectors
+// reaches cos_limit (a vertex with a NaN pole vector does not count; none left counts as 1);
+// cost[f] = R / h + 2 (1 - min |cos|), R the circumradius and h the mean over its vertices of
+// the shortest edge of a non-flat face there. Flat faces have alive 0 and cost 0.
+struct FaceGeometry {
+  std::vector<std::uint8_t> flat, alive;  // (n_faces)
+  std::vector<double> cost;               // (n_faces)
+};
+FaceGeometry face_geometry(const double* points, std::size_t n_vertices, const Index* faces,
+                           std::size_t n_faces, const double* normals, double cos_limit,
+                           bool all_vertices);
+
 // ---- umbrella.cpp ----------------------------------------------------------------------------
 
 // Per-corner tangent-plane wedges: for corner k of face f at vertex v = faces[3f + k], the angle

@@ -9,9 +9,9 @@ nearly flat Delaunay slivers whose four faces are all in the crust (both diagona
 quadrilateral). The filter therefore spends its effort on choosing among near-coplanar
 alternatives and on guaranteeing the output rules, in this order:
 
-1. **Clean input** (NumPy). Degenerate faces (repeated index, or area below 1e-12 of the squared
+1. **Clean input** (native). Degenerate faces (repeated index, or area below 1e-12 of the squared
    longest edge) and exact duplicates (native) are dropped: rules "degenerate", "duplicate".
-2. **Normal filtering** (NumPy; Amenta, Bern & Kamvysselis 1998). A face is dropped when its
+2. **Normal filtering** (native; Amenta, Bern & Kamvysselis 1998). A face is dropped when its
    normal makes more than `max_angle_deg` with the (unoriented) pole vectors at its vertices,
    ``|cos| < cos(max_angle_deg)``. By default (``normal_test="any"``) the face survives when at
    least one vertex agrees; ``"all"`` asks every vertex with a finite pole vector to agree. The
@@ -283,46 +283,21 @@ def filter_crust(
     rows = np.argsort(tri.min(axis=1), kind="stable")
     tri = tri[rows]
 
-    # 1-2. Per-triangle geometry, vectorised: degenerate faces, normal test, cost.
-    keep_rows = (tri[:, 0] != tri[:, 1]) & (tri[:, 1] != tri[:, 2]) & (tri[:, 0] != tri[:, 2])
-    rows, tri = rows[keep_rows], tri[keep_rows]
-    a, b, c = pts[tri[:, 0]], pts[tri[:, 1]], pts[tri[:, 2]]
-    ab, bc, ca = b - a, c - b, a - c
-    cross = np.cross(ab, -ca)
-    double_area = np.sqrt(np.einsum("ij,ij->i", cross, cross))
-    lab = np.sqrt(np.einsum("ij,ij->i", ab, ab))
-    lbc = np.sqrt(np.einsum("ij,ij->i", bc, bc))
-    lca = np.sqrt(np.einsum("ij,ij->i", ca, ca))
-    longest = np.maximum(np.maximum(lab, lbc), lca)
-    flat = ~(double_area > 1e-12 * longest * longest)
-    removed["degenerate"] = int(len(keep_rows) - len(rows) + flat.sum())
-    if flat.any():
-        good = ~flat
-        rows, tri, cross, double_area = rows[good], tri[good], cross[good], double_area[good]
-        lab, lbc, lca = lab[good], lbc[good], lca[good]
-    unit = cross / double_area[:, None]
-    cosines = np.abs(np.einsum("ikj,ij->ik", normals[tri], unit))  # (F, 3), NaN without a pole
-    cos_min = np.fmin(np.fmin(cosines[:, 0], cosines[:, 1]), cosines[:, 2])
-    cos_min = np.where(np.isnan(cos_min), 1.0, cos_min)
-    cos_max = np.fmax(np.fmax(cosines[:, 0], cosines[:, 1]), cosines[:, 2])
-    cos_max = np.where(np.isnan(cos_max), 1.0, cos_max)
-    tested = cos_min if normal_test == "all" else cos_max
-    alive = tested >= math.cos(math.radians(float(max_angle_deg))) - 1e-12
-    # Local spacing: the shortest candidate edge at each vertex.
-    spacing = np.full(n, np.inf)
-    lengths = np.concatenate([lab, lbc, lca])
-    ends = np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]])
-    np.minimum.at(spacing, ends[:, 0], lengths)
-    np.minimum.at(spacing, ends[:, 1], lengths)
-    h = spacing[tri].mean(axis=1)
-    circumradius = lab * lbc * lca / (2.0 * double_area)
-    cost = np.ascontiguousarray(circumradius / h + 2.0 * (1.0 - cos_min))
+    # 1-2. Per-triangle geometry (native): degenerate faces, normal test, cost.
+    geometry = native.face_geometry(pts, np.ascontiguousarray(tri), normals,
+                                    math.cos(math.radians(float(max_angle_deg))),
+                                    normal_test == "all")
+    good = ~np.asarray(geometry["flat"], dtype=bool)
+    removed["degenerate"] = int(len(tri) - np.count_nonzero(good))
+    rows, tri = rows[good], tri[good]
+    alive = np.asarray(geometry["alive"])[good]
+    cost = np.ascontiguousarray(np.asarray(geometry["cost"])[good])
     timings["geometry"] = time.perf_counter() - t0
 
     # 3-7. Native graph work.
     t0 = time.perf_counter()
     out = native.filter_crust(
-        pts, np.ascontiguousarray(tri), normals, cost, alive.astype(np.uint8),
+        pts, np.ascontiguousarray(tri), normals, cost, alive,
         math.radians(float(sharp_angle_deg)), _OUTER_MODES[outer_sheet], 4 if fill_holes else 0,
     )
     for name, seconds in out["timings"]:

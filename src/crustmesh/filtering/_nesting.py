@@ -48,10 +48,11 @@ def orient_components(points: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray
     label = _vertex_components(len(points), faces)
     face_label = label[faces[:, 0]]
     n_labels = int(face_label.max()) + 1
-    edges = np.sort(faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
-    unique, count = np.unique(edges, axis=0, return_counts=True)
+    edges = faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
+    key, count = np.unique(edges.min(axis=1) * len(points) + edges.max(axis=1),
+                           return_counts=True)
     is_open = np.zeros(n_labels, bool)
-    is_open[label[unique[count == 1, 0]]] = True
+    is_open[label[key[count == 1] // len(points)]] = True
     present = np.bincount(face_label, minlength=n_labels) > 0
     faces, n_inner = _orient_nested(points, faces, face_label, np.flatnonzero(present & ~is_open))
     faces, n_open = _orient_open(points, faces, label, face_label, is_open)

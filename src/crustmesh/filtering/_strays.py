@@ -139,7 +139,9 @@ def _stray_components(points: np.ndarray, faces: np.ndarray,
     face_label = label[faces[:, 0]]
     size = np.bincount(face_label)
     small = np.flatnonzero((size > 0) & (size <= MAX_STRAY_FACES))
-    big_vertices = np.unique(faces[size[face_label] > MAX_STRAY_FACES])
+    in_big = np.zeros(n, bool)
+    in_big[faces[size[face_label] > MAX_STRAY_FACES].ravel()] = True
+    big_vertices = np.flatnonzero(in_big)
     if len(small) == 0 or len(big_vertices) == 0:
         return np.ones(len(faces), bool), 0
     tree = cKDTree(points[big_vertices])
