@@ -17,15 +17,22 @@ from __future__ import annotations
 
 # Each format module registers itself on import.
 from . import _arrays, _las, _obj, _off, _pcd, _ply, _stl, _xyz  # noqa: F401
-from ._api import MeshArrays, read_mesh, read_points, write_mesh, write_points
 from ._atomic import atomic_output, write_text_atomic
 from ._las import LasBackendError
 from ._pointcloud import PointCloud
-from ._registry import check_writable, register_reader, register_writer, supported_extensions
+from ._registry import (
+    check_writable,
+    read_mesh,
+    read_points,
+    register_reader,
+    register_writer,
+    supported_extensions,
+    write_mesh,
+    write_points,
+)
 
 __all__ = [
     "LasBackendError",
-    "MeshArrays",
     "PointCloud",
     "atomic_output",
     "check_writable",

@@ -58,11 +58,8 @@ def load_npy(fh: BinaryIO, size: int, path: Path, what: str = "") -> np.ndarray:
 
 def read_npy(path: Path) -> PointCloud:
     """Read an (N, 3) array saved by `numpy.save`."""
-    try:
-        with open(path, "rb") as fh:
-            value = load_npy(fh, path.stat().st_size, path)
-    except FileNotFoundError:
-        raise FileNotFoundError(2, f"no such file: {path}", str(path)) from None
+    with open(path, "rb") as fh:
+        value = load_npy(fh, path.stat().st_size, path)
     if value.ndim != 2 or value.shape[1] != 3:
         raise ReadError(f"{path}: expected an (N, 3) array, got shape {value.shape}")
     if value.dtype.kind not in "biuf":

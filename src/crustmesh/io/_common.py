@@ -18,12 +18,9 @@ logger = logging.getLogger(__name__)
 
 
 def read_bytes(path: Path) -> bytes:
-    """Return the content of `path`; a missing file raises FileNotFoundError naming it."""
+    """Return the content of `path` (which exists); a folder or an OSError is a ReadError."""
     try:
-        with open(path, "rb") as fh:
-            return fh.read()
-    except FileNotFoundError as exc:
-        raise FileNotFoundError(exc.errno, f"no such file: {path}", str(path)) from None
+        return path.read_bytes()
     except IsADirectoryError as exc:
         raise ReadError(f"{path}: is a directory, not a file") from exc
     except OSError as exc:

@@ -56,8 +56,6 @@ def read_las(path: Path) -> PointCloud:
         If the file is not a readable LAS/LAZ file or holds no points.
     """
     laspy = _laspy()
-    if not path.exists():
-        raise FileNotFoundError(2, f"no such file: {path}", str(path))
     try:
         las = laspy.read(str(path))
     except Exception as exc:  # laspy raises its own LaspyException and plain errors

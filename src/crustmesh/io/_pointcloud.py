@@ -6,6 +6,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..errors import InputError
+
 __all__ = ["PointCloud"]
 
 
@@ -52,7 +54,7 @@ class PointCloud:
             object.__setattr__(self, "n_rows", len(self.points) + self.n_dropped)
         for name, values in self.point_data.items():
             if len(values) != len(self.points):
-                raise ValueError(
+                raise InputError(
                     f"point_data[{name!r}] must have {len(self.points)} rows; got {len(values)}"
                 )
 
