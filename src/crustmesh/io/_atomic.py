@@ -5,7 +5,7 @@ from __future__ import annotations
 import contextlib
 import logging
 import os
-import tempfile
+import secrets
 from collections.abc import Iterator
 from pathlib import Path
 from typing import BinaryIO
@@ -15,18 +15,6 @@ from ..errors import InputError, WriteError
 __all__ = ["atomic_output", "write_text_atomic"]
 
 logger = logging.getLogger(__name__)
-
-_UMASK: int | None = None
-
-
-def _umask() -> int:
-    # os.umask can only be read by setting it; do it once and restore it at once.
-    global _UMASK
-    if _UMASK is None:
-        current = os.umask(0o022)
-        os.umask(current)
-        _UMASK = current
-    return _UMASK
 
 
 @contextlib.contextmanager
@@ -52,26 +40,23 @@ def atomic_output(path: Path) -> Iterator[BinaryIO]:
         KeyboardInterrupt) is re-raised as it is. In every case the temporary file is removed
         and an existing `path` is left as it was.
     """
-    directory = path.parent if str(path.parent) else Path(".")
+    # A name of our own, opened exclusively: the new file gets the usual 0o666 & ~umask mode.
+    tmp = path.parent / f".{path.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp"
     try:
-        handle = tempfile.NamedTemporaryFile(
-            mode="wb", dir=directory, prefix=f".{path.name}.", suffix=".tmp", delete=False
-        )
+        handle = open(tmp, "xb")
     except OSError as exc:
-        raise WriteError(f"{path}: cannot create a temporary file in {directory}: {exc}") from exc
-    tmp_name = handle.name
+        raise WriteError(f"{path}: cannot create a temporary file in {path.parent}: {exc}") from exc
     try:
         with handle:
-            yield handle  # type: ignore[misc]
+            yield handle
             handle.flush()
             os.fsync(handle.fileno())
-        # NamedTemporaryFile creates the file 0600; give the result the usual permissions.
-        mode = path.stat().st_mode & 0o7777 if path.exists() else 0o666 & ~_umask()
-        os.chmod(tmp_name, mode)
-        os.replace(tmp_name, path)
+        if path.exists():
+            os.chmod(tmp, path.stat().st_mode & 0o7777)
+        os.replace(tmp, path)
     except BaseException as exc:
         with contextlib.suppress(OSError):
-            os.unlink(tmp_name)
+            os.unlink(tmp)
         if isinstance(exc, WriteError) or not isinstance(exc, (OSError, InputError)):
             raise
         raise WriteError(f"{path}: write failed, nothing written: {exc}") from exc

@@ -7,7 +7,7 @@ import logging
 import math
 import re
 import warnings
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 
 import numpy as np
@@ -53,28 +53,57 @@ def loadtxt_fast(
     skiprows: int = 0,
     max_rows: int | None = None,
     dtype: type = np.float64,
+    finite: bool = False,
 ) -> np.ndarray | None:
     """Vectorised parse with `numpy.loadtxt`; return None instead of raising on any problem.
 
     The caller then re-parses line by line to find and report the offending line: loadtxt's own
-    messages do not follow our format and count rows differently. `max_rows` is clamped to the
+    messages do not follow our format and count rows differently. Fewer rows than `max_rows`
+    are a problem too (so are NaN or infinite values if `finite`). `max_rows` is clamped to the
     lines `data` holds, since loadtxt allocates it up front (a lying header count would); a
     table still too large for memory also returns None.
     """
-    if max_rows is not None and max_rows > len(data) // 2 + 1:  # more rows than lines can be
-        max_rows = data.count(b"\n") + 1
+    rows = max_rows
+    if rows is not None and rows > len(data) // 2 + 1:  # more rows than lines can be
+        rows = data.count(b"\n") + 1
     try:
         with warnings.catch_warnings():
             # "input contained no data": the caller reports an empty result in its own words.
             warnings.filterwarnings("ignore", message="loadtxt: input contained no data")
-            return np.loadtxt(io.BytesIO(data), dtype=dtype, comments=comments,
-                              delimiter=delimiter, skiprows=skiprows, max_rows=max_rows,
-                              usecols=None if usecols is None else tuple(usecols), ndmin=2,
-                              encoding="utf-8")
+            table = np.loadtxt(io.BytesIO(data), dtype=dtype, comments=comments,
+                               delimiter=delimiter, skiprows=skiprows, max_rows=rows,
+                               usecols=None if usecols is None else tuple(usecols), ndmin=2,
+                               encoding="utf-8")
     except (ValueError, TypeError, IndexError, OverflowError, UnicodeDecodeError,
             MemoryError) as exc:
         logger.debug("fast parse failed (%s); locating the error line by line", exc)
         return None
+    if (max_rows is not None and len(table) != max_rows) or (finite and
+                                                             not np.isfinite(table).all()):
+        return None
+    return table
+
+
+def data_lines(data: bytes, start: int = 0, stop: int | None = None, comments: str = "#",
+               delimiter: str | None = None) -> Iterator[tuple[int, str, list[str]]]:
+    """Yield (line number, line, fields) for the lines ``start + 1 .. stop`` that hold data.
+
+    Lines are numbered from 1 and read lazily. A line's fields are the words before any of the
+    `comments` characters, or with a `delimiter` its stripped pieces; empty lines are skipped.
+    """
+    pos, lineno = 0, 0
+    while pos < len(data) and (stop is None or lineno < stop):
+        end = data.find(b"\n", pos)
+        end = len(data) if end < 0 else end
+        raw, pos, lineno = data[pos:end], end + 1, lineno + 1
+        if lineno <= start:
+            continue
+        line = text = raw.decode("utf-8", errors="replace")
+        for char in comments:
+            text = text.split(char, 1)[0]
+        if text.strip():
+            yield lineno, line, text.split() if delimiter is None else [
+                field.strip() for field in text.split(delimiter)]
 
 
 def parse_number(token: str, path: Path, where: str) -> float:

@@ -22,6 +22,7 @@ import numpy as np
 from .._mesh import Mesh
 from ..errors import ReadError
 from ._common import (
+    data_lines,
     fan_triangulate,
     loadtxt_fast,
     parse_index,
@@ -37,8 +38,8 @@ _SLASHES = re.compile(rb"/[^ \t\r\n]*")
 
 
 def _fast(v_lines: list[bytes], data: bytes, faces: bool):
-    table = loadtxt_fast(b"\n".join(v_lines))
-    if table is None or len(table) != len(v_lines) or not np.isfinite(table).all():
+    table = loadtxt_fast(b"\n".join(v_lines), max_rows=len(v_lines), finite=True)
+    if table is None:
         return None
     f_lines = _F_LINES.findall(data) if faces else []
     if not f_lines:
@@ -53,11 +54,10 @@ def _fast(v_lines: list[bytes], data: bytes, faces: bool):
 
 def _slow(data: bytes, path: Path, total: int, faces: bool):
     vertices, counts, flat = [], [], []
-    for lineno, raw in enumerate(data.decode("utf-8", errors="replace").splitlines(), start=1):
-        words = raw.split("#", 1)[0].split()
-        if words[:1] == ["v"]:
+    for lineno, raw, words in data_lines(data):
+        if words[0] == "v":
             vertices.append(parse_xyz_fields(words[1:], path, lineno, raw))
-        elif words[:1] == ["f"] and faces:
+        elif words[0] == "f" and faces:
             if len(words) < 4:
                 raise ReadError(f"{path}: line {lineno}: a face needs at least 3 vertices, got "
                                 f"{len(words) - 1}: {raw.strip()!r}")

@@ -21,6 +21,7 @@ import numpy as np
 from .._mesh import Mesh
 from ..errors import ReadError
 from ._common import (
+    data_lines,
     fan_triangulate,
     has_blank_line,
     loadtxt_fast,
@@ -32,18 +33,6 @@ from ._common import (
 from ._registry import register_reader, register_writer
 
 _KEYWORD = re.compile(r"^(ST)?(C)?(N)?(4)?(n)?OFF$")
-
-
-def _lines(data: bytes):
-    """(line number, line, words before any comment) of each line holding words, lazily."""
-    pos, lineno = 0, 0
-    while pos < len(data):
-        end = data.find(b"\n", pos)
-        end = len(data) if end < 0 else end
-        raw, pos, lineno = data[pos:end].decode("utf-8", errors="replace"), end + 1, lineno + 1
-        words = raw.split("#", 1)[0].split()
-        if words:
-            yield lineno, raw, words
 
 
 def _header(lines, path: Path) -> tuple[int, int, int]:
@@ -77,13 +66,11 @@ def _header(lines, path: Path) -> tuple[int, int, int]:
 
 
 def _fast(body: bytes, nv: int, nf: int):
-    vertices = loadtxt_fast(body, comments=None, max_rows=nv)
-    if vertices is None or len(vertices) != nv or not np.isfinite(vertices).all():
-        return None
-    if nf == 0:
-        return vertices, np.zeros((0, 3), np.int64)
+    vertices = loadtxt_fast(body, comments=None, max_rows=nv, finite=True)
+    if vertices is None or nf == 0:
+        return None if vertices is None else (vertices, np.zeros((0, 3), np.int64))
     rows = loadtxt_fast(body, usecols=None, comments=None, skiprows=nv, max_rows=nf)
-    if rows is None or len(rows) != nf or rows.shape[1] < 4:
+    if rows is None or rows.shape[1] < 4:
         return None
     n = int(rows[0, 0])
     corners = rows[:, 1 : 1 + n]
@@ -124,14 +111,12 @@ def _slow(lines, path: Path, nv: int, nf: int):
 def read_off(path: Path, *, faces: bool = True) -> Mesh:
     """Read an OFF mesh; polygons are fan-triangulated."""
     data = read_text(path)
-    lines = _lines(data)
+    lines = data_lines(data)
     nv, nf, counts_line = _header(lines, path)
     nf = nf if faces else 0
     parts = data.split(b"\n", counts_line)
     body = parts[-1] if len(parts) > counts_line else b""
-    result = None
-    if b"#" not in body and not has_blank_line(body.rstrip()):
-        result = _fast(body, nv, nf)
+    result = _fast(body, nv, nf) if b"#" not in body and not has_blank_line(body.rstrip()) else None
     return Mesh(*(result or _slow(lines, path, nv, nf)))
 
 

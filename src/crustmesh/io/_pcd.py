@@ -21,7 +21,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..errors import ReadError
-from ._common import loadtxt_fast, read_text
+from ._common import data_lines, loadtxt_fast, read_text
 from ._pointcloud import PointCloud
 from ._registry import register_reader
 
@@ -147,22 +147,19 @@ def _ascii(raw: bytes, fields: list[_Field], n: int, first_line: int, path: Path
     table = loadtxt_fast(raw, usecols=None, skiprows=first_line, max_rows=n)
     if table is None or (len(table) and table.shape[1] != len(names)):
         rows = []
-        lines = raw.decode("utf-8", errors="replace").splitlines()[first_line:]
-        for lineno, line in enumerate(lines, start=first_line + 1):
-            words = line.split("#", 1)[0].split()
+        for lineno, line, words in data_lines(raw, first_line):
             if len(rows) == n:
                 break
-            if words:
-                if len(words) != len(names):
-                    raise ReadError(f"{path}: line {lineno}: expected {len(names)} fields "
-                                    f"({' '.join(names)}), found {len(words)}: {line.strip()!r}")
-                for name, token in zip(names, words, strict=True):
-                    try:
-                        float(token)
-                    except ValueError:
-                        raise ReadError(f"{path}: line {lineno}, field {name!r}: {token!r} is "
-                                        "not a number") from None
-                rows.append([float(token) for token in words])
+            if len(words) != len(names):
+                raise ReadError(f"{path}: line {lineno}: expected {len(names)} fields "
+                                f"({' '.join(names)}), found {len(words)}: {line.strip()!r}")
+            for name, token in zip(names, words, strict=True):
+                try:
+                    float(token)
+                except ValueError:
+                    raise ReadError(f"{path}: line {lineno}, field {name!r}: {token!r} is not "
+                                    "a number") from None
+            rows.append([float(token) for token in words])
         table = np.array(rows, dtype=np.float64).reshape(-1, len(names))
     if len(table) < n:
         raise ReadError(f"{path}: truncated PCD: DATA ascii declares {n} points but only "

@@ -21,7 +21,7 @@ import numpy as np
 
 from .._mesh import Mesh
 from ..errors import InputError, ReadError
-from ._common import check_finite, parse_xyz_fields, read_bytes, write_rows
+from ._common import check_finite, data_lines, parse_xyz_fields, read_bytes, write_rows
 from ._registry import register_reader, register_writer
 
 _RECORD = np.dtype([("normal", "<f4", (3,)), ("corners", "<f4", (3, 3)), ("attribute", "<u2")])
@@ -51,14 +51,14 @@ def _read_ascii(data: bytes, path: Path) -> np.ndarray:
         if corners is not None and np.isfinite(corners).all():
             return corners.reshape(-1, 3)
     rows, facet, start, first, in_facet, lineno = [], 0, 0, 0, False, 0
-    for lineno, raw in enumerate(data.decode("utf-8", errors="replace").splitlines(), start=1):
-        key = raw.split()[0].lower() if raw.strip() else ""
+    for lineno, raw, words in data_lines(data, comments=""):
+        key = words[0].lower()
         if key == "facet":
             in_facet, start, first = True, lineno, len(rows)
         elif key == "vertex":
             if not in_facet:
                 raise ReadError(f"{path}: line {lineno}: 'vertex' outside a facet")
-            rows.append(parse_xyz_fields(raw.split()[1:], path, lineno, raw, f", facet {facet}"))
+            rows.append(parse_xyz_fields(words[1:], path, lineno, raw, f", facet {facet}"))
         elif key == "endfacet":
             if len(rows) - first != 3:
                 raise ReadError(f"{path}: line {start}: facet {facet} has {len(rows) - first} "

@@ -19,17 +19,13 @@ from typing import BinaryIO
 import numpy as np
 
 from ..errors import ReadError
-from ._common import loadtxt_fast, parse_xyz_fields, read_text, write_rows
+from ._common import data_lines, loadtxt_fast, parse_xyz_fields, read_text, write_rows
 from ._pointcloud import PointCloud
 from ._registry import register_reader, register_writer
 
 logger = logging.getLogger(__name__)
 
 _BLOCK = 20_000  # lines per loadtxt call when locating an error
-
-
-def _fields(line: str, delimiter: str | None) -> list[str]:
-    return line.split() if delimiter is None else [f.strip() for f in line.split(delimiter)]
 
 
 def _is_number(token: str) -> bool:
@@ -51,30 +47,25 @@ def read_delimited(path: Path, *, pts: bool = False) -> PointCloud:
     """
     text = read_text(path)
     data = text.replace(b"%", b"#")  # one comment character, same line breaks
-    lines = data.split(b"\n")
     delimiter, skip, declared = None, 0, None
-    for number, raw in enumerate(lines, start=1):
-        line = raw.split(b"#", 1)[0].decode("utf-8", errors="replace").strip()
-        if not line:
-            continue
-        fields = _fields(line, "," if "," in line else None)
+    for number, line, words in data_lines(data):
+        delimiter = "," if "," in line.split("#", 1)[0] else None
+        fields = words if delimiter is None else [f.strip() for f in " ".join(words).split(",")]
         if not skip and not pts and not any(_is_number(f) for f in fields):
             skip = number  # a header line
-            continue
-        if not skip and pts and len(fields) == 1 and fields[0].isdigit():
+        elif not skip and pts and len(fields) == 1 and fields[0].isdigit():
             skip, declared = number, int(fields[0])
-            continue
-        delimiter = "," if "," in line else None
-        break
-    table = loadtxt_fast(data, delimiter=delimiter, skiprows=skip)
-    if table is None or not np.isfinite(table).all():
-        blocks = []
+        else:
+            break
+    table = loadtxt_fast(data, delimiter=delimiter, skiprows=skip, finite=True)
+    if table is None:
+        lines, blocks = data.split(b"\n"), []
         for start in range(skip, len(lines), _BLOCK):
-            rows = loadtxt_fast(b"\n".join(lines[start : start + _BLOCK]), delimiter=delimiter)
-            if rows is None or not np.isfinite(rows).all():
-                rows = np.array([
-                    parse_xyz_fields(_fields(line, delimiter), path, number, raw)
-                    for number, raw, line in _data_lines(text, start, start + _BLOCK)])
+            rows = loadtxt_fast(b"\n".join(lines[start : start + _BLOCK]), delimiter=delimiter,
+                                finite=True)
+            if rows is None:
+                rows = np.array([parse_xyz_fields(fields, path, number, raw) for number, raw, fields
+                                 in data_lines(text, start, start + _BLOCK, "#%", delimiter)])
             blocks.append(rows.reshape(-1, 3))
         table = np.concatenate(blocks) if blocks else np.zeros((0, 3))
     if len(table) == 0:
@@ -85,15 +76,6 @@ def read_delimited(path: Path, *, pts: bool = False) -> PointCloud:
     fmt = "pts" if pts else path.suffix.lower().lstrip(".")
     return PointCloud(np.ascontiguousarray(table[:, :3], dtype=np.float64), source=str(path),
                       format=fmt)
-
-
-def _data_lines(text: bytes, start: int, stop: int):
-    """(line number, line, line without its comment) of the data lines ``start .. stop - 1``."""
-    for number, raw in enumerate(text.split(b"\n")[start:stop], start=start + 1):
-        line = raw.decode("utf-8", errors="replace")
-        data = line.split("#", 1)[0].split("%", 1)[0]
-        if data.strip():
-            yield number, line, data
 
 
 def write_xyz(fh: BinaryIO, points: np.ndarray, *, binary: bool = False) -> None:
