@@ -23,7 +23,7 @@ theirs when called and raise `BackendUnavailableError` (an ImportError) with the
 forward here.
 """
 
-from ._convert import coordinates, is_foreign, point_cloud, point_data
+from ._convert import coordinates, group_fields, is_foreign, point_cloud, point_data
 from ._open3d import from_open3d, to_open3d
 from ._pyvista import from_pyvista, to_pyvista
 from ._trimesh import from_trimesh, to_trimesh
@@ -33,6 +33,7 @@ __all__ = [
     "from_open3d",
     "from_pyvista",
     "from_trimesh",
+    "group_fields",
     "is_foreign",
     "point_cloud",
     "point_data",

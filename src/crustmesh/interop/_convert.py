@@ -10,7 +10,8 @@ import numpy as np
 
 from ..errors import BackendUnavailableError, InputError, InputTypeError
 
-__all__ = ["coordinates", "is_foreign", "point_cloud", "point_data", "require", "type_name"]
+__all__ = ["coordinates", "group_fields", "is_foreign", "point_cloud", "point_data", "require",
+           "type_name"]
 
 #: Top-level package of an object's type -> the adapter module converting it.
 _ADAPTERS = {

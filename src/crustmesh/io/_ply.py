@@ -27,6 +27,7 @@ from typing import BinaryIO, NamedTuple
 import numpy as np
 import plyfile
 
+from .. import interop
 from .._mesh import Mesh
 from ..errors import CrustmeshWarning, InputError, ReadError
 from ._common import (
@@ -156,7 +157,7 @@ def _ascii_fast(data: bytes, ply: plyfile.PlyData, offset: int, upto: int) -> di
             continue
         table = loadtxt_fast(body, usecols=None, comments=None, skiprows=line,
                              max_rows=element.count)
-        if table is None or len(table) != element.count:
+        if table is None:
             return None
         values, col = {}, 0
         for prop in element.properties:
@@ -317,26 +318,19 @@ def _faces(values: dict, n_points: int, path: Path) -> tuple[np.ndarray, dict]:
 
 
 def _group_vertex_data(values: dict) -> dict[str, np.ndarray]:
-    """Vertex properties but x, y, z; normals, colours and ``name_0 .. name_{k-1}`` grouped."""
-    names = [n for n, v in values.items() if n not in ("x", "y", "z")
-             and not isinstance(v, _List)]
-    groups = {"normal": ["nx", "ny", "nz"],
-              "color": ["red", "green", "blue"] + ["alpha"] * ("alpha" in names)}
-    for name in names:
+    """Vertex properties but x, y, z; ``name_0 .. name_{k-1}`` as one (N, k) array "name".
+
+    Normals and colours are joined by `crustmesh.interop.group_fields`.
+    """
+    fields = {n: v for n, v in values.items()
+              if n not in ("x", "y", "z") and not isinstance(v, _List)}
+    for name in [n for n in fields if n.endswith("_0") and n[:-2] not in fields]:
         stem = name[:-2]
-        if name.endswith("_0") and stem not in names:
-            index = sorted(int(n[len(stem) + 1:]) for n in names
-                           if re.fullmatch(rf"{re.escape(stem)}_\d+", n))
-            if len(index) > 1 and index == list(range(len(index))):
-                groups.setdefault(stem, [f"{stem}_{i}" for i in index])
-    out: dict[str, np.ndarray] = {}
-    used: set[str] = set()
-    for key, group in groups.items():
-        if set(group) <= set(names) - used:
-            out[key] = np.column_stack([values[g] for g in group])
-            used.update(group)
-    out.update((n, values[n]) for n in names if n not in used)
-    return {k: np.ascontiguousarray(v) for k, v in out.items()}
+        members = [n for n in fields if re.fullmatch(rf"{re.escape(stem)}_\d+", n)]
+        group = [f"{stem}_{i}" for i in range(len(members))]
+        if len(members) > 1 and set(members) == set(group):
+            fields[stem] = np.column_stack([fields.pop(member) for member in group])
+    return interop.group_fields(fields)
 
 
 def _edges(values: dict | None, n_points: int, path: Path) -> np.ndarray:
