@@ -65,11 +65,7 @@ def read_las(path: Path) -> PointCloud:
                 f"{path}: reading .laz needs a LAZ backend: pip install 'laspy[lazrs]' ({text})"
             ) from exc
         raise ReadError(f"{path}: not a readable LAS/LAZ file: {text}") from exc
-    with np.errstate(over="ignore", invalid="ignore"):  # a corrupt scale: check_finite says so
-        points = np.ascontiguousarray(
-            np.column_stack([np.asarray(las.x), np.asarray(las.y), np.asarray(las.z)]),
-            dtype=np.float64,
-        )
+    points = np.ascontiguousarray(interop.coordinates(las), dtype=np.float64)  # scaled x, y, z
     if len(points) == 0:
         raise ReadError(f"{path}: LAS file holds 0 points")
     check_finite(points, path, lambda row: f"point {row}")

@@ -1,20 +1,11 @@
 """The table of file formats, and `read_points` ... `write_mesh`, which dispatch through it.
 
-It maps each extension to the reader and writer functions of its format; each format module
-registers them when it is imported (``crustmesh.io`` imports them all). Extensions are matched
-case-insensitively, with the leading dot. Contracts:
-
-- points reader: ``(path: Path, **options) -> PointCloud``; its options are named at
-  registration (only ``variable`` exists today).
-- mesh reader: ``(path: Path, *, faces: bool = True) -> Mesh``; ``faces=False`` may skip the
-  faces. A format registered with a mesh reader only reads points through it.
-- points writer: ``(fh: BinaryIO, points: (N, 3) float64 ndarray, *, binary: bool) -> None``,
-  plus ``point_data: dict`` when registered with ``point_data=True``.
-- mesh writer: ``(fh: BinaryIO, mesh: Mesh, *, binary: bool) -> None``; the `Mesh` is
-  validated (vertices, faces, per-element data, edges).
-
-Readers are called only with a path that exists. Writers only serialise into an open binary
-file: the entry points write through `atomic_output`.
+It maps each extension (matched case-insensitively, with the leading dot) to the reader and
+writer functions of its format. Each format module registers them with `register_reader` and
+`register_writer` when it is imported (``crustmesh.io`` imports them all); their parameters
+state the functions' contracts. Readers are called only with a path that exists; writers only
+serialise validated points or a validated `Mesh` into an open binary file, which the entry
+points write through `atomic_output`.
 """
 
 from __future__ import annotations
@@ -106,9 +97,10 @@ def register_reader(
     name : str, optional
         Format name reported in ``PointCloud.format``. Default: the extension without its dot.
     points : callable, optional
-        ``(path, **options) -> PointCloud``. Default: the vertices `mesh` reads.
+        ``(path: Path, **options) -> PointCloud``. Default: the vertices `mesh` reads with
+        ``faces=False``.
     mesh : callable, optional
-        ``(path, *, faces=True) -> Mesh``.
+        ``(path: Path, *, faces: bool = True) -> Mesh``; ``faces=False`` may skip the faces.
     options : iterable of str
         Keyword options `points` accepts, such as ``("variable",)``.
     """
@@ -137,9 +129,9 @@ def register_writer(
     name : str, optional
         Format name. Default: the extension without its dot.
     points : callable, optional
-        ``(fh, points, *, binary) -> None``.
+        ``(fh: BinaryIO, points: (N, 3) float64 ndarray, *, binary: bool) -> None``.
     mesh : callable, optional
-        ``(fh, mesh_arrays, *, binary) -> None``.
+        ``(fh: BinaryIO, mesh: Mesh, *, binary: bool) -> None``.
     point_data : bool
         `points` also takes ``point_data`` (a dict of per-point arrays) and stores it.
     """
