@@ -48,17 +48,16 @@ class _Field(NamedTuple):
 def _header(raw: bytes, path: Path) -> tuple[list[_Field], int, str, int, int]:
     """Return the fields, the point count, the DATA kind, the body's offset and line."""
     entries: dict[str, tuple[int, list[str]]] = {}
-    pos = lineno = 0
-    while "DATA" not in entries:
-        end = raw.find(b"\n", pos)
-        if end < 0:
-            raise ReadError(f"{path}: PCD header has no DATA line")
-        words = raw[pos:end].decode("ascii", errors="replace").split()
-        pos, lineno = end + 1, lineno + 1
-        if words and not words[0].startswith("#"):
-            entries[words[0].upper()] = (lineno, words[1:])
-        if lineno > 1000 and "DATA" not in entries:
-            raise ReadError(f"{path}: not a PCD file: no DATA line in the first 1000 lines")
+    lineno = 0
+    for lineno, _, words in data_lines(raw, stop=1000):
+        entries[words[0].upper()] = (lineno, words[1:])
+        if "DATA" in entries:
+            break
+    pos = 0
+    for _ in range(lineno):  # the body starts after the DATA line's line break
+        pos = raw.find(b"\n", pos) + 1
+    if "DATA" not in entries or pos == 0:
+        raise ReadError(f"{path}: PCD header has no DATA line (none in its first 1000 lines)")
     names = (entries.get("FIELDS") or entries.get("COLUMNS") or (0, []))[1]
     if not names:
         raise ReadError(f"{path}: PCD header has no FIELDS line")
