@@ -21,7 +21,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..errors import ReadError
-from ._common import loadtxt_fast, read_text
+from ._common import data_lines, loadtxt_fast, read_text
 from ._pointcloud import PointCloud
 from ._registry import register_reader
 
@@ -48,17 +48,16 @@ class _Field(NamedTuple):
 def _header(raw: bytes, path: Path) -> tuple[list[_Field], int, str, int, int]:
     """Return the fields, the point count, the DATA kind, the body's offset and line."""
     entries: dict[str, tuple[int, list[str]]] = {}
-    pos = lineno = 0
-    while "DATA" not in entries:
-        end = raw.find(b"\n", pos)
-        if end < 0:
-            raise ReadError(f"{path}: PCD header has no DATA line")
-        words = raw[pos:end].decode("ascii", errors="replace").split()
-        pos, lineno = end + 1, lineno + 1
-        if words and not words[0].startswith("#"):
-            entries[words[0].upper()] = (lineno, words[1:])
-        if lineno > 1000 and "DATA" not in entries:
-            raise ReadError(f"{path}: not a PCD file: no DATA line in the first 1000 lines")
+    lineno = 0
+    for lineno, _, words in data_lines(raw, stop=1000):
+        entries[words[0].upper()] = (lineno, words[1:])
+        if "DATA" in entries:
+            break
+    pos = 0
+    for _ in range(lineno):  # the body starts after the DATA line's line break
+        pos = raw.find(b"\n", pos) + 1
+    if "DATA" not in entries or pos == 0:
+        raise ReadError(f"{path}: PCD header has no DATA line (none in its first 1000 lines)")
     names = (entries.get("FIELDS") or entries.get("COLUMNS") or (0, []))[1]
     if not names:
         raise ReadError(f"{path}: PCD header has no FIELDS line")
@@ -147,22 +146,19 @@ def _ascii(raw: bytes, fields: list[_Field], n: int, first_line: int, path: Path
     table = loadtxt_fast(raw, usecols=None, skiprows=first_line, max_rows=n)
     if table is None or (len(table) and table.shape[1] != len(names)):
         rows = []
-        lines = raw.decode("utf-8", errors="replace").splitlines()[first_line:]
-        for lineno, line in enumerate(lines, start=first_line + 1):
-            words = line.split("#", 1)[0].split()
+        for lineno, line, words in data_lines(raw, first_line):
             if len(rows) == n:
                 break
-            if words:
-                if len(words) != len(names):
-                    raise ReadError(f"{path}: line {lineno}: expected {len(names)} fields "
-                                    f"({' '.join(names)}), found {len(words)}: {line.strip()!r}")
-                for name, token in zip(names, words, strict=True):
-                    try:
-                        float(token)
-                    except ValueError:
-                        raise ReadError(f"{path}: line {lineno}, field {name!r}: {token!r} is "
-                                        "not a number") from None
-                rows.append([float(token) for token in words])
+            if len(words) != len(names):
+                raise ReadError(f"{path}: line {lineno}: expected {len(names)} fields "
+                                f"({' '.join(names)}), found {len(words)}: {line.strip()!r}")
+            for name, token in zip(names, words, strict=True):
+                try:
+                    float(token)
+                except ValueError:
+                    raise ReadError(f"{path}: line {lineno}, field {name!r}: {token!r} is not "
+                                    "a number") from None
+            rows.append([float(token) for token in words])
         table = np.array(rows, dtype=np.float64).reshape(-1, len(names))
     if len(table) < n:
         raise ReadError(f"{path}: truncated PCD: DATA ascii declares {n} points but only "
