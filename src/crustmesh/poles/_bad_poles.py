@@ -321,8 +321,12 @@ def _kept_and_dropped(
 ) -> tuple[np.ndarray, np.ndarray]:
     keep_negative = ~bad
     keep_positive = ~bad if policy == "both" else np.ones_like(bad)
-    kept = np.union1d(positive[keep_positive & (positive >= 0)],
-                      negative[keep_negative & (negative >= 0)])
-    every = np.union1d(positive[positive >= 0], negative[negative >= 0])
-    dropped = np.setdiff1d(every, kept, assume_unique=True)
+    # Marks over the tetrahedron ids: sorted and distinct without sorting 2N ids.
+    size = int(max(positive.max(initial=-1), negative.max(initial=-1))) + 1
+    in_kept, in_any = np.zeros(size, bool), np.zeros(size, bool)
+    in_kept[positive[keep_positive & (positive >= 0)]] = True
+    in_kept[negative[keep_negative & (negative >= 0)]] = True
+    in_any[positive[positive >= 0]] = True
+    in_any[negative[negative >= 0]] = True
+    kept, dropped = np.flatnonzero(in_kept), np.flatnonzero(in_any & ~in_kept)
     return kept.astype(np.int64), dropped.astype(np.int64)
