@@ -50,6 +50,7 @@ void for_each_incidence(const SampleTriangulation& st, const VoronoiVertices& vo
   InterruptPoller poller;
   for (std::size_t id = 0; id < st.n_cells(); ++id) {
     poller.tick();
+    if (id + 8 < st.n_cells()) prefetch_vertices(voronoi.cell[id + 8]);
     if (!voronoi.usable[id]) continue;
     const auto& c = voronoi.cell[id];
     const Vec3& centre = voronoi.centre[id];
@@ -74,6 +75,7 @@ VoronoiVertices voronoi_vertices(const SampleTriangulation& st, const PoleOption
   const double far2 = options.far_limit * options.far_limit;
   for_each_chunk(st.n_cells(), 1u << 15, [&](std::size_t, std::size_t begin, std::size_t end) {
     for (std::size_t id = begin; id < end; ++id) {
+      if (id + 8 < end) prefetch_vertices(out.cell[id + 8]);
       Vec3& centre = out.centre[id];
       bool ok = cell_centre(canonical_cell(out.cell[id]), centre);
       if (ok && bounded) {

@@ -52,6 +52,12 @@ class SampleTriangulation {
 
 inline Vec3 xyz_of(const Point& p) { return {p.x(), p.y(), p.z()}; }
 
+// Asks the memory for the four vertices of a cell a pass will read soon: passes over the cells
+// in storage order wait on the vertices (and neighbours) more than they compute.
+inline void prefetch_vertices(const Delaunay::Cell_handle& c) {
+  for (int k = 0; k < 4; ++k) __builtin_prefetch(&*c->vertex(k));
+}
+
 // A cell's four vertices in decreasing info order, with their positions: the circumcentre
 // computed from them does not depend on which vertex CGAL stores first. (Decreasing, not
 // increasing: measured, centres computed from the lowest-ranked vertex made the regular
