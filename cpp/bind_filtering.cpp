@@ -89,6 +89,23 @@ void bind(nb::module_& m) {
       "seen, loops filled).");
 
   m.def(
+      "crossing_faces",
+      [](const PointsArray& points, const FacesArray& faces, const FacesArray& queries) {
+        const std::size_t n = points.shape(0), nf = faces.shape(0), nq = queries.shape(0);
+        filtering::check_faces(faces.data(), nf, n);
+        filtering::check_faces(queries.data(), nq, n);
+        std::vector<std::uint8_t> out;
+        {
+          nb::gil_scoped_release release;
+          out = filtering::crossing_faces(points.data(), faces.data(), nf, queries.data(), nq);
+        }
+        return owned(std::move(out), {nq});
+      },
+      nb::arg("points"), nb::arg("faces"), nb::arg("queries"),
+      "(Q,) uint8: 1 where a query triangle of (Q, 3) crosses one of the (F, 3) faces (exact\n"
+      "predicates; a shared edge or vertex alone is no crossing).");
+
+  m.def(
       "cleanup_faces",
       [](const PointsArray& points, const FacesArray& faces, const VectorArray& cost) {
         const std::size_t n = points.shape(0), nf = faces.shape(0);

@@ -148,5 +148,11 @@ struct HoleFill {
 HoleFill fill_holes(const double* points, std::size_t n_vertices, const Index* faces,
                     std::size_t n_faces, std::size_t max_edges);
 
+// For each query triangle (none with collinear corners), 1 when it crosses one of the faces
+// (exact predicates, CGAL's notion of a self-intersection: a shared edge or vertex alone is none).
+std::vector<std::uint8_t> crossing_faces(const double* points, const Index* faces,
+                                         std::size_t n_faces, const Index* queries,
+                                         std::size_t n_queries);
+
 }  // namespace filtering
 }  // namespace crustmesh

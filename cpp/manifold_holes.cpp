@@ -191,6 +191,18 @@ bool triangulate_loop(const double* points, const std::vector<Index>& loop,
 
 }  // namespace
 
+std::vector<std::uint8_t> crossing_faces(const double* points, const Index* faces,
+                                         std::size_t n_faces, const Index* queries,
+                                         std::size_t n_queries) {
+  CrossingTest crossing(points, faces, n_faces);
+  std::vector<std::uint8_t> out(n_queries, 0);
+  for (std::size_t q = 0; q < n_queries; ++q) {
+    const std::array<Index, 3> t{queries[3 * q], queries[3 * q + 1], queries[3 * q + 2]};
+    out[q] = crossing.crosses(t) ? 1 : 0;
+  }
+  return out;
+}
+
 HoleFill fill_holes(const double* points, std::size_t n_vertices, const Index* faces,
                     std::size_t n_faces, std::size_t max_edges) {
   HoleFill out;

@@ -64,7 +64,18 @@ alternatives and on guaranteeing the output rules, in this order:
    stops, so it terminates, and at the fixpoint the output rules hold by construction, whatever
    the input. Finally each component is turned so that the face a ray from +x meets first faces
    +x: outward, from the geometry, per component.
-8. **Small holes** (native), with `fill_holes`. Each boundary loop of at most `max_hole_edges`
+8. **Delaunay patches** (`delaunay_patches`), with `fill_holes`: each boundary loop of at most
+   `max_delaunay_edges` edges is closed by faces of the samples' Delaunay triangulation chosen
+   by a minimum cut between the tetrahedra the oriented mesh puts inside and outside (Tight
+   Cocone's marking, locally), peeling the mesh around the hole where it contradicts itself;
+   a patch is taken only when it closes its loops as disks, keeps the manifold and crosses
+   nothing and leaves no sample more than a quarter spacing off. Measured: 20 of fandisk's 24
+   crease loops, 36 of knot.pts's 43 cocone loops and 48 of block.mat's 61 close this way;
+   the results stay as far from the truth as with minimum-area patches (fandisk 1.4% of the
+   diagonal): the faces that cut the corners are the umbrellas' own next to the holes, and
+   the cuts that replace them leave samples out, which the check refuses. The loops left go
+   to step 9.
+9. **Small holes** (native), with `fill_holes`. Each boundary loop of at most `max_hole_edges`
    edges is closed by its minimum-area triangulation (dynamic programming over the loop,
    Barequet & Sharir; Liepa) that adds no edge already in the mesh, and step 7 runs again on the
    result (the patches are the first to go at a conflict). Longer loops stay boundaries. The
@@ -73,10 +84,9 @@ alternatives and on guaranteeing the output rules, in this order:
    way), cuts the crust of a 20k torus with noise of 0.1% of the diagonal from 2,085 to 255
    boundary edges, and leaves a single range scan open (bun000: its 586-edge outer border).
 
-Why no Tight-Cocone peel: it needs the Delaunay tetrahedra and an inside/outside labelling, and
-it rebuilds the surface wherever a vertex is "bad"; the steps above reach watertight results on
-every good sample we have without the Delaunay context, so `filter_crust` takes none. A peel
-remains the way to guarantee closure on bad samples (sharp CAD parts, undersampled thin parts).
+The Delaunay context: step 8 triangulates the samples once more (only when a loop is left),
+because the crust's own triangulation (of samples and poles) is gone by then and the cocone's
+is released before the filter; the candidates of both are faces of the samples' triangulation.
 
 Guarantees: for any input that does not raise, every edge is in at most two output faces, every
 vertex's faces form one fan (a disk, or a half-disk on a boundary), there are no duplicate or
@@ -98,6 +108,7 @@ from .._spatial import spatial_order
 from .._validation import as_faces, as_points
 from ..delaunay import require_native
 from ..errors import InputError
+from ._delaunay_patches import delaunay_patches
 from ._nesting import orient_components
 from ._strays import merge_stray_pieces
 
@@ -127,8 +138,9 @@ class FilterResult:
         Input faces removed, per rule, each face counted once under the first rule that removed
         it: "degenerate", "duplicate", "normal", "sharp_edge", "outer_sheet", "umbrella" (a
         candidate neither agreed by the umbrellas nor admitted by the completion), "edge",
-        "vertex", "orientation" (the final cleanup), "stray" (in a small piece next to a bigger
-        sheet), "split" (replaced by the faces that insert a left-out sample).
+        "vertex", "orientation" (the final cleanup), "peeled" (next to a hole, rebuilt by its
+        Delaunay patch), "stray" (in a small piece next to a bigger sheet), "split" (replaced
+        by the faces that insert a left-out sample).
     n_holes_filled : int
         Edge-connected groups of kept faces added by the completion step (each closes, or helps
         close, one hole of the agreed umbrellas).
@@ -138,8 +150,8 @@ class FilterResult:
         Vertices that could not get an umbrella from their surviving candidates (including
         vertices with no candidate at all).
     source : (F,) ndarray of int64
-        Row of the input `faces` each output face comes from; -1 for faces of the final hole
-        triangulation and of the insertion of left-out samples (not candidates).
+        Row of the input `faces` each output face comes from; -1 for faces of the hole patches
+        and of the insertion of left-out samples.
     n_stray_components : int
         Components of a few faces dropped because they lay within a few sample spacings of a
         bigger sheet (`merge_stray_pieces`).
@@ -149,6 +161,9 @@ class FilterResult:
         Samples still in no face (exact duplicates not counted).
     n_inner_shells : int
         Closed shells turned to face inward because they lie inside an odd number of others.
+    n_holes_delaunay : int
+        Boundary loops closed with Delaunay faces (`delaunay_patches`), counted in
+        `n_holes_filled` too; their faces are in `n_faces_filled`.
     timings : dict of str to float
         Wall-clock seconds per step.
     """
@@ -163,6 +178,7 @@ class FilterResult:
     n_inserted: int = 0
     n_left_out: int = 0
     n_inner_shells: int = 0
+    n_holes_delaunay: int = 0
     timings: dict[str, float] = field(default_factory=dict)
 
     def __repr__(self) -> str:
@@ -184,6 +200,7 @@ def filter_crust(
     fill_holes: bool = True,
     max_hole_edges: int = 60,
     normal_test: str = "any",
+    max_delaunay_edges: int = 200,
 ) -> FilterResult:
     """Filter crust triangles into a manifold, consistently oriented surface.
 
@@ -214,6 +231,11 @@ def filter_crust(
     normal_test : {"any", "all"}
         Whether one vertex ("any") or every vertex ("all") must pass the normal test.
         Default: "any".
+    max_delaunay_edges : int
+        Longest boundary loop (in edges) closed with faces of the samples' Delaunay
+        triangulation (`delaunay_patches`) before the minimum-area patches; used only when
+        `max_hole_edges` is 3 or more. Default: 200 (hippo.mat's open thin parts have loops of
+        up to 129 edges; a single range scan's outer border, bun000's 586, stays open).
 
     Returns
     -------
@@ -270,7 +292,7 @@ def filter_crust(
     native = require_native("filter_crust (the umbrella filter)")
     timings: dict[str, float] = {}
     removed = dict.fromkeys(RULES[1:], 0)
-    removed = {"degenerate": 0, **removed}
+    removed = {"degenerate": 0, **removed, "peeled": 0}
 
     # The kernels chase vertex and face ids through their adjacency: number the vertices along
     # a space-filling curve and the faces by their first vertex, so that neighbours are near in
@@ -338,25 +360,40 @@ def filter_crust(
     n_holes_filled = int(out["n_holes_filled"])
     n_faces_filled = int(out["n_filled_faces"])
 
-    # 8. Small holes left: minimum-area triangulations of their loops, then the cleanup again.
+    # 8. Holes left: Delaunay patches (peeling around them where needed), then minimum-area
+    # triangulations of the loops still open; then the cleanup again.
+    face_cost = cost[kept]
+    worst = float(cost.max()) + 1.0 if len(cost) else 1.0
+    n_holes_delaunay = 0
     if fill_holes and max_hole_edges >= 3 and out["n_boundary_edges"] > 0:
+        t0 = time.perf_counter()
+        closing = delaunay_patches(pts, oriented, tri, max_edges=int(max_delaunay_edges))
+        if closing.n_loops:
+            removed["peeled"] = int(np.count_nonzero(~closing.keep))
+            oriented = np.concatenate([oriented[closing.keep], closing.faces])
+            source = np.concatenate([source[closing.keep], np.full(len(closing.faces), -1)])
+            face_cost = np.concatenate([face_cost[closing.keep],
+                                        np.full(len(closing.faces), worst)])
+            n_holes_delaunay = closing.n_loops
+            n_holes_filled += closing.n_loops
+            n_faces_filled += len(closing.faces)
+        timings["delaunay_patches"] = time.perf_counter() - t0
         t0 = time.perf_counter()
         patch, _, n_loops_filled = native.fill_holes(pts, oriented, int(max_hole_edges))
         patch = np.asarray(patch)
         if len(patch):
             both = np.concatenate([oriented, patch])
-            worst = float(cost.max()) + 1.0 if len(cost) else 1.0
-            both_cost = np.concatenate([cost[kept], np.full(len(patch), worst)])
+            both_cost = np.concatenate([face_cost, np.full(len(patch), worst)])
             again = native.cleanup_faces(pts, both, np.ascontiguousarray(both_cost))
             state2 = np.asarray(again["state"])
             lost = state2[: len(oriented)]
             for code in np.unique(lost[lost != 0]):
                 removed[RULES[code]] += int((lost == code).sum())
             keep2 = np.flatnonzero(state2 == 0)
+            n_faces_filled += int((keep2 >= len(oriented)).sum())
             oriented = _apply_flip(both[keep2], np.asarray(again["flip"])[keep2])
             source = np.concatenate([source, np.full(len(patch), -1)])[keep2]
             n_holes_filled += int(n_loops_filled)
-            n_faces_filled += int((keep2 >= len(kept)).sum())
         timings["hole_filling"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
@@ -393,6 +430,7 @@ def filter_crust(
         n_inserted=strays.n_inserted,
         n_left_out=strays.n_left_out,
         n_inner_shells=n_inner_shells,
+        n_holes_delaunay=n_holes_delaunay,
         timings=timings,
     )
 
