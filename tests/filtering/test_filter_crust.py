@@ -150,9 +150,10 @@ def test_real_mesh_watertight_and_close(shared_file, name):
             marks=pytest.mark.xfail(
                 strict=True,
                 raises=AssertionError,
-                reason="measured: 1 boundary loop (88 edges) along the block's sharp edges, "
-                "between two components of 3494 and 686 faces; the genus, 3 (two crossing "
-                "through-holes, as the power crust also finds), is right",
+                reason="measured: watertight (the Delaunay patches close the 88-edge loop "
+                "along the block's sharp edges) but two components: the base (686 faces, "
+                "z -19 to -10) and the top part (3580 faces, genus 3, as the power crust also "
+                "finds) come out as two closed shells touching at z = -10",
             ),
         ),
     ],

@@ -28,13 +28,13 @@ by a minimum cut, loop by loop:
 4. **Check.** A cut is taken only when, around every vertex it changes, the mesh stays an
    oriented manifold, the touched loops' edges are interior and no other edge became a
    boundary, the Euler characteristic rose by one per loop (each closed by a disk, also after
-   peeling), no sample of the mesh is left farther than a quarter of the loop's mean edge
-   length from the patch (nearer ones go back in with the stray step) and no patch face
-   crosses the mesh (exact predicates). Patch faces are Delaunay faces, like the crust's and
-   the cocone's own, so they cannot cross those; the exact test covers degenerate
-   (cospherical) samples, whose triangulations differ from run to run.
+   peeling), every sample it leaves out lies within its spacing of the patch (the stray step
+   puts those back in) and no patch face crosses the mesh (exact predicates). Patch faces are
+   Delaunay faces, like the crust's and the cocone's own, so they cannot cross those; the
+   exact test covers the minimum-area patches and degenerate (cospherical) samples, whose
+   triangulations differ from run to run.
 
-A loop whose cut fails every check is left to the minimum-area patch (`filter_crust` step 9).
+`filter_crust` runs it on the loops its minimum-area patches leave open (step 9).
 """
 
 from __future__ import annotations
@@ -49,12 +49,12 @@ from scipy.sparse.csgraph import breadth_first_order, maximum_flow
 from ..delaunay import delaunay_tetrahedra, opposite_faces, require_native
 from ..errors import DegenerateInputError
 from ..quality import mesh_topology, point_mesh_distance
+from ._strays import INSERT_REACH
 
 logger = logging.getLogger(__name__)
 
 __all__ = ["DelaunayPatches", "delaunay_patches"]
 
-_LOST_DISTANCE = 0.25  # x the loop's mean edge length: a sample left out nearer gets back in
 _ROUNDS = 6  # cuts tried per loop, peeling further each time
 _GROWTH, _GROWTH_MIN = 3, 60  # at most 3 x the loop's edges + 60 vertices rebuilt
 _NOT_CANDIDATE = 10.0  # cost factor of a face that is not a candidate
@@ -211,6 +211,14 @@ class _Tetrahedra:
         self._vt = order // 4
         self._offset = np.searchsorted(flat[order], np.arange(self.n + 1))
 
+    def spacing(self, vertices: np.ndarray) -> np.ndarray:
+        """(V,) distance from each of `vertices` (indices) to its nearest other sample."""
+        out = np.empty(len(vertices))
+        for i, v in enumerate(vertices):
+            near = self.tets[self._vt[self._offset[v]:self._offset[v + 1]]].ravel()
+            out[i] = np.linalg.norm(self.points[near[near != v]] - self.points[v], axis=1).min()
+        return out
+
     def star(self, vertices: np.ndarray) -> np.ndarray:
         """Sorted ids of the tetrahedra with a vertex among `vertices` (indices)."""
         parts = [self._vt[self._offset[v]:self._offset[v + 1]] for v in vertices]
@@ -310,7 +318,7 @@ def _close_loop(mesh: _Mesh, region: _Tetrahedra, loops, loop_of, done, i) -> li
                          i, attempt, len(patch), len(stray))
             peeled[stray] = True
             continue
-        trouble = _check(mesh, dropped, patch, [loops[j] for j in touched], scale)
+        trouble = _check(mesh, region, dropped, patch, [loops[j] for j in touched])
         if trouble is None:
             mesh.replace(dropped, patch)
             logger.debug("delaunay_patches: loops %s closed after %d peels", touched, attempt)
@@ -329,13 +337,14 @@ def _close_loop(mesh: _Mesh, region: _Tetrahedra, loops, loop_of, done, i) -> li
     return []
 
 
-def _check(mesh: _Mesh, dropped: np.ndarray, patch: np.ndarray, closing: list,
-           scale: float) -> np.ndarray | None:
+def _check(mesh: _Mesh, region: _Tetrahedra, dropped: np.ndarray, patch: np.ndarray,
+           closing: list) -> np.ndarray | None:
     """Check that replacing faces `dropped` by `patch` closes just the loops `closing`.
 
     None when it does, keeps the mesh an oriented manifold, raises its Euler characteristic by
-    one per loop, loses no sample farther than `_LOST_DISTANCE` x `scale` from the patch and
-    crosses nothing; else the vertices where it fails (possibly none).
+    one per loop, leaves out no sample the stray step would not put back (farther than its
+    spacing from the patch) and crosses nothing; else the vertices where it fails (possibly
+    none).
     """
     n = mesh.n
     if not len(patch):
@@ -376,9 +385,9 @@ def _check(mesh: _Mesh, dropped: np.ndarray, patch: np.ndarray, closing: list,
     if euler(after) - euler(before) != len(closing):
         return np.empty(0, dtype=np.int64)
     lost = np.setdiff1d(np.unique(before), after)
-    if len(lost):  # a sample the patch passes by must lie on it (the stray step puts it back)
+    if len(lost):  # a sample the patch leaves out must be one the stray step puts back
         distance = point_mesh_distance(mesh.points[lost], mesh.points, patch)[0]
-        far = lost[distance > _LOST_DISTANCE * scale]
+        far = lost[distance > INSERT_REACH * region.spacing(lost)]
         if len(far):
             return far
     # Patch faces are Delaunay faces; the exact test covers cospherical samples.

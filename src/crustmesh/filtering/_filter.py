@@ -64,18 +64,7 @@ alternatives and on guaranteeing the output rules, in this order:
    stops, so it terminates, and at the fixpoint the output rules hold by construction, whatever
    the input. Finally each component is turned so that the face a ray from +x meets first faces
    +x: outward, from the geometry, per component.
-8. **Delaunay patches** (`delaunay_patches`), with `fill_holes`: each boundary loop of at most
-   `max_delaunay_edges` edges is closed by faces of the samples' Delaunay triangulation chosen
-   by a minimum cut between the tetrahedra the oriented mesh puts inside and outside (Tight
-   Cocone's marking, locally), peeling the mesh around the hole where it contradicts itself;
-   a patch is taken only when it closes its loops as disks, keeps the manifold and crosses
-   nothing and leaves no sample more than a quarter spacing off. Measured: 20 of fandisk's 24
-   crease loops, 36 of knot.pts's 43 cocone loops and 48 of block.mat's 61 close this way;
-   the results stay as far from the truth as with minimum-area patches (fandisk 1.4% of the
-   diagonal): the faces that cut the corners are the umbrellas' own next to the holes, and
-   the cuts that replace them leave samples out, which the check refuses. The loops left go
-   to step 9.
-9. **Small holes** (native), with `fill_holes`. Each boundary loop of at most `max_hole_edges`
+8. **Small holes** (native), with `fill_holes`. Each boundary loop of at most `max_hole_edges`
    edges is closed by its minimum-area triangulation (dynamic programming over the loop,
    Barequet & Sharir; Liepa) that adds no edge already in the mesh, and step 7 runs again on the
    result (the patches are the first to go at a conflict). Longer loops stay boundaries. The
@@ -83,8 +72,19 @@ alternatives and on guaranteeing the output rules, in this order:
    boundary edges; the result stays 1.2-1.35% of the diagonal from the true surface either
    way), cuts the crust of a 20k torus with noise of 0.1% of the diagonal from 2,085 to 255
    boundary edges, and leaves a single range scan open (bun000: its 586-edge outer border).
+9. **Delaunay patches** (`delaunay_patches`), with `fill_holes`: each loop still open, of at most
+   `max_delaunay_edges` edges is closed by faces of the samples' Delaunay triangulation chosen
+   by a minimum cut between the tetrahedra the oriented mesh puts inside and outside (Tight
+   Cocone's marking, locally), peeling the mesh around the hole where it contradicts itself;
+   a patch is taken only when it closes its loops as disks, keeps the manifold, crosses
+   nothing and leaves out no sample the stray step would not put back. Measured: it closes
+   block.mat's 88-edge loop along its sharp edges (the minimum-area patch could not); hippo's
+   six thin-part loops (52-129 edges) and knot.pts's cocone loop (19) stay open. Run first,
+   before the minimum-area patches, it closed most loops (fandisk 20 of 24) but no result came
+   closer to the truth (fandisk 1.4% of the diagonal: the faces that cut the creases' corners
+   are the umbrellas' own next to the holes) and the filter took 2-3 times as long.
 
-The Delaunay context: step 8 triangulates the samples once more (only when a loop is left),
+The Delaunay context: step 9 triangulates the samples once more (only when a loop is left),
 because the crust's own triangulation (of samples and poles) is gone by then and the cocone's
 is released before the filter; the candidates of both are faces of the samples' triangulation.
 
@@ -360,41 +360,38 @@ def filter_crust(
     n_holes_filled = int(out["n_holes_filled"])
     n_faces_filled = int(out["n_filled_faces"])
 
-    # 8. Holes left: Delaunay patches (peeling around them where needed), then minimum-area
-    # triangulations of the loops still open; then the cleanup again.
-    face_cost = cost[kept]
-    worst = float(cost.max()) + 1.0 if len(cost) else 1.0
+    # 8. Small holes left: minimum-area triangulations of their loops, then the cleanup again;
+    # 9. the loops still open: Delaunay patches (peeling around them where needed).
     n_holes_delaunay = 0
     if fill_holes and max_hole_edges >= 3 and out["n_boundary_edges"] > 0:
-        t0 = time.perf_counter()
-        closing = delaunay_patches(pts, oriented, tri, max_edges=int(max_delaunay_edges))
-        if closing.n_loops:
-            removed["peeled"] = int(np.count_nonzero(~closing.keep))
-            oriented = np.concatenate([oriented[closing.keep], closing.faces])
-            source = np.concatenate([source[closing.keep], np.full(len(closing.faces), -1)])
-            face_cost = np.concatenate([face_cost[closing.keep],
-                                        np.full(len(closing.faces), worst)])
-            n_holes_delaunay = closing.n_loops
-            n_holes_filled += closing.n_loops
-            n_faces_filled += len(closing.faces)
-        timings["delaunay_patches"] = time.perf_counter() - t0
         t0 = time.perf_counter()
         patch, _, n_loops_filled = native.fill_holes(pts, oriented, int(max_hole_edges))
         patch = np.asarray(patch)
         if len(patch):
             both = np.concatenate([oriented, patch])
-            both_cost = np.concatenate([face_cost, np.full(len(patch), worst)])
+            worst = float(cost.max()) + 1.0 if len(cost) else 1.0
+            both_cost = np.concatenate([cost[kept], np.full(len(patch), worst)])
             again = native.cleanup_faces(pts, both, np.ascontiguousarray(both_cost))
             state2 = np.asarray(again["state"])
             lost = state2[: len(oriented)]
             for code in np.unique(lost[lost != 0]):
                 removed[RULES[code]] += int((lost == code).sum())
             keep2 = np.flatnonzero(state2 == 0)
-            n_faces_filled += int((keep2 >= len(oriented)).sum())
             oriented = _apply_flip(both[keep2], np.asarray(again["flip"])[keep2])
             source = np.concatenate([source, np.full(len(patch), -1)])[keep2]
             n_holes_filled += int(n_loops_filled)
+            n_faces_filled += int((keep2 >= len(kept)).sum())
         timings["hole_filling"] = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        closing = delaunay_patches(pts, oriented, tri, max_edges=int(max_delaunay_edges))
+        if closing.n_loops:
+            removed["peeled"] = int(np.count_nonzero(~closing.keep & (source >= 0)))
+            oriented = np.concatenate([oriented[closing.keep], closing.faces])
+            source = np.concatenate([source[closing.keep], np.full(len(closing.faces), -1)])
+            n_holes_delaunay = closing.n_loops
+            n_holes_filled += closing.n_loops
+            n_faces_filled += len(closing.faces)
+        timings["delaunay_patches"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
     strays = merge_stray_pieces(pts, oriented)
