@@ -170,6 +170,18 @@ def test_mycrust_samples_watertight(shared_file, name):
     assert signed_volume(points, result.faces) > 0
 
 
+def test_block_crease_loop_closed_with_delaunay_faces(shared_file):
+    """block.mat's 88-edge loop along its sharp edges, which no minimum-area patch closes without
+    crossing the mesh, is closed by a Delaunay patch: watertight, genus 3, nothing crossing."""
+    from crustmesh.io import read_points
+
+    points, result = run(read_points(shared_file("block.mat")).points)
+    topo = assert_output_rules(points, result.faces, result.source)
+    assert result.n_holes_delaunay >= 1
+    assert topo.is_watertight and topo.genus == 3, topo.boundary_loops
+    assert signed_volume(points, result.faces) > 0
+
+
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
