@@ -140,9 +140,9 @@ def test_real_mesh_watertight_and_close(shared_file, name):
             marks=[pytest.mark.slow, pytest.mark.xfail(
                 strict=True,
                 raises=AssertionError,
-                reason="measured: 14 boundary loops (565 edges; 436 while hole patches could "
-                "cross the mesh) and 17 components: thin parts (ears, legs) are sampled below "
-                "the crust's density needs",
+                reason="measured: 6 boundary loops (129, 121, 98, 72, 52, 52 edges), 2 "
+                "components, genus 2: thin parts (ears, legs) are sampled below the crust's "
+                "density needs; neither minimum-area nor Delaunay patches close them",
             )],
         ),
         pytest.param(

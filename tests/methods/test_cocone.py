@@ -116,9 +116,9 @@ def test_real_meshes_watertight_and_close(shared_file, native, name, genus):
     ("knot.mat", 1),
     pytest.param("knot.pts", 1, marks=pytest.mark.xfail(
         strict=True, raises=AssertionError,
-        reason="measured: one 31-edge hole left open on this sparse sample (1,281 points): the "
-        "cocone's candidates miss triangles there and the minimum-area patch would cross the "
-        "mesh, so it is refused; the crust closes it")),
+        reason="measured: one 19-edge hole left open on this sparse sample (1,281 points), "
+        "genus 0: the cocone's mesh cuts the tube, the minimum-area patch would cross the "
+        "mesh, so it is refused, and no Delaunay patch passes its checks; the crust closes it")),
 ])
 def test_point_sets_watertight(shared_file, native, name, genus):
     points = crustmesh.read_points(shared_file(name)).points
