@@ -73,7 +73,7 @@ def test_result_fields(shape_result):
     _, _, _, points, result = shape_result
     assert set(result.removed) == {"degenerate", "duplicate", "normal", "sharp_edge",
                                    "outer_sheet", "umbrella", "edge", "vertex", "orientation",
-                                   "stray", "split"}
+                                   "peeled", "stray", "split"}
     assert f"holes filled {result.n_holes_filled} ({result.n_faces_filled} faces)" in repr(result)
     assert {"geometry", "umbrella", "cleanup", "total"} <= set(result.timings)
 
@@ -140,9 +140,9 @@ def test_real_mesh_watertight_and_close(shared_file, name):
             marks=[pytest.mark.slow, pytest.mark.xfail(
                 strict=True,
                 raises=AssertionError,
-                reason="measured: 14 boundary loops (565 edges; 436 while hole patches could "
-                "cross the mesh) and 17 components: thin parts (ears, legs) are sampled below "
-                "the crust's density needs",
+                reason="measured: 6 boundary loops (129, 121, 98, 72, 52, 52 edges), 2 "
+                "components, genus 2: thin parts (ears, legs) are sampled below the crust's "
+                "density needs; neither minimum-area nor Delaunay patches close them",
             )],
         ),
         pytest.param(
@@ -150,9 +150,10 @@ def test_real_mesh_watertight_and_close(shared_file, name):
             marks=pytest.mark.xfail(
                 strict=True,
                 raises=AssertionError,
-                reason="measured: 1 boundary loop (88 edges) along the block's sharp edges, "
-                "between two components of 3494 and 686 faces; the genus, 3 (two crossing "
-                "through-holes, as the power crust also finds), is right",
+                reason="measured: watertight (the Delaunay patches close the 88-edge loop "
+                "along the block's sharp edges) but two components: the base (686 faces, "
+                "z -19 to -10) and the top part (3580 faces, genus 3, as the power crust also "
+                "finds) come out as two closed shells touching at z = -10",
             ),
         ),
     ],
@@ -166,6 +167,18 @@ def test_mycrust_samples_watertight(shared_file, name):
     assert topo.is_watertight, topo.n_boundary_edges
     assert topo.n_components == 1
     assert topo.genus == {"knot.mat": 1, "hippo.mat": 0, "block.mat": 3}[name]
+    assert signed_volume(points, result.faces) > 0
+
+
+def test_block_crease_loop_closed_with_delaunay_faces(shared_file):
+    """block.mat's 88-edge loop along its sharp edges, which no minimum-area patch closes without
+    crossing the mesh, is closed by a Delaunay patch: watertight, genus 3, nothing crossing."""
+    from crustmesh.io import read_points
+
+    points, result = run(read_points(shared_file("block.mat")).points)
+    topo = assert_output_rules(points, result.faces, result.source)
+    assert result.n_holes_delaunay >= 1
+    assert topo.is_watertight and topo.genus == 3, topo.boundary_loops
     assert signed_volume(points, result.faces) > 0
 
 
