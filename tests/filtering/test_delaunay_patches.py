@@ -8,6 +8,7 @@ import pytest
 import crustmesh
 from crustmesh import datasets
 from crustmesh.delaunay import delaunay_tetrahedra
+from crustmesh.filtering import _delaunay_patches
 from crustmesh.filtering._delaunay_patches import delaunay_patches
 from crustmesh.quality import mesh_topology
 
@@ -20,9 +21,11 @@ def _face_set(faces):
     return {tuple(sorted(f)) for f in np.asarray(faces).tolist()}
 
 
+@pytest.mark.parametrize("whole_below", [10**9, 0], ids=["whole", "near-loops"])
 @pytest.mark.parametrize(("make", "genus"), [(datasets.sphere, 0), (datasets.torus, 1),
                                              (datasets.knot, 1)])
-def test_a_cut_out_disk_is_closed_with_delaunay_faces(make, genus):
+def test_a_cut_out_disk_is_closed_with_delaunay_faces(make, genus, whole_below, monkeypatch):
+    monkeypatch.setattr(_delaunay_patches, "_WHOLE_BELOW", whole_below)
     points = make(5000, rng=1).points
     raw = crustmesh.reconstruct(points, "crust", filter=None)
     mesh = crustmesh.reconstruct(points, "crust")

@@ -61,6 +61,11 @@ _NOT_CANDIDATE = 10.0  # cost factor of a face that is not a candidate
 _OUTSIDE = 20.0  # further factor of a face with a vertex outside the allowed set
 _GOOD_FACE = 100.0  # cost of a face whose circumradius is the loop's mean edge length
 _MAX_FACE = float(2**20)  # cost cap of one face (int32 capacities)
+#: Samples up to which the whole cloud is triangulated; above, only the samples near the loops.
+_WHOLE_BELOW = 200_000
+#: Sample spacings beyond the ball around a loop that its local triangulation reaches: past the
+#: growth cap's rebuilt vertices, so the tetrahedra the cut reads are the whole cloud's.
+_REACH = 24
 
 
 @dataclass(frozen=True)
@@ -112,8 +117,9 @@ def delaunay_patches(
 
     Notes
     -----
-    One Delaunay triangulation of the samples (made only when some loop is short enough), then
-    per loop a maximum flow over the few hundred tetrahedra around it. See the module notes.
+    One Delaunay triangulation of the samples (made only when some loop is short enough; above
+    200,000 samples, of those near the loops only), then per loop a maximum flow over the few
+    hundred tetrahedra around it. See the module notes.
     """
     n = len(points)
     empty = DelaunayPatches(np.ones(len(faces), dtype=bool), np.empty((0, 3), np.int64), 0, 0)
@@ -121,11 +127,12 @@ def delaunay_patches(
              if 3 <= len(loop) <= max_edges]
     if not loops:
         return empty
+    rows = _near_loops(points, loops) if n > _WHOLE_BELOW else np.arange(n)
     try:
-        tri = delaunay_tetrahedra(points)
+        tri = delaunay_tetrahedra(points[rows])
     except DegenerateInputError:
         return empty
-    region = _Tetrahedra(points, tri.tetrahedra, tri.neighbours,
+    region = _Tetrahedra(points, rows[tri.tetrahedra], tri.neighbours,
                          np.unique(_face_keys(candidates, n)))
     tri.release()
     mesh = _Mesh(points, faces)
@@ -146,6 +153,21 @@ def delaunay_patches(
     added = mesh.faces[len(faces):][mesh.keep[len(faces):]]
     return DelaunayPatches(keep, np.ascontiguousarray(added, dtype=np.int64), n_closed,
                            len(loops))
+
+
+def _near_loops(points: np.ndarray, loops: list[np.ndarray]) -> np.ndarray:
+    """Sorted rows of the samples within `_REACH` spacings of a ball around some loop."""
+    from scipy.spatial import cKDTree
+
+    tree = cKDTree(points)
+    rows = []
+    for loop in loops:
+        corners = points[loop]
+        centre = corners.mean(axis=0)
+        spacing = np.median(tree.query(corners, k=2)[0][:, 1])
+        radius = np.linalg.norm(corners - centre, axis=1).max() + _REACH * spacing
+        rows.append(tree.query_ball_point(centre, radius, return_sorted=True))
+    return np.unique(np.concatenate([np.asarray(r, dtype=np.int64) for r in rows]))
 
 
 def _face_keys(tri: np.ndarray, n: int) -> np.ndarray:
