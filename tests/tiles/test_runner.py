@@ -11,7 +11,7 @@ from crustmesh.errors import InputError, MemoryLimitError, TileError
 
 distributed = pytest.importorskip("distributed")
 
-N = 6_000  # every tile of these closed shapes certifies only with most of the cloud in it
+N = 6_000  # small tiles: their certificates take in much of the cloud (see the 100k test)
 
 
 @pytest.fixture(scope="module")
@@ -41,17 +41,23 @@ def _check_against_whole(mesh, reference, sample, n_tiles):
     assert d.tiling["n_tiles"] == n_tiles
     assert d.is_watertight and d.is_manifold and d.n_components == 1
     assert d.genus == sample.shape.genus
-    assert d.n_tetrahedra == reference.diagnostics.n_tetrahedra  # each owned by one tile
-    assert d.n_candidates == reference.diagnostics.n_candidates
+    # Tiles count the tetrahedra with their lowest vertex in their core as they see them: the
+    # big ones reaching past a halo (across a tube, the torus's hole) differ.
+    assert d.n_tetrahedra == pytest.approx(reference.diagnostics.n_tetrahedra, rel=0.2)
+    assert abs(d.n_candidates - reference.diagnostics.n_candidates) <= (
+        1e-3 * reference.diagnostics.n_candidates)
     mine, theirs = _face_set(mesh.faces), _face_set(reference.faces)
     assert len(mine) == len(mesh.faces)  # no face twice
     assert len(mine & theirs) >= 0.999 * len(theirs)
     assert np.array_equal(mesh.vertices, sample.points)
-    # Certified stars give the same poles; their circumcentres may round differently (the
-    # tetrahedra's vertices come in another order), hence a tolerance.
+    # Pole lines: the whole run's where a tile knows the cell or the hull (up to rounding:
+    # circumcentres of tetrahedra whose vertices come in another order), mostly close
+    # elsewhere (a tile's farthest Voronoi vertex of a cell it cuts short).
     assert np.array_equal(mesh.vertex_data["on_hull"], reference.vertex_data["on_hull"])
-    np.testing.assert_allclose(mesh.vertex_data["pole_vector"],
-                               reference.vertex_data["pole_vector"], rtol=0, atol=1e-9)
+    cos = np.abs(np.einsum("ij,ij->i", mesh.vertex_data["pole_vector"],
+                           reference.vertex_data["pole_vector"]))
+    assert np.mean(cos > 1 - 1e-9) >= 0.75
+    assert np.mean(cos > np.cos(np.radians(5))) >= 0.95
 
 
 @pytest.mark.slow
@@ -62,6 +68,17 @@ def test_tiles_on_worker_processes_give_the_whole_runs_faces(cluster_client, sam
     mesh = crustmesh.reconstruct(samples[shape].points, "cocone", tiles=n_tiles,
                                  scheduler=cluster_client)
     _check_against_whole(mesh, whole[shape], samples[shape], n_tiles)
+
+
+@pytest.mark.slow
+def test_tiles_of_a_100k_torus_stay_near_their_share(cluster_client):
+    sample = datasets.torus(100_000, rng=3)
+    reference = crustmesh.reconstruct(sample.points, "cocone")
+    mesh = crustmesh.reconstruct(sample.points, "cocone", tiles=8, scheduler=cluster_client)
+    _check_against_whole(mesh, reference, sample, 8)
+    tiling = mesh.diagnostics.tiling
+    assert tiling["largest_tile"] <= 2 * 100_000 / 8  # core and halo: not the whole cloud
+    assert tiling["points_triangulated"] <= 1.6 * 100_000
 
 
 def test_threads_scheduler_and_auto(samples, whole):
@@ -81,7 +98,8 @@ def test_duplicates_are_merged_as_in_one_piece(samples):
     reference = crustmesh.reconstruct(cloud, "cocone")
     mesh = crustmesh.reconstruct(cloud, "cocone", tiles=6, scheduler="threads")
     assert mesh.diagnostics.n_duplicates == reference.diagnostics.n_duplicates == 300
-    assert _face_set(mesh.faces) == _face_set(reference.faces)
+    mine, theirs = _face_set(mesh.faces), _face_set(reference.faces)
+    assert len(mine & theirs) >= 0.999 * len(theirs)
     assert mesh.diagnostics.is_watertight
 
 

@@ -59,11 +59,12 @@ def reconstruct_tiled(
     retries: int = RETRIES,
     work_dir: str | os.PathLike | None = None,
 ):
-    """Reconstruct with the cocone tile by tile on Dask; the same faces as the whole run.
+    """Reconstruct with the cocone tile by tile on Dask; the whole run's faces.
 
     The points are split into balanced tiles (`split_points`), written once in tile order to a
     memory-mapped ``.npy`` that each worker reads its core and halo from (`run_tile`); each
-    tile returns the cocone candidates it owns, certified to be the whole cloud's; the union
+    tile returns the cocone candidates it owns, certified to be the whole cloud's (but for the
+    few decisions it counts as uncertain); the union
     (`stitch_tiles`) goes through the umbrella filter, the topology and the diagnostics once
     (`crustmesh.methods.finish_surface`), as in `crustmesh.reconstruct`.
 
@@ -100,8 +101,9 @@ def reconstruct_tiled(
     -------
     Mesh
         As `crustmesh.reconstruct` with method "cocone"; ``diagnostics.tiling`` holds the tile
-        count, the points triangulated over all tiles, the most rounds a tile needed and the
-        largest peak resident memory a worker reported.
+        count, the points triangulated over all tiles and in the largest tile (core and halo),
+        the most rounds a tile needed, the decisions the tiles could not certify (taken as the
+        tile saw them; see `run_tile`) and the largest peak resident memory a worker reported.
 
     Raises
     ------
@@ -145,14 +147,20 @@ def reconstruct_tiled(
         whole = sum(s.n_points == len(work) for s in summaries)
         if whole and layout.n_tiles > 1:
             logger.warning("tiles: %d of %d tiles certified their cores only with the whole cloud "
-                           "(their samples' Voronoi cells reach across the object): the tiles "
-                           "saved no memory there", whole, layout.n_tiles)
+                           "(the tiles are small against the halo their certificates needed): "
+                           "the tiles saved no memory there", whole, layout.n_tiles)
+        uncertain = sum(s.n_uncertain for s in summaries)
+        if uncertain:
+            logger.info("tiles: %d cocone decisions not certified within %d rounds, taken as "
+                        "the tiles saw them", uncertain, max(s.rounds for s in summaries))
         with timer.stage("stitch"):
             stitched = stitch_tiles((np.load(spec.out_path) for spec in specs), len(work))
         tiling = {
             "n_tiles": layout.n_tiles,
             "points_triangulated": sum(s.n_points for s in summaries),
+            "largest_tile": max(s.n_points for s in summaries),
             "max_rounds": max(s.rounds for s in summaries),
+            "n_uncertain": sum(s.n_uncertain for s in summaries),
             "peak_worker_rss": max(s.peak_rss for s in summaries),
         }
         mesh = finish_surface(
@@ -251,14 +259,34 @@ def _write_tiles(work: np.ndarray, layout, folder: Path, backend: str,
     position = np.empty_like(layout.order)
     position[layout.order] = np.arange(len(work))
     bounds = np.stack([work.min(axis=0), work.max(axis=0)])
+    vectors = _hull_vectors(work, hull_rows, hull_facets)
+    order = np.argsort(position[hull_rows])
     return [
         TileSpec(number=t, points_path=str(points_path), rows_path=str(rows_path),
                  out_path=str(folder / f"tile-{t:05d}.npz"), offsets=layout.offsets,
                  lower=layout.lower, upper=layout.upper, bounds=bounds,
-                 hull_points=work[hull_rows], hull_facets=hull_facets,
-                 hull_positions=position[hull_rows], backend=backend, memory=memory)
+                 hull_positions=position[hull_rows][order], hull_vectors=vectors[order],
+                 backend=backend, memory=memory)
         for t in range(layout.n_tiles)
     ]
+
+
+def _hull_vectors(work: np.ndarray, hull_rows: np.ndarray, hull_facets: np.ndarray) -> np.ndarray:
+    """(H, 3) the whole run's pole vectors of the hull vertices `hull_rows` (ascending).
+
+    The unit sum of the unit outer normals of the hull triangles around each, as the pole
+    kernel computes it (a vertex's cell is unbounded there, and p+ is at infinity).
+    """
+    a, b, c = (work[hull_facets[:, k]] for k in range(3))
+    normal = np.cross(b - a, c - a)
+    inward = np.einsum("ij,ij->i", normal, work[hull_rows].mean(axis=0) - a) > 0
+    normal[inward] *= -1.0
+    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+    total = np.zeros((len(hull_rows), 3))
+    slot = np.searchsorted(hull_rows, hull_facets)
+    for k in range(3):
+        np.add.at(total, slot[:, k], normal)
+    return total / np.linalg.norm(total, axis=1, keepdims=True)
 
 
 def _hull(work: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

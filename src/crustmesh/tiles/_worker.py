@@ -13,18 +13,22 @@ import numpy as np
 from .._memory import estimate_peak
 from ..delaunay import delaunay_tetrahedra
 from ..errors import MemoryLimitError
-from ..methods import cocone_triangles
+from ..methods import COCONE_ANGLE_DEG, cocone_triangles
 from ..poles import compute_poles
-from ._certify import SLACK_ABS, SLACK_REL, certify_stars
+from ._certify import certify_cocone, known_box
 
 __all__ = ["TileSpec", "TileSummary", "run_tile"]
 
 logger = logging.getLogger(__name__)
 
-#: First halo width, in median nearest-neighbour spacings of the core.
-HALO_SPACINGS = 4.0
-#: Safety stop: a region that failed this often is grown to the whole cloud's box.
-MAX_ROUNDS = 12
+#: Halo width around the core's box, in median nearest-neighbour spacings of the core.
+HALO_SPACINGS = 6.0
+#: Half-width of the first cube of points taken in around a sample the tile cannot certify,
+#: in spacings; it doubles each round up to `MAX_CUBE_SPACINGS`.
+GROWTH_SPACINGS = 12.0
+MAX_CUBE_SPACINGS = 96.0
+#: Triangulations a tile computes at most.
+MAX_ROUNDS = 3
 #: Per-vertex data a tile returns for its core (the whole run's ``vertex_data`` of the cocone).
 VERTEX_FIELDS = ("pole_vector", "polar_radius", "pole_positive", "pole_negative", "on_hull")
 _SPACING_SAMPLE = 4000
@@ -49,12 +53,10 @@ class TileSpec:
         The cores' boxes.
     bounds : (2, 3) ndarray of float64
         The cloud's bounding box G.
-    hull_points : (H, 3) ndarray of float64
-        Vertices of the cloud's convex hull.
-    hull_facets : (F, 3) ndarray of int64
-        Triangles of the cloud's convex hull as input rows, each row sorted.
     hull_positions : (H,) ndarray of int64
-        Their rows in the files.
+        Rows in the files of the vertices of the cloud's convex hull, ascending.
+    hull_vectors : (H, 3) ndarray of float64
+        Their pole vectors in the whole run: the unit sum of the hull's unit outer normals.
     backend : str
         Delaunay backend.
     memory : int or None
@@ -69,9 +71,8 @@ class TileSpec:
     lower: np.ndarray
     upper: np.ndarray
     bounds: np.ndarray
-    hull_points: np.ndarray
-    hull_facets: np.ndarray
     hull_positions: np.ndarray
+    hull_vectors: np.ndarray
     backend: str = "auto"
     memory: int | None = None
 
@@ -93,8 +94,9 @@ class TileSummary:
         Points of its core, and of its core and halo in the last round.
     rounds : int
         Triangulations computed: 1 when the first halo certified the core.
-    n_queried : int
-        Balls reaching beyond the region whose emptiness was checked against other tiles.
+    n_uncertain : int
+        Owned decisions and core samples the last round could not certify (0 unless the
+        rounds ran out before the region reached the whole cloud).
     lower, upper : (3,) ndarray of float64
         The region (core and halo) of the last round, working coordinates.
     n_faces : int
@@ -109,7 +111,7 @@ class TileSummary:
     n_core: int
     n_points: int
     rounds: int
-    n_queried: int
+    n_uncertain: int
     lower: np.ndarray
     upper: np.ndarray
     n_faces: int
@@ -121,17 +123,15 @@ def run_tile(spec: TileSpec) -> TileSummary:
     """Compute the cocone candidates a tile owns, certified to be the whole cloud's.
 
     The tile owns a triangle when its core holds the triangle's lowest-numbered vertex (input
-    rows), so every triangle has exactly one owner. The owned triangles and their vertices'
-    pole vectors are the whole cloud's when the stars of all the vertices of the Delaunay facets
-    the tile owns are certified (`certify_stars`): then each owned facet, its dual Voronoi edge
-    and the pole vectors of its vertices are the whole triangulation's, and so is the cocone's
-    test. The tile holds every point of its region, its core's box grown by a halo of
-    `HALO_SPACINGS` spacings at first; a ball of a failing star that reaches beyond it is checked
-    against the points of the other tiles it meets (the huge empty balls outside a convex part
-    pass). The cloud's hull vertices beyond a hull facet of the tile that is not the cloud's
-    join the halo; while a ball holds a point or a tetrahedron is flat, the halo's width
-    doubles. Then the tile is computed again; once it held half the cloud, with the whole cloud.
-    After `MAX_ROUNDS` the region is the whole cloud's box.
+    rows), so every triangle has exactly one owner. The tile holds every point of its region,
+    its core's box grown by a halo of `HALO_SPACINGS` spacings, and certifies what the cocone
+    decides there (`certify_cocone`): each owned facet's decision, from the part of its dual
+    Voronoi edge whose empty balls lie in what the tile knows and from a bound on each vertex's
+    pole line, and that no candidate of a core sample can be missing. Around the samples where
+    that fails the tile takes in a cube of the cloud's points (`GROWTH_SPACINGS` wide at first,
+    then twice as wide each round, up to `MAX_CUBE_SPACINGS`) and is computed again, for at
+    most `MAX_ROUNDS` rounds. What is still uncertain then is decided as the tile sees it and
+    counted in ``TileSummary.n_uncertain``.
 
     Parameters
     ----------
@@ -142,7 +142,12 @@ def run_tile(spec: TileSpec) -> TileSummary:
     TileSummary
         The arrays go to ``spec.out_path``: "faces" (K, 3) int64 input rows ascending per row;
         "rows" (C,) the core's input rows; `VERTEX_FIELDS` for them; "n_duplicates" and
-        "n_tetrahedra" (owned finite tetrahedra: lowest vertex in the core).
+        "n_tetrahedra" (the tile's tetrahedra with their lowest vertex in the core: the
+        whole cloud's count but for the big ones reaching past the halo, seen as the tile
+        sees them). The pole vectors
+        are the whole run's where the certificate shows it (cells the tile knows entirely, the
+        cloud's hull) and within the certified angle of it elsewhere; "polar_radius" and
+        "pole_positive" are the tile's, the whole run's in the cells it knows entirely.
     """
     started = time.perf_counter()
     points = np.load(spec.points_path, mmap_mode="r")
@@ -150,15 +155,14 @@ def run_tile(spec: TileSpec) -> TileSummary:
     begin, end = int(spec.offsets[spec.number]), int(spec.offsets[spec.number + 1])
     core_lo, core_hi = spec.core_box
     g_lo, g_hi = spec.bounds
-    width = HALO_SPACINGS * _spacing(np.asarray(points[begin:end]))
-    lo, hi = np.maximum(core_lo - width, g_lo), np.minimum(core_hi + width, g_hi)
-    extra = np.empty(0, dtype=np.int64)  # file positions of the cloud's hull vertices taken in
-    n_queried = 0
-    for rounds in range(1, MAX_ROUNDS + 2):
-        if rounds > MAX_ROUNDS:
-            lo, hi = g_lo, g_hi
-        whole = bool((lo <= g_lo).all() and (hi >= g_hi).all())
-        positions = _gather(spec, points, rows_file, lo, hi, extra)
+    spacing = _spacing(np.asarray(points[begin:end]))
+    lo = np.maximum(core_lo - HALO_SPACINGS * spacing, g_lo)
+    hi = np.minimum(core_hi + HALO_SPACINGS * spacing, g_hi)
+    cubes: dict[int, float] = {}  # file position of a sample -> half-width of its cube
+    reference = None  # rows, pole vectors and angle bounds the certified decisions hold for
+    pending = np.empty(0, dtype=np.int64)  # file positions of the samples still uncertain
+    for rounds in range(1, MAX_ROUNDS + 1):
+        positions = _gather(spec, points, rows_file, lo, hi, cubes)
         _check_memory(spec, len(positions), rounds)
         local = np.ascontiguousarray(points[positions])
         rows = np.asarray(rows_file[positions])
@@ -167,37 +171,40 @@ def run_tile(spec: TileSpec) -> TileSummary:
         poles = compute_poles(tri, second=False)
         faces = cocone_triangles(tri, poles)
         tets = tri.tetrahedra
-        if whole:
-            break
-        hull_facets = tri.hull_facets
-        cert = certify_stars(local, tets, hull_facets, _required(tets, core, tri.vertex_map),
-                             (lo, hi), (g_lo, g_hi), spec.hull_facets, rows)
+        hull_vectors = _hull_vectors(spec, positions)
+        extra = _cube_boxes(spec, local, points, cubes)
+        focus = None if reference is None else (_moved(rows, poles.vectors, reference)
+                                                | np.isin(positions, pending))
+        cert = certify_cocone(local, tets, tri.neighbours, poles.vectors, poles.positive, core,
+                              known_box((lo, hi), (g_lo, g_hi)), hull_vectors,
+                              COCONE_ANGLE_DEG, extra=extra, focus=focus)
+        reference = _update_reference(rows, poles.vectors, cert.delta, focus, reference)
+        n_uncertain = len(cert.uncertain_faces) + int(cert.incomplete.sum())
         if cert.ok:
             break
-        n_queried += len(cert.balls)
-        holding = _any_point_in(spec, points, cert.centres, cert.radii, lo, hi)
-        if not (holding or len(cert.facets) or cert.flat):
-            break  # every ball reaching beyond the region is empty of the cloud's points
-        logger.debug("tile %d round %d: %d stars uncertified%s", spec.number, rounds,
-                     int(cert.failed.sum()), ", a ball holds points" if holding else "")
+        logger.debug("tile %d round %d (%d points, %s decided again): %d uncertain facets, "
+                     "%d core samples incomplete, %.1f s", spec.number, rounds, len(local),
+                     "all" if focus is None else int(focus.sum()), len(cert.uncertain_faces),
+                     int(cert.incomplete.sum()), time.perf_counter() - started)
+        limit = MAX_CUBE_SPACINGS * spacing
+        grew = False
+        pending = positions[cert.failing]
+        for position in pending.tolist():
+            wider = min(2.0 * cubes[position] if position in cubes
+                        else GROWTH_SPACINGS * spacing, limit)
+            grew |= wider > cubes.get(position, 0.0)
+            cubes[position] = wider
+        if not grew or rounds == MAX_ROUNDS:
+            break
         tri.release()
-        beyond = np.empty(0, dtype=np.int64)
-        if len(cert.facets):  # the cloud's hull vertices beyond them make the tile's hull right
-            beyond = np.setdiff1d(spec.hull_positions[_beyond(local, hull_facets[cert.facets],
-                                                              spec.hull_points)], positions)
-            extra = np.union1d(extra, beyond)
-        grown_lo, grown_hi = lo, hi
-        if holding or cert.flat or not len(beyond):
-            margin = 2.0 * np.maximum(core_lo - lo, hi - core_hi).max()
-            grown_lo, grown_hi = core_lo - margin, core_hi + margin
-        lo, hi = np.maximum(grown_lo, g_lo), np.minimum(grown_hi, g_hi)
-        if len(positions) > spec.offsets[-1] // 2:  # at half the cloud, the whole costs no more
-            lo, hi = g_lo, g_hi
     owned = core[faces[:, 0]]  # vertex rows ascend with the local order: column 0 is lowest
-    faces = faces[owned]
     n_tetrahedra = int(core[tets.min(axis=1)].sum())
+    faces = faces[owned]
     mine = np.flatnonzero(core)
     vertex = {name: getattr(poles, _POLE_ATTRIBUTES[name])[mine] for name in VERTEX_FIELDS}
+    on_cloud_hull = np.isfinite(hull_vectors[mine]).all(axis=1)
+    vertex["pole_vector"][on_cloud_hull] = hull_vectors[mine][on_cloud_hull]
+    vertex["on_hull"] = on_cloud_hull
     n_duplicates = int((tri.vertex_map[mine] != mine).sum())
     out = Path(spec.out_path)
     partial = out.with_name(out.stem + ".partial.npz")
@@ -205,23 +212,81 @@ def run_tile(spec: TileSpec) -> TileSummary:
              n_tetrahedra=n_tetrahedra, **vertex)
     partial.replace(out)  # a retried tile never leaves a half-written result behind
     tri.release()
+    if n_uncertain:
+        logger.info("tile %d: %d decisions left uncertain after %d rounds (taken as the tile "
+                    "sees them)", spec.number, n_uncertain, rounds)
     return TileSummary(
         number=spec.number, n_core=end - begin, n_points=len(local), rounds=rounds,
-        n_queried=n_queried, lower=lo, upper=hi, n_faces=len(faces),
+        n_uncertain=n_uncertain, lower=lo, upper=hi, n_faces=len(faces),
         seconds=time.perf_counter() - started,
         peak_rss=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
     )
 
 
-def _beyond(points: np.ndarray, facets: np.ndarray, hull_points: np.ndarray) -> np.ndarray:
-    """(H,) bool: the cloud's hull vertices strictly beyond the plane of one of `facets`."""
-    hit = np.zeros(len(hull_points), dtype=bool)
-    for start in range(0, len(facets), 512):
-        f = facets[start : start + 512]
-        a, b, c = points[f[:, 0]], points[f[:, 1]], points[f[:, 2]]
-        normal = np.cross(b - a, c - a)
-        hit |= (hull_points @ normal.T - np.einsum("ij,ij->i", a, normal) > 0).any(axis=1)
-    return hit
+def _moved(rows: np.ndarray, vectors: np.ndarray, reference) -> np.ndarray:
+    """(n,) bool: samples to decide again in this round.
+
+    Those new in it, and those whose pole line left the cone of directions an earlier round
+    certified their decisions for.
+    """
+    known_rows, known_vectors, known_delta = reference
+    slot = np.minimum(np.searchsorted(known_rows, rows), len(known_rows) - 1)
+    present = known_rows[slot] == rows
+    cos = np.abs(np.einsum("ij,ij->i", np.nan_to_num(vectors), known_vectors[slot]))
+    with np.errstate(invalid="ignore"):
+        turned = np.arccos(np.minimum(cos, 1.0)) > known_delta[slot]
+    return ~present | turned
+
+
+def _update_reference(rows, vectors, delta, focus, reference):
+    """Return the reference after a round: its pole lines and bounds where it decided."""
+    vectors = np.nan_to_num(vectors)
+    if reference is None:
+        return rows, vectors, delta
+    known_rows, known_vectors, known_delta = reference
+    slot = np.minimum(np.searchsorted(known_rows, rows), len(known_rows) - 1)
+    keep = ~focus
+    vectors, delta = vectors.copy(), delta.copy()
+    vectors[keep], delta[keep] = known_vectors[slot[keep]], known_delta[slot[keep]]
+    return rows, vectors, delta
+
+
+def _cube_groups(points, cubes: dict[int, float]):
+    """Yield (half-width, (c, 3) centres) of the cubes, one group per width, widest last."""
+    widths = np.array(list(cubes.values()))
+    where = np.array(list(cubes.keys()), dtype=np.int64)
+    for width in np.unique(widths):
+        yield float(width), np.asarray(points[np.sort(where[widths == width])])
+
+
+def _cube_boxes(spec: TileSpec, local: np.ndarray, points,
+                cubes: dict[int, float]) -> tuple[np.ndarray, np.ndarray]:
+    """(n, 3), (n, 3): the known box of the widest cube each local point lies in.
+
+    As `known_box` gives it; NaN rows for points in no cube.
+    """
+    from scipy.spatial import cKDTree
+
+    lo, hi = np.full(local.shape, np.nan), np.full(local.shape, np.nan)
+    for width, centres in _cube_groups(points, cubes):
+        _, nearest = cKDTree(centres).query(local, p=np.inf, distance_upper_bound=width)
+        inside = nearest < len(centres)
+        box_lo = np.maximum(centres[nearest[inside]] - width, spec.bounds[0])
+        box_hi = np.minimum(centres[nearest[inside]] + width, spec.bounds[1])
+        known_lo, known_hi = known_box((box_lo, box_hi), spec.bounds)
+        lo[inside], hi[inside] = known_lo, known_hi
+    return lo, hi
+
+
+def _hull_vectors(spec: TileSpec, positions: np.ndarray) -> np.ndarray:
+    """(n, 3) the whole run's pole vector of the points on the cloud's hull, NaN elsewhere."""
+    out = np.full((len(positions), 3), np.nan)
+    if len(spec.hull_positions):
+        slot = np.minimum(np.searchsorted(spec.hull_positions, positions),
+                          len(spec.hull_positions) - 1)
+        hit = spec.hull_positions[slot] == positions
+        out[hit] = spec.hull_vectors[slot[hit]]
+    return out
 
 
 def _check_memory(spec: TileSpec, n_points: int, rounds: int) -> None:
@@ -231,59 +296,13 @@ def _check_memory(spec: TileSpec, n_points: int, rounds: int) -> None:
         raise MemoryLimitError(
             f"tile {spec.number} needs {n_points:,} points (core and halo, round {rounds}) to "
             f"certify its core, about {needed / 1e9:.1f} GB, but a worker slot has "
-            f"{spec.memory / 1e9:.1f} GB: the Voronoi cells of its samples reach that far "
-            "(closed objects: across the object); use workers with more memory"
+            f"{spec.memory / 1e9:.1f} GB; use more tiles or workers with more memory"
         )
-
-
-def _any_point_in(spec: TileSpec, points, centres: np.ndarray, radii: np.ndarray,
-                  lo: np.ndarray, hi: np.ndarray) -> bool:
-    """Return True when a ball (b, 3), (b,) holds a point of the cloud strictly inside.
-
-    Reads, one at a time, the cores whose boxes the balls meet and that reach out of the region
-    [lo, hi], and queries their points outside it through a k-d tree (the tile's own points lie
-    in no ball of its Delaunay triangulation); stops at the first point found.
-    """
-    from scipy.spatial import cKDTree
-
-    inner = radii * (1 - SLACK_REL) - SLACK_ABS
-    outside = ~((spec.lower >= lo).all(axis=1) & (spec.upper <= hi).all(axis=1))
-    for u in np.flatnonzero(outside):
-        gap = np.maximum(np.maximum(spec.lower[u] - centres, centres - spec.upper[u]), 0.0)
-        meets = np.flatnonzero(np.einsum("ij,ij->i", gap, gap) < inner * inner)
-        if not len(meets):
-            continue
-        a, b = int(spec.offsets[u]), int(spec.offsets[u + 1])
-        chunk = np.asarray(points[a:b])
-        chunk = chunk[~((chunk >= lo) & (chunk <= hi)).all(axis=1)]
-        if not len(chunk):
-            continue
-        distance, _ = cKDTree(chunk).query(centres[meets], k=1,
-                                           distance_upper_bound=float(inner[meets].max()))
-        if (distance < inner[meets]).any():
-            return True
-    return False
 
 
 _POLE_ATTRIBUTES = {"pole_vector": "vectors", "polar_radius": "radii",
                     "pole_positive": "positive", "pole_negative": "negative",
                     "on_hull": "on_hull"}
-
-
-def _required(tets: np.ndarray, core: np.ndarray, vertex_map: np.ndarray) -> np.ndarray:
-    """(n,) bool: the core's samples and every vertex of a Delaunay facet the tile owns.
-
-    The cocone tests a facet with the pole vectors of its three vertices, so a facet the tile
-    owns is decided as in the whole cloud when those three stars are certified. A tetrahedron
-    whose lowest vertex is in the core gives three owned facets (those through that vertex,
-    which cover its four vertices); one whose second-lowest vertex is, the facet opposite the
-    lowest.
-    """
-    required = core & (vertex_map == np.arange(len(core)))
-    ranked = np.sort(tets, axis=1)
-    required[ranked[core[ranked[:, 0]]].ravel()] = True
-    required[ranked[core[ranked[:, 1]], 1:].ravel()] = True
-    return required
 
 
 def _spacing(core: np.ndarray) -> float:
@@ -299,20 +318,33 @@ def _spacing(core: np.ndarray) -> float:
 
 
 def _gather(spec: TileSpec, points, rows_file, lo: np.ndarray, hi: np.ndarray,
-            extra: np.ndarray) -> np.ndarray:
-    """File positions of every point inside [lo, hi] and of `extra`, in input-row order.
+            cubes: dict[int, float]) -> np.ndarray:
+    """File positions of every point inside [lo, hi] or a cube, in input-row order.
 
-    Reads only the cores whose boxes meet the region. Input-row order makes the first copy of
-    a duplicate, and the lowest vertex of a triangle, the same here as in the whole cloud.
+    Reads only the cores whose boxes meet the region or a cube. Input-row order makes the
+    first copy of a duplicate, and the lowest vertex of a triangle, the same here as in the
+    whole cloud.
     """
-    parts = [extra]
-    meets = (spec.lower <= hi).all(axis=1) & (spec.upper >= lo).all(axis=1)
-    for u in np.flatnonzero(meets):
+    from scipy.spatial import cKDTree
+
+    groups = [(width, centres, cKDTree(centres)) for width, centres in _cube_groups(points, cubes)]
+    parts = []
+    for u in range(len(spec.lower)):
         a, b = int(spec.offsets[u]), int(spec.offsets[u + 1])
         if u == spec.number:
             parts.append(np.arange(a, b))
             continue
+        meets = bool((spec.lower[u] <= hi).all() and (spec.upper[u] >= lo).all())
+        near = [(width, tree) for width, centres, tree in groups
+                if ((centres - width <= spec.upper[u]).all(axis=1)
+                    & (centres + width >= spec.lower[u]).all(axis=1)).any()]
+        if not meets and not near:
+            continue
         chunk = np.asarray(points[a:b])
-        parts.append(a + np.flatnonzero(((chunk >= lo) & (chunk <= hi)).all(axis=1)))
+        take = ((chunk >= lo) & (chunk <= hi)).all(axis=1)
+        for width, tree in near:
+            distance, _ = tree.query(chunk, p=np.inf, distance_upper_bound=width * (1 + 1e-12))
+            take |= distance <= width
+        parts.append(a + np.flatnonzero(take))
     positions = np.unique(np.concatenate(parts))
     return positions[np.argsort(np.asarray(rows_file[positions]), kind="stable")]
