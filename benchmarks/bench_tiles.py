@@ -3,17 +3,19 @@
 Prints, per size, shape and tile count: wall time of the whole run and of the tiled run on each
 worker count (and the speed-up of 2 workers over 1), peak resident memory of the whole run, of
 the tiled run's driver and of its largest worker, points per second per worker, the halo
-overhead (points triangulated over all tiles / points; 1 would be no halo), the most rounds a
-tile needed, the share of the whole run's faces the tiled run has, and a linear projection of
-the time for 100M and 1,000M points on N workers at the measured rate. Each run is a fresh
-process; the tiled runs start their own `LocalCluster`.
+overhead (points triangulated over all tiles / points; 1 would be no halo), the largest tile
+(core and halo) over the points and over its share N / tiles, the most rounds a tile needed,
+the decisions the tiles left uncertain, the share of the whole run's faces the tiled run has,
+and a linear projection of the time for 100M and 1,000M points on N workers at the measured
+rate. Each run is a fresh process; the tiled runs start their own `LocalCluster`.
+`--no-whole` skips the whole run (for sizes one machine cannot run whole).
 
     python benchmarks/bench_tiles.py --sizes 500k,1M,10M [--shapes torus,knot] [--tiles 8,27]
                                      [--workers 1,2] [--project-workers 16]
 
-The projection assumes the per-point rate and the halo overhead stay as measured: on closed
-objects the certified halo of a tile reaches across the object (the samples' Voronoi cells do),
-so the overhead grows with the tile count instead of staying near 1.
+The projection assumes the per-point rate and the halo overhead stay as measured (the halo is a
+few spacings plus cubes around the samples a tile cannot certify, so it shrinks against the
+core as tiles grow).
 """
 
 from __future__ import annotations
@@ -75,25 +77,30 @@ def main() -> None:
                         help="N for the 100M and 1,000M projection (default: 16)")
     parser.add_argument("--memory-gb", type=float, default=64.0,
                         help="address-space limit of each run's driver (default: 64)")
+    parser.add_argument("--no-whole", action="store_true",
+                        help="skip the whole run (no 'same %%' then)")
     args = parser.parse_args()
     workers = [int(w) for w in args.workers.split(",")]
     tile_counts = [t if t == "auto" else int(t) for t in args.tiles.split(",")]
     print(f"{'shape':6} {'points':>9} {'tiles':>5} {'wk':>3} {'time s':>8} {'x1 wk':>6} "
-          f"{'peak GB':>8} {'drv GB':>7} {'wk GB':>6} {'pt/s/wk':>9} {'halo x':>7} {'rnd':>4} "
-          f"{'same %':>8} {'closed':>6} {'100M s':>8} {'1000M s':>9}")
+          f"{'peak GB':>8} {'drv GB':>7} {'wk GB':>6} {'pt/s/wk':>9} {'halo x':>7} "
+          f"{'tile/N':>7} {'tile/sh':>7} {'rnd':>4} {'unc':>6} {'same %':>8} {'closed':>6} "
+          f"{'genus':>5} {'100M s':>8} {'1000M s':>9}")
     with tempfile.TemporaryDirectory() as tmp:
         for shape in args.shapes.split(","):
             for n in parse_sizes(args.sizes):
                 whole_faces = Path(tmp) / f"whole-{shape}-{n}.npy"
-                whole = run_child(WHOLE.format(shape=shape, n=n, faces=whole_faces),
-                                  args.memory_gb)
-                if "error" in whole:
-                    print(f"{shape:6} {n:>9} whole run failed: {whole['error']}")
-                    continue
-                print(f"{shape:6} {n:>9} {'-':>5} {'-':>3} {whole['seconds']:8.1f} {'':>6} "
-                      f"{whole['peak_gb']:8.2f} {'':>7} {'':>6} "
-                      f"{n / whole['seconds']:9.0f} {'':>7} {'':>4} {'100':>8} "
-                      f"{'yes' if whole['watertight'] else 'no':>6}")
+                if not args.no_whole:
+                    whole = run_child(WHOLE.format(shape=shape, n=n, faces=whole_faces),
+                                      args.memory_gb)
+                    if "error" in whole:
+                        print(f"{shape:6} {n:>9} whole run failed: {whole['error']}")
+                        continue
+                    print(f"{shape:6} {n:>9} {'-':>5} {'-':>3} {whole['seconds']:8.1f} "
+                          f"{'':>6} {whole['peak_gb']:8.2f} {'':>7} {'':>6} "
+                          f"{n / whole['seconds']:9.0f} {'':>7} {'':>7} {'':>7} {'':>4} "
+                          f"{'':>6} {'100':>8} {'yes' if whole['watertight'] else 'no':>6} "
+                          f"{whole['genus']!s:>5}", flush=True)
                 for tiles in tile_counts:
                     single = None
                     for w in workers:
@@ -109,14 +116,18 @@ def main() -> None:
                         rate = n / seconds / w
                         tiling = run["tiling"]
                         halo = tiling["points_triangulated"] / n
-                        same = 100 * identical_share(whole_faces, faces)
+                        largest = tiling["largest_tile"]
+                        share = largest / (n / tiling["n_tiles"])
+                        same = (float("nan") if args.no_whole
+                                else 100 * identical_share(whole_faces, faces))
                         big = [size / (rate * args.project_workers) for size in (1e8, 1e9)]
                         print(f"{shape:6} {n:>9} {tiling['n_tiles']:>5} {w:>3} {seconds:8.1f} "
                               f"{speedup} {'':>8} {run['peak_gb']:7.2f} "
                               f"{tiling['peak_worker_rss'] / 1e9:6.2f} {rate:9.0f} {halo:7.2f} "
-                              f"{tiling['max_rounds']:>4} {same:8.3f} "
-                              f"{'yes' if run['watertight'] else 'no':>6} {big[0]:8.0f} "
-                              f"{big[1]:9.0f}")
+                              f"{largest / n:7.3f} {share:7.2f} {tiling['max_rounds']:>4} "
+                              f"{tiling['n_uncertain']:>6} {same:8.3f} "
+                              f"{'yes' if run['watertight'] else 'no':>6} {run['genus']!s:>5} "
+                              f"{big[0]:8.0f} {big[1]:9.0f}", flush=True)
     print(f"(projection: points / (measured points per second per worker x "
           f"{args.project_workers} workers), at the measured halo overhead)")
 

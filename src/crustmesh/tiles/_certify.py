@@ -57,21 +57,26 @@ class CoconeCertificate:
     Attributes
     ----------
     uncertain_faces : (k, 3) ndarray of int64
-        Owned Delaunay facets (local indices) whose cocone decision is not certified.
+        Owned Delaunay facets (local indices, ascending in each row) whose cocone decision is
+        not certified.
     incomplete : (n,) ndarray of bool
         Core samples whose cocone might meet a whole-run facet the tile does not have.
     delta : (n,) ndarray of float64
         Bound on the angle between each sample's pole line and the whole run's, radians
-        (pi / 2 where nothing is known; computed for every sample in a tile facet).
+        (pi / 2 where nothing is known, and off the facets decided with a `focus`).
     n_flat : int
         Owned facets next to a tetrahedron without a circumcentre (exactly flat), taken as the
         tile decides them.
+    candidates, rejected : (a, 3), (r, 3) ndarray of int64
+        Owned facets (local indices) certified to be / not to be the whole run's candidates.
     """
 
     uncertain_faces: np.ndarray
     incomplete: np.ndarray
     delta: np.ndarray
     n_flat: int
+    candidates: np.ndarray
+    rejected: np.ndarray
 
     @property
     def ok(self) -> bool:
@@ -130,8 +135,9 @@ def certify_cocone(
         The tile's p+ (NaN on the tile's hull).
     core : (n,) ndarray of bool
         The tile's core; it owns a facet whose lowest vertex is in it.
-    box : tuple of two (3,) ndarray
-        B' (`known_box`): a ball inside it holds no point the tile lacks.
+    box : tuple of two (3,) ndarray or None
+        B' (`known_box`): a ball inside it holds no point the tile lacks; None when the tile
+        holds only the `extra` boxes.
     hull_vectors : (n, 3) ndarray of float64
         The whole run's pole vector of samples on the cloud's convex hull, NaN elsewhere.
     angle_deg : float
@@ -149,6 +155,8 @@ def certify_cocone(
     -------
     CoconeCertificate
     """
+    if box is None:  # no box the tile holds every point of: an empty one
+        box = (np.full(3, np.nan), np.full(3, np.nan))
     lo, hi = (np.asarray(c, dtype=np.float64) for c in box)
     n = len(points)
     theta = math.radians(angle_deg)
@@ -183,7 +191,8 @@ def certify_cocone(
                                        extra[1][corner])
     known &= np.isfinite(radii)
     axis = np.nan_to_num(vectors)
-    reach = np.maximum(_reach_along(points, axis, positive, lo, hi),
+    reach = np.maximum(_reach_along(points, axis, positive, np.broadcast_to(lo, points.shape),
+                                    np.broadcast_to(hi, points.shape)),
                        _reach_along(points, axis, positive, *extra))
     for k in range(4):
         np.maximum.at(reach, tetrahedra[known, k], radii[known])
@@ -225,12 +234,14 @@ def certify_cocone(
     delta[on_cloud_hull] = np.arccos(np.minimum(np.abs(_dot(axis, hull_vectors))[on_cloud_hull],
                                                 1.0))
     delta += ANGLE_SLACK
+    if focus is not None:
+        delta[~ring] = np.pi / 2  # cells not looked at
     if decide is not None:
         tet, face = tet[decide], face[decide]
     check = core if focus is None else core & focus
     # Pass 2: each owned facet's decision, and each core sample's edges.
     incomplete = np.zeros(n, dtype=bool)
-    uncertain, n_flat = [], 0
+    uncertain, accepted, rejected, n_flat = [], [], [], 0
     wide = np.sin(np.minimum(theta + delta, np.pi / 2))
     narrow = np.sin(np.maximum(theta - delta, 0.0))
     for facets, p, d, ray, _ in _facet_chunks(points, tetrahedra, neighbours, centres, tet, face):
@@ -247,13 +258,17 @@ def certify_cocone(
             touch[:, j] = ~((first != 0) & (first == _cone_side(np.where(ray[:, None], d, w + d),
                                                                   axis[v], wide[v])))
         deciding = owned & ~broken & touch.all(axis=1)
+        rejected.append(facets[owned & ~broken & ~touch.all(axis=1)])
         checking = ~broken[:, None] & touch & check[facets]
         rows = np.flatnonzero(deciding | checking.any(axis=1))
         if not len(rows):
             continue
         facets, p, d, deciding, checking = (x[rows] for x in (facets, p, d, deciding, checking))
         end = np.where(ray[rows], np.inf, 1.0)
-        k0, k1 = _known_interval(p, d, points[facets[:, 0]], end, lo, hi)
+        if np.isnan(lo).any():
+            k0, k1 = np.ones(len(rows)), np.zeros(len(rows))
+        else:
+            k0, k1 = _known_interval(p, d, points[facets[:, 0]], end, lo, hi)
         for j in range(3):  # the hull of what each known box shows is on the whole edge
             pick = np.flatnonzero(has_extra[facets[:, j]])
             if len(pick):
@@ -279,8 +294,14 @@ def certify_cocone(
                   & ((after >= end) | (_quad_min(*big, after, end) > 0)))
             incomplete[v[checking[:, j] & ~ok]] = True
         uncertain.append(facets[deciding & ~inside])
-    faces = np.concatenate(uncertain) if uncertain else np.empty((0, 3), dtype=np.int64)
-    return CoconeCertificate(faces, incomplete, delta, n_flat)
+        accepted.append(facets[deciding & inside])
+    return CoconeCertificate(_stack(uncertain), incomplete, delta, n_flat, _stack(accepted),
+                             _stack(rejected))
+
+
+def _stack(parts: list) -> np.ndarray:
+    """(k, 3) the facets of `parts`, vertices ascending in each row."""
+    return np.sort(np.concatenate(parts), axis=1) if parts else np.empty((0, 3), dtype=np.int64)
 
 
 def _cone_side(offset: np.ndarray, axis: np.ndarray, sin_psi: np.ndarray) -> np.ndarray:

@@ -13,7 +13,7 @@ from ..errors import InputError
 __all__ = ["TileLayout", "choose_tile_count", "split_points"]
 
 #: Points a tile holds (core and halo) per point of its core, assumed when sizing tiles: the
-#: certified halo of the built-in tubes measured up to about 1 core again.
+#: halo and cubes of the built-in shapes' tiles measured 1.1-1.8 cores at 100k-200k points.
 HALO_FACTOR = 2.0
 #: Below this many points per tile, more tiles cost more (halo, start-up) than they save.
 MIN_TILE_POINTS = 50_000

@@ -28,7 +28,11 @@ HALO_SPACINGS = 6.0
 GROWTH_SPACINGS = 12.0
 MAX_CUBE_SPACINGS = 96.0
 #: Triangulations a tile computes at most.
-MAX_ROUNDS = 3
+MAX_ROUNDS = 6
+#: A round of cubes may hold this many points per core point (or `SMALL_ROUND` points, which
+#: cost well under a second); past that the tile stops growing and decides as it sees.
+ROUND_BUDGET = 1.5
+SMALL_ROUND = 10_000
 #: Per-vertex data a tile returns for its core (the whole run's ``vertex_data`` of the cocone).
 VERTEX_FIELDS = ("pole_vector", "polar_radius", "pole_positive", "pole_negative", "on_hull")
 _SPACING_SAMPLE = 4000
@@ -129,9 +133,10 @@ def run_tile(spec: TileSpec) -> TileSummary:
     Voronoi edge whose empty balls lie in what the tile knows and from a bound on each vertex's
     pole line, and that no candidate of a core sample can be missing. Around the samples where
     that fails the tile takes in a cube of the cloud's points (`GROWTH_SPACINGS` wide at first,
-    then twice as wide each round, up to `MAX_CUBE_SPACINGS`) and is computed again, for at
-    most `MAX_ROUNDS` rounds. What is still uncertain then is decided as the tile sees it and
-    counted in ``TileSummary.n_uncertain``.
+    then twice as wide each round, up to `MAX_CUBE_SPACINGS`), triangulates the cubes' points
+    alone and decides those facets again, for at most `MAX_ROUNDS` rounds and while the cubes
+    hold no more than `ROUND_BUDGET` points per core point. What is still uncertain then is
+    decided as the first round saw it and counted in ``TileSummary.n_uncertain``.
 
     Parameters
     ----------
@@ -158,97 +163,145 @@ def run_tile(spec: TileSpec) -> TileSummary:
     spacing = _spacing(np.asarray(points[begin:end]))
     lo = np.maximum(core_lo - HALO_SPACINGS * spacing, g_lo)
     hi = np.minimum(core_hi + HALO_SPACINGS * spacing, g_hi)
-    cubes: dict[int, float] = {}  # file position of a sample -> half-width of its cube
-    reference = None  # rows, pole vectors and angle bounds the certified decisions hold for
-    pending = np.empty(0, dtype=np.int64)  # file positions of the samples still uncertain
-    for rounds in range(1, MAX_ROUNDS + 1):
-        positions = _gather(spec, points, rows_file, lo, hi, cubes)
-        _check_memory(spec, len(positions), rounds)
-        local = np.ascontiguousarray(points[positions])
-        rows = np.asarray(rows_file[positions])
-        core = (positions >= begin) & (positions < end)
-        tri = delaunay_tetrahedra(local, backend=spec.backend)
-        poles = compute_poles(tri, second=False)
-        faces = cocone_triangles(tri, poles)
-        tets = tri.tetrahedra
-        hull_vectors = _hull_vectors(spec, positions)
-        extra = _cube_boxes(spec, local, points, cubes)
-        focus = None if reference is None else (_moved(rows, poles.vectors, reference)
-                                                | np.isin(positions, pending))
-        cert = certify_cocone(local, tets, tri.neighbours, poles.vectors, poles.positive, core,
-                              known_box((lo, hi), (g_lo, g_hi)), hull_vectors,
-                              COCONE_ANGLE_DEG, extra=extra, focus=focus)
-        reference = _update_reference(rows, poles.vectors, cert.delta, focus, reference)
-        n_uncertain = len(cert.uncertain_faces) + int(cert.incomplete.sum())
-        if cert.ok:
-            break
-        logger.debug("tile %d round %d (%d points, %s decided again): %d uncertain facets, "
-                     "%d core samples incomplete, %.1f s", spec.number, rounds, len(local),
-                     "all" if focus is None else int(focus.sum()), len(cert.uncertain_faces),
-                     int(cert.incomplete.sum()), time.perf_counter() - started)
-        limit = MAX_CUBE_SPACINGS * spacing
-        grew = False
-        pending = positions[cert.failing]
-        for position in pending.tolist():
-            wider = min(2.0 * cubes[position] if position in cubes
-                        else GROWTH_SPACINGS * spacing, limit)
-            grew |= wider > cubes.get(position, 0.0)
-            cubes[position] = wider
-        if not grew or rounds == MAX_ROUNDS:
-            break
-        tri.release()
-    owned = core[faces[:, 0]]  # vertex rows ascend with the local order: column 0 is lowest
+    positions = _gather(spec, points, rows_file, lo, hi, {})
+    _check_memory(spec, len(positions), 1)
+    local = np.ascontiguousarray(points[positions])
+    rows = np.asarray(rows_file[positions])
+    core = (positions >= begin) & (positions < end)
+    tri = delaunay_tetrahedra(local, backend=spec.backend)
+    poles = compute_poles(tri, second=False)
+    faces = cocone_triangles(tri, poles)
+    tets = tri.tetrahedra
+    hull_vectors = _hull_vectors(spec, positions)
+    cert = certify_cocone(local, tets, tri.neighbours, poles.vectors, poles.positive, core,
+                          _known(spec, positions, known_box((lo, hi), (g_lo, g_hi))),
+                          hull_vectors, COCONE_ANGLE_DEG)
+    faces = rows[faces[core[faces[:, 0]]]]  # owned: rows ascend with the local order
     n_tetrahedra = int(core[tets.min(axis=1)].sum())
-    faces = faces[owned]
     mine = np.flatnonzero(core)
     vertex = {name: getattr(poles, _POLE_ATTRIBUTES[name])[mine] for name in VERTEX_FIELDS}
     on_cloud_hull = np.isfinite(hull_vectors[mine]).all(axis=1)
     vertex["pole_vector"][on_cloud_hull] = hull_vectors[mine][on_cloud_hull]
     vertex["on_hull"] = on_cloud_hull
     n_duplicates = int((tri.vertex_map[mine] != mine).sum())
+    core_rows = rows[mine]
+    tri.release()
+    n_points = len(local)
+    seen = _sorted_rows(np.concatenate([rows[cert.candidates], rows[cert.rejected],
+                                        rows[cert.uncertain_faces]]))
+    uncertain = {tuple(f) for f in rows[cert.uncertain_faces].tolist()}
+    pending = np.union1d(positions[cert.uncertain_faces.ravel()],
+                         positions[cert.incomplete])
+    unsure = set(rows[cert.incomplete].tolist())  # core samples a candidate may be missing at
+    added, removed = set(), set()
+    cubes: dict[int, float] = {}  # file position of a sample -> half-width of its cube
+    rounds = 1
+    while len(pending) and rounds < MAX_ROUNDS:
+        logger.debug("tile %d round %d (%d points): %d uncertain facets, %d core samples "
+                     "incomplete, %.1f s", spec.number, rounds, n_points, len(uncertain),
+                     len(unsure), time.perf_counter() - started)
+        rounds += 1
+        for position in pending.tolist():
+            cubes[position] = min(2.0 * cubes[position] if position in cubes
+                                  else GROWTH_SPACINGS * spacing, MAX_CUBE_SPACINGS * spacing)
+        done = _cube_round(spec, points, rows_file, cubes, pending, begin, end, rounds,
+                           max(ROUND_BUDGET * (end - begin), SMALL_ROUND))
+        if done is None:
+            rounds -= 1
+            break
+        cert, rows, positions, size = done
+        n_points = max(n_points, size)
+        # A facet round 1 did not have can be a candidate only at a sample it left unsure.
+        fresh = (~_rows_in(rows[cert.uncertain_faces], seen)
+                 & np.isin(rows[cert.uncertain_faces[:, 0]], list(unsure)))
+        for f in rows[cert.candidates].tolist():
+            added.add(tuple(f))
+            removed.discard(tuple(f))
+        decided = {tuple(f) for f in rows[cert.candidates].tolist()}
+        decided |= {tuple(f) for f in rows[cert.rejected].tolist()}
+        present = decided | {tuple(f) for f in rows[cert.uncertain_faces].tolist()}
+        # An uncertain facet of the last round whose vertices are all in this one but which is
+        # no Delaunay facet of it is none of the whole cloud's either.
+        gone = {f for f in uncertain if f not in present}
+        for f in decided - {tuple(g) for g in rows[cert.candidates].tolist()} | gone:
+            removed.add(f)
+            added.discard(f)
+        uncertain = ((uncertain - decided - gone)
+                     | {tuple(f) for f in rows[cert.uncertain_faces][fresh].tolist()})
+        unsure = ((unsure - set(rows[np.isin(positions, pending)].tolist()))
+                  | set(rows[cert.incomplete].tolist()))
+        stuck = np.array(sorted({v for f in uncertain for v in f}), dtype=np.int64)
+        pending = np.union1d(positions[np.isin(rows, stuck)], positions[cert.incomplete])
+        if all(cubes.get(p, 0.0) >= MAX_CUBE_SPACINGS * spacing for p in pending.tolist()):
+            break
+    if removed:
+        faces = faces[~_rows_in(faces, _sorted_rows(np.array(sorted(removed))))]
+    if added:
+        extra_faces = np.array(sorted(added), dtype=np.int64)
+        faces = np.concatenate([faces, extra_faces[~_rows_in(extra_faces, _sorted_rows(faces))]])
+    n_uncertain = len(uncertain) + len(unsure)
     out = Path(spec.out_path)
     partial = out.with_name(out.stem + ".partial.npz")
-    np.savez(partial, faces=rows[faces], rows=rows[mine], n_duplicates=n_duplicates,
+    np.savez(partial, faces=faces, rows=core_rows, n_duplicates=n_duplicates,
              n_tetrahedra=n_tetrahedra, **vertex)
     partial.replace(out)  # a retried tile never leaves a half-written result behind
-    tri.release()
     if n_uncertain:
         logger.info("tile %d: %d decisions left uncertain after %d rounds (taken as the tile "
                     "sees them)", spec.number, n_uncertain, rounds)
     return TileSummary(
-        number=spec.number, n_core=end - begin, n_points=len(local), rounds=rounds,
+        number=spec.number, n_core=end - begin, n_points=n_points, rounds=rounds,
         n_uncertain=n_uncertain, lower=lo, upper=hi, n_faces=len(faces),
         seconds=time.perf_counter() - started,
         peak_rss=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
     )
 
 
-def _moved(rows: np.ndarray, vectors: np.ndarray, reference) -> np.ndarray:
-    """(n,) bool: samples to decide again in this round.
+def _cube_round(spec: TileSpec, points, rows_file, cubes: dict[int, float],
+                pending: np.ndarray, begin: int, end: int, rounds: int, budget: float):
+    """Decide again the facets at `pending` (file positions) from the points in the cubes only.
 
-    Those new in it, and those whose pole line left the cone of directions an earlier round
-    certified their decisions for.
+    Returns the certificate, the rows and file positions of the points, and their count; None
+    when the cubes hold more than `budget` points (and the whole cloud is more still).
     """
-    known_rows, known_vectors, known_delta = reference
-    slot = np.minimum(np.searchsorted(known_rows, rows), len(known_rows) - 1)
-    present = known_rows[slot] == rows
-    cos = np.abs(np.einsum("ij,ij->i", np.nan_to_num(vectors), known_vectors[slot]))
-    with np.errstate(invalid="ignore"):
-        turned = np.arccos(np.minimum(cos, 1.0)) > known_delta[slot]
-    return ~present | turned
+    empty = (np.full(3, np.inf), np.full(3, -np.inf))
+    positions = _gather(spec, points, rows_file, *empty, cubes)
+    if len(positions) > budget:
+        return None
+    _check_memory(spec, len(positions), rounds)
+    local = np.ascontiguousarray(points[positions])
+    rows = np.asarray(rows_file[positions])
+    core = (positions >= begin) & (positions < end)
+    tri = delaunay_tetrahedra(local, backend=spec.backend)
+    poles = compute_poles(tri, second=False)
+    cert = certify_cocone(local, tri.tetrahedra, tri.neighbours, poles.vectors, poles.positive,
+                          core, _known(spec, positions, None), _hull_vectors(spec, positions),
+                          COCONE_ANGLE_DEG,
+                          extra=_cube_boxes(spec, local, points, cubes),
+                          focus=np.isin(positions, pending))
+    tri.release()
+    return cert, rows, positions, len(local)
 
 
-def _update_reference(rows, vectors, delta, focus, reference):
-    """Return the reference after a round: its pole lines and bounds where it decided."""
-    vectors = np.nan_to_num(vectors)
-    if reference is None:
-        return rows, vectors, delta
-    known_rows, known_vectors, known_delta = reference
-    slot = np.minimum(np.searchsorted(known_rows, rows), len(known_rows) - 1)
-    keep = ~focus
-    vectors, delta = vectors.copy(), delta.copy()
-    vectors[keep], delta[keep] = known_vectors[slot[keep]], known_delta[slot[keep]]
-    return rows, vectors, delta
+def _known(spec: TileSpec, positions: np.ndarray, box):
+    """Return the box a tile knows all points of: all space once it holds the whole cloud."""
+    if len(positions) == spec.offsets[-1]:
+        return np.full(3, -np.inf), np.full(3, np.inf)
+    return box
+
+
+def _sorted_rows(faces: np.ndarray) -> np.ndarray:
+    """(k,) structured view of row triples (k, 3), sorted: a table for `_rows_in`."""
+    key = np.dtype([("a", np.int64), ("b", np.int64), ("c", np.int64)])
+    return np.sort(np.ascontiguousarray(faces, dtype=np.int64).reshape(-1, 3).view(key).ravel())
+
+
+def _rows_in(faces: np.ndarray, table: np.ndarray) -> np.ndarray:
+    """(k,) bool: the row triples (k, 3) are in `table` (from `_sorted_rows`)."""
+    asked = np.ascontiguousarray(faces, dtype=np.int64).reshape(-1, 3).view(table.dtype).ravel()
+    if not len(table):
+        return np.zeros(len(asked), dtype=bool)
+    slot = np.minimum(np.searchsorted(table, asked), len(table) - 1)
+    return table[slot] == asked
 
 
 def _cube_groups(points, cubes: dict[int, float]):
@@ -319,7 +372,7 @@ def _spacing(core: np.ndarray) -> float:
 
 def _gather(spec: TileSpec, points, rows_file, lo: np.ndarray, hi: np.ndarray,
             cubes: dict[int, float]) -> np.ndarray:
-    """File positions of every point inside [lo, hi] or a cube, in input-row order.
+    """File positions of every point inside [lo, hi] (may be empty) or a cube, in row order.
 
     Reads only the cores whose boxes meet the region or a cube. Input-row order makes the
     first copy of a duplicate, and the lowest vertex of a triangle, the same here as in the
@@ -331,7 +384,7 @@ def _gather(spec: TileSpec, points, rows_file, lo: np.ndarray, hi: np.ndarray,
     parts = []
     for u in range(len(spec.lower)):
         a, b = int(spec.offsets[u]), int(spec.offsets[u + 1])
-        if u == spec.number:
+        if u == spec.number and (lo <= hi).all():  # the whole core
             parts.append(np.arange(a, b))
             continue
         meets = bool((spec.lower[u] <= hi).all() and (spec.upper[u] >= lo).all())
