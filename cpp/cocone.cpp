@@ -4,8 +4,6 @@
 #include "cocone.hpp"
 
 #include <cmath>
-#include <cstdint>
-#include <iterator>
 
 #include "parallel.hpp"
 
@@ -41,31 +39,7 @@ std::vector<std::int64_t> cocone_candidates(const SampleTriangulation& st,
     e.point = voronoi.centre[c->info()];
     return e;
   };
-  // The infinite cells' addresses in an open-addressing set: which neighbour is infinite is
-  // then known without reading it (reading the neighbour cells was most of this pass).
-  std::vector<Delaunay::Cell_handle> hull_cells;
-  dt.incident_cells(dt.infinite_vertex(), std::back_inserter(hull_cells));
-  int bits = 4;
-  while ((std::size_t{1} << bits) < 2 * hull_cells.size()) ++bits;
-  const std::size_t mask = (std::size_t{1} << bits) - 1;
-  const auto slot = [&](const void* a) {
-    return static_cast<std::size_t>((reinterpret_cast<std::uintptr_t>(a) >> 4) *
-                                    0x9E3779B97F4A7C15ull >> (64 - bits));
-  };
-  std::vector<const void*> infinite(mask + 1, nullptr);
-  for (const auto& c : hull_cells) {
-    std::size_t k = slot(&*c);
-    while (infinite[k] != nullptr) k = (k + 1) & mask;
-    infinite[k] = &*c;
-  }
-  const auto is_infinite = [&](const Delaunay::Cell_handle& c) {
-    for (std::size_t k = slot(&*c);; k = (k + 1) & mask) {
-      if (infinite[k] == &*c) return true;
-      if (infinite[k] == nullptr) return false;
-    }
-  };
-  // Facets of the cells [begin, end), each facet once: from the cell at the lower address, and
-  // from the finite side on the hull.
+  // Facets of the cells [begin, end), each facet once (from the cell of smaller id).
   const auto facets_of = [&](std::size_t begin, std::size_t end, std::vector<std::int64_t>& out) {
     for (std::size_t id = begin; id < end; ++id) {
       // Memory latency, not arithmetic, bounds this loop: ask for the neighbour cells 16 cells
@@ -88,8 +62,8 @@ std::vector<std::int64_t> cocone_candidates(const SampleTriangulation& st,
       const Endpoint here = centre_of(c);
       for (int i = 0; i < 4; ++i) {
         const auto other = c->neighbor(i);
-        const bool hull = is_infinite(other);
-        if (!hull && &*other < &*c) continue;
+        const bool hull = dt.is_infinite(other);
+        if (!hull && other->info() < static_cast<std::int64_t>(id)) continue;
         std::int64_t ids[3];
         Vec3 p[3];
         bool samples = true;
