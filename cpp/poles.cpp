@@ -42,51 +42,82 @@ bool hull_facet(const Delaunay& dt, const Delaunay::Cell_handle& c, Vec3& normal
 }
 
 // Calls body(cell, s, centre, d) for every incidence of a usable Voronoi vertex (the centre of
-// `cell`) and a sample s of its cell, with d = centre - s, polling for interruption.
+// `cell`) and a sample s of its cell, with d = centre - s, polling for interruption. The centres
+// are computed a block at a time (in parallel), the body runs in cell order. Returns the number
+// of cells whose centre is not usable.
 template <class Body>
-void for_each_incidence(const SampleTriangulation& st, const VoronoiVertices& voronoi,
-                        const Body& body) {
+std::size_t for_each_incidence(const SampleTriangulation& st, const VoronoiVertices& voronoi,
+                               const Body& body) {
   const auto ns = static_cast<std::int64_t>(st.n_samples());
-  InterruptPoller poller;
-  for (std::size_t id = 0; id < st.n_cells(); ++id) {
-    poller.tick();
-    if (id + 8 < st.n_cells()) prefetch_vertices(voronoi.cell[id + 8]);
-    if (!voronoi.usable[id]) continue;
-    const auto& c = voronoi.cell[id];
-    const Vec3& centre = voronoi.centre[id];
-    for (int k = 0; k < 4; ++k) {
-      const auto v = c->vertex(k);
-      const std::int64_t s = v->info();
-      if (s < ns) body(c, s, centre, sub(centre, xyz_of(v->point())));
+  constexpr std::size_t kBlock = 1u << 13;
+  std::vector<Vec3> centre(kBlock);
+  std::vector<std::uint8_t> usable(kBlock);
+  std::size_t n_unusable = 0;
+  for (std::size_t begin = 0; begin < st.n_cells(); begin += kBlock) {
+    const std::size_t end = std::min(st.n_cells(), begin + kBlock);
+    voronoi.centres(begin, end, centre.data(), usable.data());
+    for (std::size_t id = begin; id < end; ++id) {
+      if (id + 8 < end) prefetch_vertices(voronoi.cell[id + 8]);
+      if (!usable[id - begin]) {
+        ++n_unusable;
+        continue;
+      }
+      const auto& c = voronoi.cell[id];
+      const Vec3& at = centre[id - begin];
+      for (int k = 0; k < 4; ++k) {
+        const auto v = c->vertex(k);
+        const std::int64_t s = v->info();
+        if (s < ns) body(c, s, at, sub(at, xyz_of(v->point())));
+      }
     }
+    poll_interrupt();
   }
+  return n_unusable;
 }
 
 }  // namespace
 
-VoronoiVertices voronoi_vertices(const SampleTriangulation& st, const PoleOptions& options) {
+VoronoiVertices voronoi_vertices(const SampleTriangulation& st, const PoleOptions& options,
+                                 bool store) {
   const Delaunay& dt = st.dt();
   VoronoiVertices out;
+  out.options = options;
   out.cell.reserve(st.n_cells());
   for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) out.cell.push_back(c);
-  out.centre.resize(st.n_cells());
-  out.usable.assign(st.n_cells(), 0);
-  const bool bounded = std::isfinite(options.far_limit);
-  const double far2 = options.far_limit * options.far_limit;
-  for_each_chunk(st.n_cells(), 1u << 15, [&](std::size_t, std::size_t begin, std::size_t end) {
-    for (std::size_t id = begin; id < end; ++id) {
-      if (id + 8 < end) prefetch_vertices(out.cell[id + 8]);
-      Vec3& centre = out.centre[id];
-      bool ok = cell_centre(canonical_cell(out.cell[id]), centre);
-      if (ok && bounded) {
-        const Vec3 off = sub(centre, options.middle);
-        ok = dot(off, off) <= far2;
-      }
-      out.usable[id] = ok ? 1 : 0;
+  if (store) {
+    std::vector<Vec3> centre(st.n_cells());
+    std::vector<std::uint8_t> usable(st.n_cells());
+    out.centres(0, st.n_cells(), centre.data(), usable.data());
+    out.stored_centre = std::move(centre);
+    out.stored_usable = std::move(usable);
+  }
+  return out;
+}
+
+bool VoronoiVertices::centre_of(std::size_t id, Vec3& out) const {
+  if (!stored_usable.empty()) {
+    out = stored_centre[id];
+    return stored_usable[id] != 0;
+  }
+  if (!cell_centre(canonical_cell(cell[id]), out)) return false;
+  if (!std::isfinite(options.far_limit)) return true;
+  const Vec3 off = sub(out, options.middle);
+  return dot(off, off) <= options.far_limit * options.far_limit;
+}
+
+void VoronoiVertices::centres(std::size_t begin, std::size_t end, Vec3* centre,
+                              std::uint8_t* usable) const {
+  if (!stored_usable.empty()) {
+    std::copy(stored_centre.begin() + begin, stored_centre.begin() + end, centre);
+    std::copy(stored_usable.begin() + begin, stored_usable.begin() + end, usable);
+    return;
+  }
+  for_each_chunk(end - begin, 1u << 10, [&](std::size_t, std::size_t first, std::size_t last) {
+    for (std::size_t k = first; k < last; ++k) {
+      if (begin + k + 8 < end) prefetch_vertices(cell[begin + k + 8]);
+      usable[k] = centre_of(begin + k, centre[k]) ? 1 : 0;
     }
   });
-  for (const std::uint8_t ok : out.usable) out.n_unusable += ok ? 0 : 1;
-  return out;
 }
 
 SamplePoles compute_poles(const SampleTriangulation& st, const VoronoiVertices& voronoi,
@@ -143,7 +174,7 @@ SamplePoles compute_poles(const SampleTriangulation& st, const VoronoiVertices& 
                             cell_key(c) < cell_key(best));
   };
   // p+: the farthest Voronoi vertex of each bounded cell.
-  for_each_incidence(st, voronoi, [&](const Delaunay::Cell_handle& c, std::int64_t s,
+  out.n_unusable_centres = for_each_incidence(st, voronoi, [&](const Delaunay::Cell_handle& c, std::int64_t s,
                                       const Vec3& centre, const Vec3& d) {
     if (out.on_hull[s]) return;
     const double d2 = dot(d, d);

@@ -20,15 +20,25 @@ struct PoleOptions {
   Vec3 middle{0.0, 0.0, 0.0};
 };
 
-// The Voronoi vertices: the circumcentre of every finite cell (indexed by cell id), computed once
-// from the cell's canonical vertex order and read by every pass after.
+// The Voronoi vertices: the circumcentre of every finite cell, indexed by cell id, computed from
+// the cell's canonical vertex order (so always alike). Stored, they take 25 bytes a cell (0.5 GB
+// for a million torus samples); not stored, each pass that reads them computes them again (the
+// cocone, which reads them twice, does that; the crust and the power crust read them four times).
 struct VoronoiVertices {
   std::vector<Delaunay::Cell_handle> cell;  // (n_cells) the finite cells by id
-  std::vector<Vec3> centre;                 // (n_cells)
-  std::vector<std::uint8_t> usable;  // (n_cells) 0: exactly flat, or beyond options.far_limit
-  std::size_t n_unusable = 0;
+  PoleOptions options;
+  std::vector<Vec3> stored_centre;           // (n_cells) or empty
+  std::vector<std::uint8_t> stored_usable;   // (n_cells) or empty
+
+  // The centre of cell `id` as `out`; false when the cell is exactly flat or its centre lies
+  // beyond options.far_limit (then it is nobody's pole and inside every cocone).
+  bool centre_of(std::size_t id, Vec3& out) const;
+  // The centres of cells [begin, end) into centre[0, end - begin), 0 in usable[] where
+  // centre_of is false; in parallel when crustmesh is built with TBB.
+  void centres(std::size_t begin, std::size_t end, Vec3* centre, std::uint8_t* usable) const;
 };
-VoronoiVertices voronoi_vertices(const SampleTriangulation& st, const PoleOptions& options = {});
+VoronoiVertices voronoi_vertices(const SampleTriangulation& st, const PoleOptions& options = {},
+                                 bool store = true);
 
 struct SamplePoles {
   std::vector<std::int64_t> first_cell, second_cell;  // cell id, -1 at infinity or absent
@@ -36,6 +46,7 @@ struct SamplePoles {
   std::vector<double> first_d2, second_d2;  // squared polar radii; inf for p+ at infinity, -1 absent
   std::vector<Vec3> vector;                 // unit pole vector (toward p+; outer hull normal)
   std::vector<std::uint8_t> on_hull;        // the sample's Voronoi cell is unbounded
+  std::size_t n_unusable_centres = 0;       // cells whose centre is nobody's pole (centre_of)
 };
 
 // Poles of every sample. On the convex hull p+ lies at infinity and the pole vector is the

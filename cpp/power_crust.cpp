@@ -724,8 +724,8 @@ PowerCrustResult power_crust(const double* xyz, std::size_t n, const std::uint8_
   SamplePoles poles;
   {
     const VoronoiVertices voronoi = voronoi_vertices(st, pole_options);
-    out.n_unreliable_centres = voronoi.n_unusable;
     poles = compute_poles(st, voronoi);
+    out.n_unreliable_centres = poles.n_unusable_centres;
     lfs = lfs_lower_bounds(st, voronoi, poles, options.bad_pole_threshold);
   }
   st.release();
