@@ -18,12 +18,12 @@ from .._stages import StageTimer
 from .._validation import as_points
 from ..errors import (
     BackendUnavailableError,
-    DegenerateInputError,
     InputError,
     MemoryLimitError,
     TileError,
 )
 from ..methods import finish_surface
+from ._hull import HULL_FILES, cloud_hull, core_hull_candidates
 from ._split import choose_tile_count, split_points
 from ._stitch import stitch_tiles
 from ._worker import TileSpec, run_tile
@@ -41,7 +41,6 @@ TILED_METHODS = ("cocone",)
 SCHEDULERS = ("threads", "processes")
 #: Tries after the first for a failing tile.
 RETRIES = 2
-_HULL_CHUNK = 1_000_000
 _WRITE_CHUNK = 1_000_000
 _INSTALL = "pip install 'crustmesh[distributed]' (dask and distributed)"
 
@@ -141,7 +140,7 @@ def reconstruct_tiled(
             with timer.stage("split"):
                 layout = split_points(work, min(n_tiles, len(work)))
                 _check_tile_memory(layout, method, slot_memory)
-                specs = _write_tiles(work, layout, folder, backend, slot_memory)
+                specs = _write_tiles(work, layout, folder, backend, slot_memory, client)
             with timer.stage("tiles"):
                 summaries = _run(client, specs, int(retries))
         whole = sum(s.n_points == len(work) for s in summaries)
@@ -240,9 +239,12 @@ def _check_tile_memory(layout, method: str, slot_memory: int | None) -> None:
                        "worker; more tiles would", core, slot_memory / 1e9)
 
 
-def _write_tiles(work: np.ndarray, layout, folder: Path, backend: str,
-                 memory: int | None) -> list[TileSpec]:
-    """Write the points in tile order once and return one spec per tile."""
+def _write_tiles(work: np.ndarray, layout, folder: Path, backend: str, memory: int | None,
+                 client=None) -> list[TileSpec]:
+    """Write the points in tile order and the cloud's hull once; return one spec per tile.
+
+    The hull (`cloud_hull`) runs on `client`'s workers, or in this process when it is None.
+    """
     points_path, rows_path = folder / "points.npy", folder / "rows.npy"
     points_file = np.lib.format.open_memmap(points_path, mode="w+", dtype=np.float64,
                                             shape=work.shape)
@@ -255,70 +257,26 @@ def _write_tiles(work: np.ndarray, layout, folder: Path, backend: str,
     points_file.flush()
     rows_file.flush()
     del points_file, rows_file
-    hull_rows, hull_facets = _hull(work)
-    position = np.empty_like(layout.order)
-    position[layout.order] = np.arange(len(work))
+    cores = list(zip(layout.offsets[:-1].tolist(), layout.offsets[1:].tolist()))
+    if client is None:
+        cloud_hull(str(points_path), str(folder),
+                   *(core_hull_candidates(str(points_path), a, b) for a, b in cores))
+    else:
+        token = uuid.uuid4().hex[:8]
+        parts = [client.submit(core_hull_candidates, str(points_path), a, b, pure=False,
+                               key=f"crustmesh-hull-{t}-{token}")
+                 for t, (a, b) in enumerate(cores)]
+        client.submit(cloud_hull, str(points_path), str(folder), *parts, pure=False,
+                      key=f"crustmesh-hull-{token}").result()
     bounds = np.stack([work.min(axis=0), work.max(axis=0)])
-    vectors = _hull_vectors(work, hull_rows, hull_facets)
-    order = np.argsort(position[hull_rows])
     return [
         TileSpec(number=t, points_path=str(points_path), rows_path=str(rows_path),
                  out_path=str(folder / f"tile-{t:05d}.npz"), offsets=layout.offsets,
                  lower=layout.lower, upper=layout.upper, bounds=bounds,
-                 hull_positions=position[hull_rows][order], hull_vectors=vectors[order],
+                 hull_paths=tuple(str(folder / name) for name in HULL_FILES),
                  backend=backend, memory=memory)
         for t in range(layout.n_tiles)
     ]
-
-
-def _hull_vectors(work: np.ndarray, hull_rows: np.ndarray, hull_facets: np.ndarray) -> np.ndarray:
-    """(H, 3) the whole run's pole vectors of the hull vertices `hull_rows` (ascending).
-
-    The unit sum of the unit outer normals of the hull triangles around each, as the pole
-    kernel computes it (a vertex's cell is unbounded there, and p+ is at infinity).
-    """
-    a, b, c = (work[hull_facets[:, k]] for k in range(3))
-    normal = np.cross(b - a, c - a)
-    inward = np.einsum("ij,ij->i", normal, work[hull_rows].mean(axis=0) - a) > 0
-    normal[inward] *= -1.0
-    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
-    total = np.zeros((len(hull_rows), 3))
-    slot = np.searchsorted(hull_rows, hull_facets)
-    for k in range(3):
-        np.add.at(total, slot[:, k], normal)
-    return total / np.linalg.norm(total, axis=1, keepdims=True)
-
-
-def _hull(work: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Return the convex hull of `work`: its vertices' rows (H,) and triangles (F, 3), sorted.
-
-    Chunk by chunk (the hull of the chunks' hulls), so the driver never runs Qhull on more than
-    a million points at once.
-    """
-    from scipy.spatial import ConvexHull, QhullError
-
-    rows = np.arange(len(work))
-    chunk_size = _HULL_CHUNK
-    while True:
-        parts = []
-        for start in range(0, len(rows), chunk_size):
-            chunk = rows[start : start + chunk_size]
-            try:
-                hull = ConvexHull(work[chunk])
-            except QhullError as exc:
-                if len(chunk) == len(rows):
-                    raise DegenerateInputError(
-                        "the points have no 3D convex hull (all coplanar or collinear)") from exc
-                parts.append(chunk)  # a flat chunk: keep all its points as candidates
-                continue
-            if len(chunk) == len(rows):
-                facets = np.sort(chunk[hull.simplices], axis=1)
-                return np.sort(chunk[hull.vertices]), facets
-            parts.append(chunk[hull.vertices])
-        merged = np.sort(np.concatenate(parts))
-        if len(merged) == len(rows):  # no chunk lost a point (all on the hull): all at once
-            chunk_size = len(rows)
-        rows = merged
 
 
 def _run(client, specs: list[TileSpec], retries: int) -> list:

@@ -57,10 +57,10 @@ class TileSpec:
         The cores' boxes.
     bounds : (2, 3) ndarray of float64
         The cloud's bounding box G.
-    hull_positions : (H,) ndarray of int64
-        Rows in the files of the vertices of the cloud's convex hull, ascending.
-    hull_vectors : (H, 3) ndarray of float64
-        Their pole vectors in the whole run: the unit sum of the hull's unit outer normals.
+    hull_paths : tuple of two str
+        ``.npy`` files of the positions in the files of the vertices of the cloud's convex hull
+        (H,) int64, ascending, and of their pole vectors in the whole run (H, 3) float64, the
+        unit sum of the hull's unit outer normals (`crustmesh.tiles._hull.cloud_hull`).
     backend : str
         Delaunay backend.
     memory : int or None
@@ -75,8 +75,7 @@ class TileSpec:
     lower: np.ndarray
     upper: np.ndarray
     bounds: np.ndarray
-    hull_positions: np.ndarray
-    hull_vectors: np.ndarray
+    hull_paths: tuple[str, str]
     backend: str = "auto"
     memory: int | None = None
 
@@ -332,13 +331,17 @@ def _cube_boxes(spec: TileSpec, local: np.ndarray, points,
 
 
 def _hull_vectors(spec: TileSpec, positions: np.ndarray) -> np.ndarray:
-    """(n, 3) the whole run's pole vector of the points on the cloud's hull, NaN elsewhere."""
+    """(n, 3) the whole run's pole vector of the points on the cloud's hull, NaN elsewhere.
+
+    `positions` are file positions, ascending or not; the hull's files are read memory-mapped,
+    only where the positions fall.
+    """
+    hull_positions, hull_vectors = (np.load(path, mmap_mode="r") for path in spec.hull_paths)
     out = np.full((len(positions), 3), np.nan)
-    if len(spec.hull_positions):
-        slot = np.minimum(np.searchsorted(spec.hull_positions, positions),
-                          len(spec.hull_positions) - 1)
-        hit = spec.hull_positions[slot] == positions
-        out[hit] = spec.hull_vectors[slot[hit]]
+    if len(hull_positions):
+        slot = np.minimum(np.searchsorted(hull_positions, positions), len(hull_positions) - 1)
+        hit = np.asarray(hull_positions[slot]) == positions
+        out[hit] = hull_vectors[slot[hit]]
     return out
 
 
