@@ -45,7 +45,8 @@ def main() -> None:
                 path = Path(tmp) / "points.npy"
                 np.save(path, work[layout.order])
                 seconds, candidates = [], []
-                for a, b in zip(layout.offsets[:-1].tolist(), layout.offsets[1:].tolist()):
+                offsets = layout.offsets.tolist()
+                for a, b in zip(offsets[:-1], offsets[1:], strict=True):
                     start = time.process_time()
                     candidates.append(core_hull_candidates(str(path), a, b))
                     seconds.append(time.process_time() - start)

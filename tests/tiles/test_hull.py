@@ -16,7 +16,7 @@ def _tiled_hull(points, n_tiles, folder):
     layout = split_points(points, n_tiles)
     path = folder / "points.npy"
     np.save(path, points[layout.order])
-    cores = zip(layout.offsets[:-1].tolist(), layout.offsets[1:].tolist())
+    cores = zip(layout.offsets[:-1].tolist(), layout.offsets[1:].tolist(), strict=True)
     count = cloud_hull(str(path), str(folder),
                        *(core_hull_candidates(str(path), a, b) for a, b in cores))
     positions, vectors = (np.load(folder / name) for name in HULL_FILES)

@@ -84,7 +84,7 @@ def cloud_hull(points_path: str, folder: str, *candidates: np.ndarray) -> int:
     facets = np.sort(union[hull.simplices], axis=1)
     vectors = hull_pole_vectors(chosen[hull.vertices].mean(axis=0), positions,
                                 points[facets.ravel()].reshape(-1, 3, 3), facets)
-    for name, values in zip(HULL_FILES, (positions, vectors)):
+    for name, values in zip(HULL_FILES, (positions, vectors), strict=True):
         final = Path(folder) / name
         partial = final.with_name(final.stem + ".partial.npy")
         np.save(partial, values)

@@ -257,7 +257,7 @@ def _write_tiles(work: np.ndarray, layout, folder: Path, backend: str, memory: i
     points_file.flush()
     rows_file.flush()
     del points_file, rows_file
-    cores = list(zip(layout.offsets[:-1].tolist(), layout.offsets[1:].tolist()))
+    cores = list(zip(layout.offsets[:-1].tolist(), layout.offsets[1:].tolist(), strict=True))
     if client is None:
         cloud_hull(str(points_path), str(folder),
                    *(core_hull_candidates(str(points_path), a, b) for a, b in cores))
