@@ -61,7 +61,8 @@ def reconstruct_tiled(
     """Reconstruct with the cocone tile by tile on Dask; the whole run's faces.
 
     The points are split into balanced tiles (`split_points`), written once in tile order to a
-    memory-mapped ``.npy`` that each worker reads its core and halo from (`run_tile`); each
+    memory-mapped ``.npy`` that each worker reads its core and halo from (`run_tile`); the
+    cloud's convex hull is computed on the workers from the cores' hulls (`cloud_hull`); each
     tile returns the cocone candidates it owns, certified to be the whole cloud's (but for the
     few decisions it counts as uncertain); the union
     (`stitch_tiles`) goes through the umbrella filter, the topology and the diagnostics once
