@@ -6,9 +6,18 @@ deviation of each coordinate) and seed, reconstruct with ``method="auto"`` (and,
 one component, the true genus. Prints one line per run, then per method and noise level the
 failure rate, the median of the mean vertex distance to the true surface over sigma, the
 largest vertex distance over the diagonal, and the time of the auto run over the time of the
-method it chose run directly (same options), the median over runs.
+method it chose run directly (same options), the median over runs. Shapes: the built-in ones
+and `_shapes.py`'s (an ellipsoid with axes 1, 0.6, 0.3 and a thin torus), which no test uses.
+
+With ``--estimate``, instead: the noise estimates against the true sigma, for noise of 0.05-5 x
+the sample spacing (the clean samples' median nearest-neighbour distance), at each of
+``--sizes``: ``estimate_noise``'s median per-sample residual (16 neighbours) and
+``measure_noise``'s sigma, both over the true sigma, with the neighbours measure_noise chose
+and its CPU seconds.
 
     python benchmarks/bench_noise.py --points 10000 --noise 0,0.001,0.0025,0.005,0.01 --seeds 5
+    python benchmarks/bench_noise.py --estimate --sizes 6000,20000,100000 \
+        --shapes sphere,torus,knot,ellipsoid,thin_torus
 """
 
 from __future__ import annotations
@@ -19,11 +28,47 @@ import time
 from collections import defaultdict
 
 import numpy as np
+from _shapes import make
+from scipy.spatial import cKDTree
 
 import crustmesh
-from crustmesh import datasets
-from crustmesh.analysis import denoise_points
+from crustmesh.analysis import denoise_points, estimate_noise, measure_noise
 from crustmesh.methods import choose
+
+#: Noise levels of the --estimate table, in sample spacings.
+RELATIVE = (0.05, 0.2, 0.5, 1.0, 2.0, 3.3, 5.0)
+
+
+def estimate_table(shapes: list[str], sizes: list[int]) -> None:
+    """Print estimated over true sigma per shape, size and noise level (see the module notes)."""
+    print("shape       points  sigma/spacing  sigma/feature  16-nbr fit  measure_noise  "
+          "neighbours  CPU s")
+    for name in shapes:
+        for n in sizes:
+            clean = make(name)(n, rng=1)
+            spacing = float(np.median(cKDTree(clean.points).query(clean.points, k=2)[0][:, 1]))
+            diag = clean.shape.bbox_diagonal()
+            for rel in RELATIVE:
+                sample = make(name)(n, noise=rel * spacing / diag, rng=1)
+                truth = rel * spacing
+                rows = np.arange(0, n, max(1, n // 4000))
+                old = float(np.median(estimate_noise(sample.points, at=rows).sigma))
+                start = time.process_time()
+                level = measure_noise(sample.points)
+                seconds = time.process_time() - start
+                feature = truth / _feature_size(clean.shape)
+                print(f"{name:10s} {n:7d}  {rel:13.2f}  {feature:13.2f}  {old / truth:10.2f}  "
+                      f"{level.sigma / truth:13.2f}  {level.neighbours:10d}  {seconds:5.2f}",
+                      flush=True)
+
+
+def _feature_size(shape) -> float:
+    """The smallest radius of curvature of the shapes here (tube radius, smallest axis^2/a)."""
+    for attribute in ("minor_radius", "tube_radius", "radius"):
+        if hasattr(shape, attribute):
+            return float(getattr(shape, attribute))
+    axes = np.sort(shape.axes)
+    return float(axes[0] ** 2 / axes[-1])
 
 
 def run_case(points, method):
@@ -39,13 +84,19 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--shapes", default="sphere,torus,knot")
     parser.add_argument("--methods", default="auto", help="comma-separated, e.g. auto,powercrust")
+    parser.add_argument("--estimate", action="store_true",
+                        help="print the noise estimates against the truth instead")
+    parser.add_argument("--sizes", default="6000,20000,100000", help="with --estimate")
     args = parser.parse_args()
+    if args.estimate:
+        estimate_table(args.shapes.split(","), [int(x) for x in args.sizes.split(",")])
+        return
     noises = [float(x) for x in args.noise.split(",")]
     summary: dict = defaultdict(lambda: {"fail": 0, "runs": 0, "mean": [], "max": [], "ratio": []})
     for name in args.shapes.split(","):
         for noise in noises:
             for seed in range(args.seeds):
-                sample = getattr(datasets, name)(args.points, noise=noise, rng=seed)
+                sample = make(name)(args.points, noise=noise, rng=seed)
                 diag = sample.shape.bbox_diagonal()
                 for method in args.methods.split(","):
                     mesh, seconds = run_case(sample.points, method)

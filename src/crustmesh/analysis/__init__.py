@@ -3,15 +3,17 @@
 `denoise_points` removes noise; the pole sweep reproduces the seed's Table 1.
 """
 
-from ._noise import NoiseEstimate, denoise_points, estimate_noise
+from ._noise import NoiseEstimate, NoiseLevel, denoise_points, estimate_noise, measure_noise
 from ._pole_sweep import SEED_TABLE_1, PoleSweep, boundary_edge_count, pole_sweep
 
 __all__ = [
     "SEED_TABLE_1",
     "NoiseEstimate",
+    "NoiseLevel",
     "PoleSweep",
     "boundary_edge_count",
     "denoise_points",
     "estimate_noise",
+    "measure_noise",
     "pole_sweep",
 ]

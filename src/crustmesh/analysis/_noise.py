@@ -1,6 +1,11 @@
 """Noise of a point sample, from local quadric fits to each sample's nearest neighbours.
 
 The fit's residual estimates the noise; moving the sample onto its fit removes it.
+`estimate_noise` gives one residual per sample from a fixed neighbourhood (16 samples), which
+reads low once the noise approaches the spacing: a ball of 16 noisy samples is then thinner
+than the noise band, and the fit follows the noise. `measure_noise` gives one figure for the
+whole sample that stays right there: it widens the neighbourhood until it is several noise
+deviations across and fits only its central cylinder, whose height window holds the whole band.
 """
 
 from __future__ import annotations
@@ -45,6 +50,131 @@ class NoiseEstimate:
         """
         spacing = float(np.median(self.spacing))
         return float(np.median(self.sigma)) / spacing if spacing > 0 else 0.0
+
+
+@dataclass(frozen=True)
+class NoiseLevel:
+    """One noise figure for a whole point sample (`measure_noise`).
+
+    Attributes
+    ----------
+    sigma : float
+        The standard deviation of the noise normal to the surface, in the points' units (for
+        isotropic Gaussian noise, that of each coordinate). An upper bound where the surface
+        has sharp edges or is sampled too sparsely for a quadric to follow it.
+    spacing : float
+        The median distance from a sample to its nearest neighbour that uniform random samples
+        of the same density on the surface would have, in the points' units: sqrt(ln 2 / (pi
+        density)), the density (samples per unit area) counted in the fitted cylinders. Unlike
+        the measured nearest-neighbour distance it does not shrink when noise thickens the
+        sample into a slab.
+    neighbours : int
+        Neighbours per fit at the chosen scale (the smallest with a reach of at least
+        `REACH_PER_SIGMA` times sigma).
+    """
+
+    sigma: float
+    spacing: float
+    neighbours: int
+
+    @property
+    def relative(self) -> float:
+        """The noise over the spacing, a unitless noise level (0 when the spacing is 0)."""
+        return self.sigma / self.spacing if self.spacing > 0 else 0.0
+
+
+#: The neighbourhood must reach this many sigmas: the fitted cylinder (half the reach across)
+#: then has a height window of 0.87 x the reach, 3.5 sigma, and holds the whole noise band.
+#: Measured on a sphere, torus, knot and ellipsoid at noise of 5 x the spacing: reaches of 2.2,
+#: 3 and 4 sigma read 0.82, 0.93 and 0.99 of the noise.
+REACH_PER_SIGMA = 4.0
+#: The fitted cylinder's radius over the neighbourhood's reach (a quarter of a flat ball's
+#: samples: 16 of the first 64).
+_CYLINDER = 0.5
+_FIRST_SCALE = 64
+_MAX_SCALE = 2048
+
+
+def measure_noise(
+    points: ArrayLike, *, queries: int = 4000, rng: int | np.random.Generator | None = 0
+) -> NoiseLevel:
+    """Measure the noise of a whole point sample, right also when it exceeds the spacing.
+
+    At `queries` random samples, fit a quadric height field (z = q(x, y) in the principal frame
+    of the k nearest neighbours) to the neighbours within half the k-th neighbour's distance
+    of the sample laterally, for k = 64, 128, ... and take the first k whose neighbourhood
+    reaches `REACH_PER_SIGMA` times the noise measured with it. The noise is the median
+    over the queries of the residual variance over its degrees of freedom, divided by the median
+    of a chi-square variable over its degrees of freedom (Wilson-Hilferty), so that Gaussian
+    noise reads its own deviation.
+
+    Parameters
+    ----------
+    points : (N, 3) array_like of float
+        Surface samples, N > 64.
+    queries : int
+        Samples to fit at (all of them when N is smaller); their neighbours come from every
+        sample. Default: 4000.
+    rng : int, numpy.random.Generator or None
+        Chooses the queries. Default: 0 (the same queries on every call).
+
+    Returns
+    -------
+    NoiseLevel
+
+    Notes
+    -----
+    Why it holds: the quadric absorbs the curvature (what it misses grows with the cube of the
+    cylinder's radius, and the smallest admissible scale is taken); the cylinder's height
+    window spans the noise band, so the fit sees the whole spread; at the first scale the
+    cylinder holds about 16 samples, enough degrees of freedom to estimate a variance.
+    Measured on 10,000 samples of a sphere, torus, knot, thin torus and ellipsoid with noise of
+    0.05 to 5 x the spacing: within 8% of the true deviation (`benchmarks/bench_noise.py
+    --estimate`). Exact duplicates count as samples. O(queries x k) time and memory beyond the
+    k-d tree.
+    """
+    pts = as_points(points)
+    if len(pts) <= _FIRST_SCALE:
+        raise InputError(f"measuring noise needs more than {_FIRST_SCALE} points; got {len(pts)}")
+    if int(queries) != queries or queries < 1:
+        raise InputError(f"queries must be an integer >= 1; got {queries!r}")
+    from scipy.spatial import cKDTree
+
+    tree = cKDTree(pts)
+    rows = np.arange(len(pts))
+    if len(pts) > queries:
+        rows = np.sort(np.random.default_rng(rng).choice(len(pts), int(queries), replace=False))
+    best, best_ratio, k = None, -1.0, _FIRST_SCALE
+    while True:
+        k = min(k, len(pts))
+        level, reach = _measure_at(tree, pts, rows, k)
+        ratio = reach / level.sigma if level.sigma > 0 else np.inf
+        if ratio <= best_ratio:  # the fit now misses the surface faster than it widens
+            return best
+        best, best_ratio = level, ratio
+        if ratio >= REACH_PER_SIGMA or k >= min(_MAX_SCALE, len(pts)):
+            return best
+        k *= 2
+
+
+def _measure_at(tree, pts: np.ndarray, rows: np.ndarray, k: int) -> tuple[NoiseLevel, float]:
+    """Measure the noise with `k` neighbours of each of `rows`; also the median k-th distance."""
+    variance, density, reach = [], [], []
+    step = _CHUNK // k + 1
+    for start in range(0, len(rows), step):
+        dist, index = tree.query(pts[rows[start:start + step]], k=k, workers=-1)
+        v, d = _cylinder_fits(pts, index, dist[:, -1])
+        variance.append(v)
+        density.append(d)
+        reach.append(dist[:, -1])
+    v, d = np.concatenate(variance), np.concatenate(density)
+    ok = np.isfinite(v)
+    if not ok.any():
+        return NoiseLevel(sigma=0.0, spacing=0.0, neighbours=k), 0.0
+    sigma = float(np.sqrt(np.median(v[ok])))
+    spacing = float(np.sqrt(np.log(2) / (np.pi * np.median(d[ok]))))
+    return NoiseLevel(sigma=sigma, spacing=spacing, neighbours=k), float(
+        np.median(np.concatenate(reach)))
 
 
 def estimate_noise(points: ArrayLike, k: int = 16, *, at: ArrayLike | None = None) -> NoiseEstimate:
@@ -180,3 +310,39 @@ def _quadric_fits(
     offset = (coef[:, 5, 0] * scale)[:, None] * frame[:, :, 0]
     ok = reach > 0
     return np.where(ok, rms * scale, 0.0), np.where(ok[:, None], offset, 0.0)
+
+
+def _cylinder_fits(
+    pts: np.ndarray, index: np.ndarray, reach: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Residual variance (M,) and samples per unit area (M,) of each query's cylinder fit.
+
+    The variance is over the median of its chi-square distribution, NaN with fewer than 4
+    degrees of freedom; `index` rows start with the query, `reach` is the k-th distance.
+    """
+    scale = np.where(reach > 0, reach, 1.0)
+    local = (pts[index] - pts[index[:, :1]]) / scale[:, None, None]
+    centred = local - local.mean(axis=1, keepdims=True)
+    _, frame = np.linalg.eigh(np.matmul(centred.transpose(0, 2, 1), centred))
+    uvw = np.matmul(local, frame)
+    h, x, y = uvw[..., 0], uvw[..., 1], uvw[..., 2]
+    inside = (x * x + y * y < _CYLINDER**2).astype(float)
+    design = np.empty(x.shape + (6,))
+    np.multiply(x, x, out=design[..., 0])
+    np.multiply(x, y, out=design[..., 1])
+    np.multiply(y, y, out=design[..., 2])
+    design[..., 3], design[..., 4], design[..., 5] = x, y, 1.0
+    design *= inside[..., None]
+    h = h * inside
+    design_t = design.transpose(0, 2, 1)
+    coef = np.linalg.solve(np.matmul(design_t, design) + 1e-9 * np.eye(6),
+                           np.matmul(design_t, h[..., None]))
+    residual = h - np.matmul(design, coef)[..., 0]
+    count = inside.sum(axis=1)
+    dof = count - 6
+    with np.errstate(divide="ignore", invalid="ignore"):
+        median_chi2 = (1 - 2 / (9 * dof)) ** 3  # Wilson-Hilferty: median of chi2(dof) / dof
+        variance = np.einsum("nk,nk->n", residual, residual) / (dof * median_chi2) * scale**2
+    variance = np.where((dof >= 4) & (reach > 0), variance, np.nan)
+    density = count / (np.pi * (_CYLINDER * scale) ** 2)
+    return variance, density
