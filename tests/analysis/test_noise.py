@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from crustmesh import datasets
-from crustmesh.analysis import denoise_points, estimate_noise
+from crustmesh.analysis import denoise_points, estimate_noise, measure_noise
 
 
 @pytest.mark.parametrize("make", [datasets.sphere, datasets.torus, datasets.knot])
@@ -70,3 +70,62 @@ def test_denoising_keeps_duplicates_and_rows():
     np.testing.assert_array_equal(denoise_points(points, iterations=0), points)
     with pytest.raises(ValueError, match="iterations must be an integer >= 0; got -1"):
         denoise_points(points, iterations=-1)
+
+
+# measure_noise: one figure for the whole sample, right also past the spacing. Known answers:
+# the sigma of the Gaussian noise added, on shapes of different curvature and size (a torus
+# with a thinner tube than the built-in one, a sphere 50 times larger), at 0.05-5 x the spacing.
+def _spacing(points):
+    from scipy.spatial import cKDTree
+
+    return float(np.median(cKDTree(points).query(points, k=2)[0][:, 1]))
+
+
+@pytest.mark.parametrize("make, relative", [
+    (datasets.sphere, 0.05), (datasets.sphere, 5.0),
+    (lambda n, **kw: datasets.torus(n, minor_radius=0.2, **kw), 0.5),
+    (lambda n, **kw: datasets.torus(n, minor_radius=0.2, **kw), 3.3),
+    (datasets.knot, 1.0), (datasets.knot, 2.0),
+    (lambda n, **kw: datasets.sphere(n, radius=50.0, **kw), 3.3),
+])
+def test_measured_noise_is_the_added_noise_from_a_twentieth_to_five_spacings(make, relative):
+    clean = make(20000, rng=1)
+    sigma = relative * _spacing(clean.points)  # isotropic: sigma along the normal too
+    sample = make(20000, noise=sigma / clean.shape.bbox_diagonal(), rng=2)
+    level = measure_noise(sample.points)
+    assert level.sigma == pytest.approx(sigma, rel=0.1)
+    # The spacing comes from the density on the surface, which noise does not change.
+    assert level.spacing == pytest.approx(_spacing(clean.points), rel=0.1)
+    assert level.relative == pytest.approx(relative, rel=0.15)
+
+
+def test_the_sixteen_neighbour_fit_reads_low_past_the_spacing():
+    """What measure_noise is for: 16 neighbours fit the noise itself once it is wider."""
+    clean = datasets.torus(20000, rng=1)
+    sigma = 3.3 * _spacing(clean.points)
+    points = datasets.torus(20000, noise=sigma / clean.shape.bbox_diagonal(), rng=2).points
+    assert np.median(estimate_noise(points).sigma) < 0.7 * sigma
+    assert measure_noise(points).sigma == pytest.approx(sigma, rel=0.1)
+
+
+def test_measured_noise_scales_with_the_points_and_ignores_their_position():
+    points = datasets.knot(5000, noise=0.003, rng=0).points
+    base = measure_noise(points)
+    moved = measure_noise(1000.0 * points + [1e5, -3e4, 7e3])
+    assert moved.neighbours == base.neighbours
+    assert moved.sigma == pytest.approx(1000.0 * base.sigma, rel=1e-6)
+    assert moved.spacing == pytest.approx(1000.0 * base.spacing, rel=1e-6)
+
+
+@pytest.mark.parametrize("make", [datasets.sphere, datasets.torus, datasets.knot])
+def test_clean_samples_measure_almost_no_noise_at_any_size(make):
+    for n in (6000, 30000):  # (3000 knot samples: 0.07, the 64-sample fit misses the tube)
+        level = measure_noise(make(n, rng=0).points)
+        assert level.relative < 0.03 and level.neighbours == 64
+
+
+def test_measure_noise_arguments_are_named():
+    with pytest.raises(ValueError, match="measuring noise needs more than 64 points; got 64"):
+        measure_noise(np.random.default_rng(0).random((64, 3)))
+    with pytest.raises(ValueError, match="queries must be an integer >= 1; got 0"):
+        measure_noise(datasets.sphere(500).points, queries=0)
