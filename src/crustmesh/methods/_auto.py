@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..analysis import estimate_noise
+from ..analysis import estimate_noise, measure_noise
 
 #: Samples the noise is estimated at (their neighbours come from all samples).
 NOISE_QUERIES = 4000
@@ -42,6 +42,9 @@ VERY_WIDE_NOISE = 0.9
 #: with noise 1.6 x the spacing, 64 then 16 gave genus 1 where 16 alone left 1,959 boundary
 #: edges.
 SCHEDULES = {"light": ((16, 2),), "wide": ((32, 2), (16, 2)), "very wide": ((64, 2), (16, 2))}
+#: Samples `measure_noise` fits at for a noisy input (the median over 1,000 fits is within 2% of
+#: the median over all).
+SIGMA_QUERIES = 1000
 
 
 @dataclass(frozen=True)
@@ -55,8 +58,10 @@ class Choice:
     schedule : tuple of (int, int)
         Projections applied first, as (neighbours, steps) pairs in order; empty for none.
     noise_level : float or None
-        The measured relative noise (median fit residual over median spacing); None when not
-        measured (49 samples or fewer, or mostly duplicates).
+        The measured relative noise: for noisy samples `measure_noise`'s (sigma over the
+        spacing of the samples' density), for clean ones the 16-neighbour fits' median residual
+        over the median spacing; None when not measured (49 samples or fewer, or mostly
+        duplicates).
     reason : str
         One sentence for the diagnostics and the CLI summary.
     """
@@ -102,7 +107,15 @@ def choose(points: np.ndarray) -> Choice:
         return Choice("crust", (), level, f"the samples look clean ({why})")
     kind = ("very wide" if wide >= VERY_WIDE_NOISE else
             "wide" if level >= WIDE_NOISE else "light")
+    # The 16-neighbour residual reads low once the noise nears the spacing; measure_noise does
+    # not, and says how many neighbours reach 4 sigma: the first projections take at least as
+    # many (noise of 5 x the spacing needs 256), so that they fit the surface, not the noise.
     schedule = SCHEDULES[kind]
+    if len(points) > 64:  # measure_noise's smallest neighbourhood
+        measured = measure_noise(points, queries=SIGMA_QUERIES)
+        level = measured.relative
+        if kind == "very wide" and measured.neighbours > schedule[0][0]:
+            schedule = ((measured.neighbours, schedule[0][1]),) + schedule[1:]
     steps = ", then ".join(f"{n} with {k} neighbours" for k, n in schedule)
     return Choice("crust", schedule, level,
                   f"the samples look noisy (noise {level:.2f} x spacing on every sample): "
