@@ -5,9 +5,10 @@ deviation of each coordinate) and seed, reconstruct with ``method="auto"`` (and,
 ``--methods``, other methods), then check what the issue asks of the default path: watertight,
 one component, the true genus. Prints one line per run, then per method and noise level the
 failure rate, the median of the mean vertex distance to the true surface over sigma, the
-largest vertex distance over the diagonal, and the time of the auto run over the time of the
-method it chose run directly (same options), the median over runs. Shapes: the built-in ones
-and `_shapes.py`'s (an ellipsoid with axes 1, 0.6, 0.3 and a thin torus), which no test uses.
+largest vertex distance over the diagonal and over sigma, and the time of the auto run over
+the time of the method it chose run directly (same options), the median over runs. Shapes:
+the built-in ones and `_shapes.py`'s (an ellipsoid with axes 1, 0.6, 0.3 and a thin torus),
+which no test uses.
 
 With ``--estimate``, instead: the noise estimates against the true sigma, for noise of 0.05-5 x
 the sample spacing (the clean samples' median nearest-neighbour distance), at each of
@@ -92,7 +93,8 @@ def main() -> None:
         estimate_table(args.shapes.split(","), [int(x) for x in args.sizes.split(",")])
         return
     noises = [float(x) for x in args.noise.split(",")]
-    summary: dict = defaultdict(lambda: {"fail": 0, "runs": 0, "mean": [], "max": [], "ratio": []})
+    summary: dict = defaultdict(
+        lambda: {"fail": 0, "runs": 0, "mean": [], "max": [], "max_sigma": [], "ratio": []})
     for name in args.shapes.split(","):
         for noise in noises:
             for seed in range(args.seeds):
@@ -117,6 +119,7 @@ def main() -> None:
                     row["fail"] += not ok
                     row["mean"].append(distance.mean() / sigma if sigma else 0.0)
                     row["max"].append(distance.max() / diag)
+                    row["max_sigma"].append(distance.max() / sigma if sigma else 0.0)
                     row["ratio"].append(ratio)
                     print(f"{name:6s} noise {noise:.4f} seed {seed} {method:10s} "
                           f"{'ok  ' if ok else 'FAIL'} chose {d.method}/{d.denoise_steps or 0} "
@@ -124,11 +127,13 @@ def main() -> None:
                           f"genus {d.genus} boundary {d.n_boundary_edges} "
                           f"mean/sigma {row['mean'][-1]:.2f} max/diag {row['max'][-1]:.4f} "
                           f"{seconds:.2f} s (x{ratio:.2f} of the chosen method)", flush=True)
-    print("\nmethod     noise   failures  median mean/sigma  max max/diag  median time ratio")
+    print("\nmethod     noise   failures  median mean/sigma  max max/diag  max max/sigma  "
+          "median time ratio")
     for (method, noise), row in summary.items():
         ratios = [r for r in row["ratio"] if not np.isnan(r)]
         print(f"{method:10s} {noise:.4f}  {row['fail']:2d}/{row['runs']:<3d}    "
               f"{statistics.median(row['mean']):8.2f}          {max(row['max']):.4f}      "
+              f"{max(row['max_sigma']):8.2f}       "
               f"{statistics.median(ratios) if ratios else float('nan'):.2f}")
 
 

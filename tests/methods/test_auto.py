@@ -118,14 +118,31 @@ def test_a_range_scan_keeps_its_openings_when_asked(shared_file):
     assert kept.n_boundary_edges == sum(kept.openings)
 
 
+def test_noise_past_the_spacing_is_measured_and_widens_the_first_projections():
+    """Noise of 0.5% of the diagonal is 3.5 x the spacing of 100k torus samples: the
+    16-neighbour fits read 0.6 x the noise; auto's level is measure_noise's, and its first
+    projections take the 128 neighbours that reach 4 sigma."""
+    from scipy.spatial import cKDTree
+
+    clean = datasets.torus(100000, rng=0).points
+    spacing = np.median(cKDTree(clean).query(clean, k=2)[0][:, 1])
+    sample = datasets.torus(100000, noise=0.005, rng=0)
+    choice = choose(sample.points)
+    truth = 0.005 * sample.shape.bbox_diagonal() / spacing
+    assert truth == pytest.approx(3.5, abs=0.1)
+    assert choice.noise_level == pytest.approx(truth, rel=0.1)
+    assert choice.schedule == ((128, 2), (16, 2))
+
+
 @pytest.mark.slow
 def test_heavy_noise_on_a_100k_torus():
-    """Noise of 0.5% of the diagonal is 3.3 x the spacing of 100k torus samples: no peer tool
-    measured got this right (issue 12). Measured: genus 1, mean distance 0.14 sigma."""
+    """No peer tool measured got this right (issue 12). Measured: genus 1, mean distance 0.11
+    sigma, largest 0.56 sigma (with 64 neighbours first: 0.14 and 0.74)."""
     sample = datasets.torus(100000, noise=0.005, rng=0)
     mesh = crustmesh.reconstruct(sample.points)
     d = mesh.diagnostics
     assert d.is_watertight and d.genus == 1 and d.n_components == 1
-    assert "64 neighbours" in d.auto_reason
+    assert "128 neighbours" in d.auto_reason
     distance = sample.shape.distance(mesh.vertices)
-    assert distance.mean() < 0.5 * 0.005 * sample.shape.bbox_diagonal()
+    sigma = 0.005 * sample.shape.bbox_diagonal()
+    assert distance.mean() < 0.3 * sigma and distance.max() < 1.5 * sigma
