@@ -85,8 +85,8 @@ class NoiseLevel:
 
 #: The neighbourhood must reach this many sigmas: the fitted cylinder (half the reach across)
 #: then has a height window of 0.87 x the reach, 3.5 sigma, and holds the whole noise band.
-#: Measured on a sphere, torus, knot and ellipsoid at noise of 5 x the spacing: reaches of 2.2,
-#: 3 and 4 sigma read 0.82, 0.93 and 0.99 of the noise.
+#: Measured on 10,000 samples of a sphere and an ellipsoid at noise of 5 x the spacing: reaches
+#: of 2.2, 3 and 4 sigma read 0.82, 0.93 and 0.99-1.02 of the noise.
 REACH_PER_SIGMA = 4.0
 #: The fitted cylinder's radius over the neighbourhood's reach (a quarter of a flat ball's
 #: samples: 16 of the first 64).
@@ -128,10 +128,12 @@ def measure_noise(
     cylinder's radius, and the smallest admissible scale is taken); the cylinder's height
     window spans the noise band, so the fit sees the whole spread; at the first scale the
     cylinder holds about 16 samples, enough degrees of freedom to estimate a variance.
-    Measured on 10,000 samples of a sphere, torus, knot, thin torus and ellipsoid with noise of
-    0.05 to 5 x the spacing: within 8% of the true deviation (`benchmarks/bench_noise.py
-    --estimate`). Exact duplicates count as samples. O(queries x k) time and memory beyond the
-    k-d tree.
+    Measured on 6,000-100,000 samples of a sphere, torus, knot, thin torus and ellipsoid with
+    noise of 0.05 to 5 x the spacing (`benchmarks/bench_noise.py --estimate`): within 3% of the
+    true deviation in 88 of 105 cases, within 20% in 99; the others (1.24-2.09 x) have noise
+    above a fifth of the smallest radius of curvature, where the cylinder no longer fits one
+    sheet of the surface. Exact duplicates count as samples. O(queries x k) time and memory
+    beyond the k-d tree.
     """
     pts = as_points(points)
     if len(pts) <= _FIRST_SCALE:
