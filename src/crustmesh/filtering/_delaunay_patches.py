@@ -96,6 +96,7 @@ def delaunay_patches(
     candidates: np.ndarray,
     *,
     max_edges: int,
+    near: np.ndarray | None = None,
 ) -> DelaunayPatches:
     """Close the boundary loops of an oriented mesh with faces of the Delaunay triangulation.
 
@@ -110,6 +111,8 @@ def delaunay_patches(
         The candidate triangles the mesh was chosen from; they are the preferred patch faces.
     max_edges : int
         Longest loop tried, in edges.
+    near : (N,) ndarray of bool, optional
+        When given, only the loops through one of these vertices are tried.
 
     Returns
     -------
@@ -125,6 +128,8 @@ def delaunay_patches(
     empty = DelaunayPatches(np.ones(len(faces), dtype=bool), np.empty((0, 3), np.int64), 0, 0)
     loops = [np.asarray(loop, dtype=np.int64) for loop in mesh_topology(faces, n).boundary_loops
              if 3 <= len(loop) <= max_edges]
+    if near is not None:
+        loops = [loop for loop in loops if near[loop].any()]
     if not loops:
         return empty
     rows = _near_loops(points, loops) if n > _WHOLE_BELOW else np.arange(n)
@@ -384,6 +389,7 @@ def _check(mesh: _Mesh, region: _Tetrahedra, dropped: np.ndarray, patch: np.ndar
     topo = mesh_topology(after, n)
     bad = np.asarray(topo.nonmanifold_vertices, dtype=np.int64)
     if topo.n_nonmanifold_edges or topo.n_duplicate_faces or not topo.is_oriented or len(bad):
+        logger.debug("delaunay_patches: check: not an oriented manifold")
         return bad
     mark = np.zeros(n, dtype=bool)
     mark[changed] = True
@@ -403,14 +409,19 @@ def _check(mesh: _Mesh, region: _Tetrahedra, dropped: np.ndarray, patch: np.ndar
     loop_keys = np.concatenate([e[:, 0] * n + e[:, 1] for e in loop_keys])
     expected = np.setdiff1d(boundary(before), loop_keys)
     if not np.array_equal(boundary(after), expected):
+        logger.debug("delaunay_patches: check: %d boundary edges left, %d expected",
+                     len(boundary(after)), len(expected))
         return np.empty(0, dtype=np.int64)
     if euler(after) - euler(before) != len(closing):
+        logger.debug("delaunay_patches: check: Euler characteristic up by %d for %d loops",
+                     euler(after) - euler(before), len(closing))
         return np.empty(0, dtype=np.int64)
     lost = np.setdiff1d(np.unique(before), after)
     if len(lost):  # a sample the patch leaves out must be one the stray step puts back
         distance = point_mesh_distance(mesh.points[lost], mesh.points, patch)[0]
         far = lost[distance > INSERT_REACH * region.spacing(lost)]
         if len(far):
+            logger.debug("delaunay_patches: check: %d samples left out", len(far))
             return far
     # Patch faces are Delaunay faces; the exact test covers cospherical samples.
     corners = mesh.points[np.unique(patch)]
@@ -423,6 +434,8 @@ def _check(mesh: _Mesh, region: _Tetrahedra, dropped: np.ndarray, patch: np.ndar
     native = require_native("delaunay_patches")
     crossing = np.asarray(native.crossing_faces(mesh.points, mesh.faces[rows], patch))
     if crossing.any():
+        logger.debug("delaunay_patches: check: %d patch faces cross the mesh",
+                     int(np.count_nonzero(crossing)))
         return np.unique(patch[crossing.astype(bool)])
     return None
 

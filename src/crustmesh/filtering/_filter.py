@@ -83,6 +83,13 @@ alternatives and on guaranteeing the output rules, in this order:
    before the minimum-area patches, it closed most loops (fandisk 20 of 24) but no result came
    closer to the truth (fandisk 1.4% of the diagonal: the faces that cut the creases' corners
    are the umbrellas' own next to the holes) and the filter took 2-3 times as long.
+10. **Small handles** (`remove_small_handles`), with `fill_holes`: at sharp edges the umbrellas
+   can leave a tunnel one or two sample spacings wide (chord triangles under the edge facing
+   into the solid; the mesh is watertight but of the wrong genus). Where faces fold by more
+   than 100 degrees, every vertex whose two-ring neighbourhood is not a disk is cut out with
+   its faces, and the cut is closed by Delaunay patches (each loop by a disk); the result is
+   taken only when the genus went down and no boundary edge or component was added. On a
+   mesh without folds it costs one pass over the edges.
 
 The Delaunay context: step 9 triangulates the samples once more (only when a loop is left),
 because the crust's own triangulation (of samples and poles) is gone by then and the cocone's
@@ -109,6 +116,7 @@ from .._validation import as_faces, as_points
 from ..delaunay import require_native
 from ..errors import InputError
 from ._delaunay_patches import delaunay_patches
+from ._handles import remove_small_handles
 from ._nesting import orient_components
 from ._strays import merge_stray_pieces
 
@@ -139,8 +147,9 @@ class FilterResult:
         it: "degenerate", "duplicate", "normal", "sharp_edge", "outer_sheet", "umbrella" (a
         candidate neither agreed by the umbrellas nor admitted by the completion), "edge",
         "vertex", "orientation" (the final cleanup), "peeled" (next to a hole, rebuilt by its
-        Delaunay patch), "stray" (in a small piece next to a bigger sheet), "split" (replaced
-        by the faces that insert a left-out sample).
+        Delaunay patch), "handle" (around a handle a few spacings wide, replaced by a Delaunay
+        patch), "stray" (in a small piece next to a bigger sheet), "split" (replaced by the
+        faces that insert a left-out sample).
     n_holes_filled : int
         Edge-connected groups of kept faces added by the completion step (each closes, or helps
         close, one hole of the agreed umbrellas).
@@ -164,6 +173,9 @@ class FilterResult:
     n_holes_delaunay : int
         Boundary loops closed with Delaunay faces (`delaunay_patches`), counted in
         `n_holes_filled` too; their faces are in `n_faces_filled`.
+    n_handles_removed : int
+        Handles a few sample spacings wide cut out and closed with Delaunay faces
+        (`remove_small_handles`); the new faces are in `n_faces_filled`.
     timings : dict of str to float
         Wall-clock seconds per step.
     """
@@ -179,6 +191,7 @@ class FilterResult:
     n_left_out: int = 0
     n_inner_shells: int = 0
     n_holes_delaunay: int = 0
+    n_handles_removed: int = 0
     timings: dict[str, float] = field(default_factory=dict)
 
     def __repr__(self) -> str:
@@ -292,7 +305,7 @@ def filter_crust(
     native = require_native("filter_crust (the umbrella filter)")
     timings: dict[str, float] = {}
     removed = dict.fromkeys(RULES[1:], 0)
-    removed = {"degenerate": 0, **removed, "peeled": 0}
+    removed = {"degenerate": 0, **removed, "peeled": 0, "handle": 0}
 
     # The kernels chase vertex and face ids through their adjacency: number the vertices along
     # a space-filling curve and the faces by their first vertex, so that neighbours are near in
@@ -338,6 +351,7 @@ def filter_crust(
     # 8. Small holes left: minimum-area triangulations of their loops, then the cleanup again;
     # 9. the loops still open: Delaunay patches (peeling around them where needed).
     n_holes_delaunay = 0
+    n_handles_removed = 0
     if fill_holes and max_hole_edges >= 3 and out["n_boundary_edges"] > 0:
         t0 = time.perf_counter()
         patch, _, n_loops_filled = native.fill_holes(pts, oriented, int(max_hole_edges))
@@ -367,6 +381,18 @@ def filter_crust(
             n_holes_filled += closing.n_loops
             n_faces_filled += len(closing.faces)
         timings["delaunay_patches"] = time.perf_counter() - t0
+
+    # 10. Handles a few spacings wide (at sharp edges): cut out, closed with disks.
+    if fill_holes:
+        t0 = time.perf_counter()
+        handles = remove_small_handles(pts, oriented, tri, max_edges=int(max_delaunay_edges))
+        if handles.n_handles:
+            removed["handle"] = int(np.count_nonzero(~handles.keep & (source >= 0)))
+            oriented = np.concatenate([oriented[handles.keep], handles.faces])
+            source = np.concatenate([source[handles.keep], np.full(len(handles.faces), -1)])
+            n_handles_removed = handles.n_handles
+            n_faces_filled += len(handles.faces)
+        timings["handles"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
     strays = merge_stray_pieces(pts, oriented)
@@ -403,6 +429,7 @@ def filter_crust(
         n_left_out=strays.n_left_out,
         n_inner_shells=n_inner_shells,
         n_holes_delaunay=n_holes_delaunay,
+        n_handles_removed=n_handles_removed,
         timings=timings,
     )
 
