@@ -73,7 +73,7 @@ def test_result_fields(shape_result):
     _, _, _, points, result = shape_result
     assert set(result.removed) == {"degenerate", "duplicate", "normal", "sharp_edge",
                                    "outer_sheet", "umbrella", "edge", "vertex", "orientation",
-                                   "peeled", "stray", "split"}
+                                   "peeled", "handle", "stray", "split"}
     assert f"holes filled {result.n_holes_filled} ({result.n_faces_filled} faces)" in repr(result)
     assert {"geometry", "umbrella", "cleanup", "total"} <= set(result.timings)
 
