@@ -85,11 +85,11 @@ alternatives and on guaranteeing the output rules, in this order:
    are the umbrellas' own next to the holes) and the filter took 2-3 times as long.
 10. **Small handles** (`remove_small_handles`), with `fill_holes`: at sharp edges the umbrellas
    can leave a tunnel one or two sample spacings wide (chord triangles under the edge facing
-   into the solid; the mesh is watertight but of the wrong genus). Where faces fold by more
-   than 100 degrees, every vertex whose two-ring neighbourhood is not a disk is cut out with
-   its faces, and the cut is closed by Delaunay patches (each loop by a disk); the result is
-   taken only when the genus went down and no boundary edge or component was added. On a
-   mesh without folds it costs one pass over the edges.
+   into the solid; the mesh is watertight but of the wrong genus). Around the faces that face
+   away from a corner's mean normal, every vertex whose two-ring neighbourhood is not a disk
+   is cut out with its faces, and the cut is closed by Delaunay patches (each loop by a
+   disk); the result is taken only when the genus went down and no boundary edge or
+   component was added. On a mesh without folds it costs one pass over the faces.
 
 The Delaunay context: step 9 triangulates the samples once more (only when a loop is left),
 because the crust's own triangulation (of samples and poles) is gone by then and the cocone's
