@@ -93,7 +93,7 @@ def remove_small_handles(points: np.ndarray, faces: np.ndarray, candidates: np.n
     Notes
     -----
     On a mesh without folds (every smooth, well-sampled surface) the cost is one pass over the
-    edges. See the module notes for the steps.
+    faces. See the module notes for the steps.
     """
     n = len(points)
     unchanged = HandleRepair(np.ones(len(faces), dtype=bool), np.empty((0, 3), np.int64), 0, 0)
