@@ -25,7 +25,21 @@ def test_working_points_span_half_to_one():
         work = Frame.of(points).forward(points)
         extent = (work.max(axis=0) - work.min(axis=0)).max()
         assert 0.5 <= extent < 1.0
-        assert np.abs(work.max(axis=0) + work.min(axis=0)).max() < 1e-15
+        assert np.abs(work).max() < 2.0
+
+
+@pytest.mark.parametrize("offset", [0.0, 0.3, -0.7, 1e3, -4.5e5, 1e7, 6.4e9])
+def test_the_frame_is_exact(offset):
+    # Exact both ways: the working samples are an exact similarity of the input, so exactly
+    # coplanar input points (a CAD part's planar side) stay exactly coplanar.
+    rng = np.random.default_rng(2)
+    points = rng.random((2000, 3)) * np.array([1.0, 3.0, 0.02]) + offset
+    points[:500, 0] = offset + 0.125  # a plane x = const
+    frame = Frame.of(points)
+    work = frame.forward(points)
+    assert np.abs(work).max() < 2.0
+    np.testing.assert_array_equal(np.ldexp(work, -frame.exponent) + frame.centre, points)
+    assert np.unique(work[:500, 0]).size == 1
 
 
 def test_extremes_of_the_float_range_do_not_overflow():

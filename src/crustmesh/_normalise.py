@@ -4,10 +4,14 @@ The algorithms are invariant under translation and uniform scaling, floating poi
 circumcentres of points at 1e150 overflow, squared distances at 1e-150 underflow to zero, and
 georeferenced scans (a 1e7 offset with millimetre detail) lose their detail in every
 subtraction that does not start from a nearby origin. `reconstruct` therefore translates the
-samples by their bounding-box centre and multiplies them by a power of two so that the largest
-extent lies in [0.5, 1). Multiplying by a power of two is exact (`numpy.ldexp`) unless it leaves
-the normal range, so a power-of-two scaling of the input gives bit-identical work and the same
-faces; only the translation rounds, once, on input.
+samples and multiplies them by a power of two so that the largest extent lies in [0.5, 1).
+Both are exact: multiplying by a power of two (`numpy.ldexp`) unless it leaves the normal range,
+and the translation because, per axis, it is either 0 (the coordinates already lie within twice
+the axis's extent of 0) or the midpoint m of coordinates that all lie in [m / 2, 2 m], whose
+differences from m are exact (Sterbenz's lemma). So the working samples are an exact similarity
+of the input: every exact predicate decides as it would on the input, and a mesh without
+crossing faces in working coordinates has none in the input's (a rounded translation could
+turn exactly coplanar input faces, as on a CAD part's planar sides, into folds that do cross).
 """
 
 from __future__ import annotations
@@ -35,7 +39,8 @@ class Frame:
     Attributes
     ----------
     centre : (3,) ndarray of float64
-        Centre of the input's bounding box, in input units.
+        The translation, in input units: per axis 0 or the bounding box's midpoint (see the
+        module notes), so that ``x - centre`` is exact.
     exponent : int
         Working coordinates are input coordinates, minus `centre`, times ``2**exponent``.
 
@@ -43,8 +48,8 @@ class Frame:
     --------
     >>> import numpy as np
     >>> frame = Frame.of(np.array([[1e7, 0, 0], [1e7 + 3, 1, 2]]))
-    >>> frame.exponent, frame.forward(np.array([[1e7 + 3, 1, 2]])).tolist()
-    (-2, [[0.375, 0.125, 0.25]])
+    >>> frame.exponent, frame.centre.tolist(), frame.forward(np.array([[1e7 + 3, 1, 2]])).tolist()
+    (-2, [10000001.5, 0.0, 0.0], [[0.375, 0.25, 0.5]])
     """
 
     centre: np.ndarray
@@ -52,7 +57,7 @@ class Frame:
 
     @classmethod
     def of(cls, points: np.ndarray) -> Frame:
-        """Return the frame centring `points` (N, 3) with their largest extent in [0.5, 1).
+        """Return the exact frame taking `points` (N, 3) near 0, largest extent in [0.5, 1).
 
         Points that all coincide get the identity frame (the triangulation says what is wrong).
 
@@ -69,7 +74,11 @@ class Frame:
         if not np.isfinite(half_extent):
             raise DegenerateInputError("points span more than the float64 range")
         _, exp = np.frexp(half_extent)  # half_extent = m * 2**exp, m in [0.5, 1)
-        return cls(centre=lo / 2 + hi / 2, exponent=-int(exp) - 1)
+        middle = lo / 2 + hi / 2
+        # x - middle is exact for every x in [lo, hi] when lo >= hi / 2 > 0 (or the mirror image):
+        # then middle / 2 <= x <= 2 middle. Elsewhere |x| < 2 (hi - lo) already.
+        far = ((lo > 0) & (lo >= hi / 2)) | ((hi < 0) & (hi <= lo / 2))
+        return cls(centre=np.where(far, middle, 0.0), exponent=-int(exp) - 1)
 
     def forward(self, points: np.ndarray) -> np.ndarray:
         """Return `points` (N, 3) in working coordinates (C-contiguous float64)."""

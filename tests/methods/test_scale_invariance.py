@@ -110,3 +110,30 @@ def test_an_empty_result_is_an_error_not_a_silent_success(native):
     with pytest.raises(DegenerateInputError, match="powercrust produced no faces .*no pole was "
                                                    "labelled inner"):
         crustmesh.reconstruct(flat, "powercrust")
+
+
+def _wedge_prism():
+    """The closed prism over the right triangle with a 30 degree angle at the origin, height 1:
+    (vertices (6, 3), outward faces (8, 3)); its sides x = 1, z = 0 and z = 1 are exact planes."""
+    m, base = 3, np.array([(0.0, 0.0), (1.0, 0.0), (1.0, np.tan(np.radians(30.0)))])
+    vertices = np.r_[np.c_[base, np.zeros(m)], np.c_[base, np.ones(m)]]
+    faces = [(0, 2, 1), (3, 4, 5)]
+    for a in range(m):
+        b = (a + 1) % m
+        faces += [(a, b, b + m), (a, b + m, a + m)]
+    return vertices, np.array(faces)
+
+
+def test_exactly_planar_sides_give_no_crossing_faces_in_input_coordinates(native):
+    # Measured before the translation into working coordinates was made exact: 25 crossing face
+    # pairs on these samples, none in working coordinates. Rounding x - 0.50001393 took the
+    # samples on the side x = 1 off their plane, so faces that fold over each other there (a
+    # dihedral angle of about 0) passed the exact crossing checks, and crossed once mapped back.
+    from crustmesh.quality import sample_surface, self_intersections
+
+    vertices, faces = _wedge_prism()
+    points, _ = sample_surface(vertices, faces, 10000, rng=np.random.default_rng(2))
+    mesh = crustmesh.reconstruct(points)
+    assert mesh.diagnostics.n_faces > 0
+    assert len(self_intersections(mesh.vertices, mesh.faces)) == 0
+
