@@ -120,12 +120,12 @@ def main() -> None:
                 points, _ = sample_surface(truth_vertices, truth_faces, n,
                                            rng=np.random.default_rng(seed))
                 crust = crustmesh.reconstruct(points, "crust", filter=None)
-                vertices = crust.vertices
                 row = []
                 for label in VARIANTS:
+                    vertices = crust.vertices
                     if label == "reconstruct":
                         mesh = crustmesh.reconstruct(points)
-                        faces = mesh.faces
+                        vertices, faces = mesh.vertices, mesh.faces  # denoised ones may move
                         closed = mesh.diagnostics.n_holes_delaunay
                         handles = mesh.diagnostics.n_handles_removed
                     else:
