@@ -374,9 +374,8 @@ def filter_crust(
         t0 = time.perf_counter()
         closing = delaunay_patches(pts, oriented, tri, max_edges=int(max_delaunay_edges))
         if closing.n_loops:
-            removed["peeled"] = int(np.count_nonzero(~closing.keep & (source >= 0)))
-            oriented = np.concatenate([oriented[closing.keep], closing.faces])
-            source = np.concatenate([source[closing.keep], np.full(len(closing.faces), -1)])
+            oriented, source, removed["peeled"] = _swap_faces(oriented, source, closing.keep,
+                                                              closing.faces)
             n_holes_delaunay = closing.n_loops
             n_holes_filled += closing.n_loops
             n_faces_filled += len(closing.faces)
@@ -387,9 +386,8 @@ def filter_crust(
         t0 = time.perf_counter()
         handles = remove_small_handles(pts, oriented, tri, max_edges=int(max_delaunay_edges))
         if handles.n_handles:
-            removed["handle"] = int(np.count_nonzero(~handles.keep & (source >= 0)))
-            oriented = np.concatenate([oriented[handles.keep], handles.faces])
-            source = np.concatenate([source[handles.keep], np.full(len(handles.faces), -1)])
+            oriented, source, removed["handle"] = _swap_faces(oriented, source, handles.keep,
+                                                              handles.faces)
             n_handles_removed = handles.n_handles
             n_faces_filled += len(handles.faces)
         timings["handles"] = time.perf_counter() - t0
@@ -432,6 +430,17 @@ def filter_crust(
         n_handles_removed=n_handles_removed,
         timings=timings,
     )
+
+
+def _swap_faces(faces: np.ndarray, source: np.ndarray, keep: np.ndarray,
+                new: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
+    """Keep `faces[keep]` and append the patch faces `new` (source -1).
+
+    Returns the faces, their sources and how many candidate faces (source >= 0) were dropped.
+    """
+    dropped = int(np.count_nonzero(~keep & (source >= 0)))
+    return (np.concatenate([faces[keep], new]),
+            np.concatenate([source[keep], np.full(len(new), -1)]), dropped)
 
 
 def _apply_flip(faces: np.ndarray, flip: np.ndarray) -> np.ndarray:
