@@ -5,8 +5,6 @@ The main entry point is `reconstruct`; `normals` gives oriented normals of the s
 `datasets` analytic test shapes.
 """
 
-from importlib.metadata import PackageNotFoundError, version
-
 from . import datasets, interop, io
 from ._diagnostics import Diagnostics
 from ._mesh import Mesh
@@ -28,10 +26,18 @@ from .io import read_mesh, read_points, write_mesh, write_points
 from .methods import reconstruct
 from .poles import Poles, compute_poles
 
-try:
-    __version__ = version("crustmesh")
-except PackageNotFoundError:  # pragma: no cover - running from a source tree
-    __version__ = "0+unknown"
+
+def __getattr__(name: str) -> str:
+    # __version__ on first use: importlib.metadata alone is a sixth of the CLI's start-up.
+    if name == "__version__":
+        from importlib.metadata import PackageNotFoundError, version
+
+        try:
+            return version("crustmesh")
+        except PackageNotFoundError:  # pragma: no cover - running from a source tree
+            return "0+unknown"
+    raise AttributeError(f"module 'crustmesh' has no attribute {name!r}")
+
 
 __all__ = [
     "BackendUnavailableError",

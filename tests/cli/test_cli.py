@@ -79,6 +79,18 @@ def test_info(capsys):
     assert "crustmesh" in out and "backend (auto)" in out
 
 
+def test_version_is_the_installed_distribution(capsys):
+    from importlib.metadata import version
+
+    assert main(["--version"]) == 0
+    assert capsys.readouterr().out == f"crustmesh {version('crustmesh')}\n"
+    import crustmesh
+
+    assert crustmesh.__version__ == version("crustmesh")
+    with pytest.raises(AttributeError, match="no attribute 'version_'"):
+        crustmesh.version_  # noqa: B018
+
+
 def test_exit_codes(tmp_path, capsys):
     assert main([]) == 2  # no subcommand: usage error
     assert main(["reconstruct"]) == 2  # missing arguments

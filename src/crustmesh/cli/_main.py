@@ -63,6 +63,20 @@ _SUBCOMMANDS = (
 )
 
 
+class _Version(argparse.Action):
+    """``--version``: print crustmesh's version and exit (looked up only when asked)."""
+
+    def __init__(self, option_strings, dest, **kwargs):
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS,
+                         help="print the version and exit")
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        import crustmesh
+
+        print(f"crustmesh {crustmesh.__version__}")
+        parser.exit()
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Return the argument parser with every subcommand registered."""
     parser = argparse.ArgumentParser(
@@ -71,6 +85,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("-q", "--quiet", action="store_true", help="no progress or summary output")
     parser.add_argument("-v", "--verbose", action="store_true", help="log every stage")
+    parser.add_argument("--version", action=_Version)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name in _SUBCOMMANDS:
         importlib.import_module(f"{__package__}.{name}").register(sub)
