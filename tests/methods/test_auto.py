@@ -146,3 +146,27 @@ def test_heavy_noise_on_a_100k_torus():
     distance = sample.shape.distance(mesh.vertices)
     sigma = 0.005 * sample.shape.bbox_diagonal()
     assert distance.mean() < 0.3 * sigma and distance.max() < 1.5 * sigma
+
+
+@pytest.mark.parametrize("name, n, noise", [("torus", 50000, 0.01), ("knot", 100000, 0.0075),
+                                            ("sphere", 100000, 0.01)])
+def test_noise_far_past_the_spacing_is_not_taken_for_sharp_edges(name, n, noise):
+    """At 4-7 x the spacing a 16-neighbour ball follows the noise and its residuals grow with the
+    neighbourhood, as at creases; their spread across the samples still says noise (these came
+    back "clean" and the crust tore them into hundreds of pieces)."""
+    choice = choose(SHAPES[name](n, noise=noise, rng=3).points)
+    assert choice.schedule and choice.schedule[0][0] >= 256, choice.reason
+    assert choice.noise_level > 3.5 and "look noisy" in choice.reason
+
+
+@pytest.mark.slow
+def test_heavy_noise_on_a_50k_torus_at_one_percent():
+    """Noise of 1% of the diagonal, 5 x the spacing. Measured: genus 1, mean distance 0.14 sigma,
+    largest 0.48 sigma."""
+    sample = datasets.torus(50000, noise=0.01, rng=3)
+    mesh = crustmesh.reconstruct(sample.points)
+    d = mesh.diagnostics
+    assert d.is_watertight and d.genus == 1 and d.n_components == 1
+    distance = sample.shape.distance(mesh.vertices)
+    sigma = 0.01 * sample.shape.bbox_diagonal()
+    assert distance.mean() < 0.3 * sigma and distance.max() < 1.5 * sigma

@@ -30,6 +30,13 @@ NOISE_QUERIES = 4000
 #: shapes, 0.3 with 0.25%, 0.65 with 1% (48/16 ratio 0.9-1.15).
 FLOOR = 0.12
 SCALE_RATIO = 1.25
+#: Noise reaches every sample alike, so the 16-neighbour residuals' 10th percentile over their
+#: median is a constant of the noise, wherever the residuals grow with the neighbourhood (they
+#: do for noise past about twice the spacing, which a 16-neighbour ball follows). Measured:
+#: 0.71-0.75 on the built-in shapes at 6k-100k samples with noise of 0.25-1% of the diagonal
+#: (48/16 ratio up to 1.35); 0.00-0.39 on the clean shared data, sparse knots and the sharp
+#: shapes of `benchmarks/bench_sharp_shapes.py` whose residuals pass FLOOR.
+UNIFORM = 0.6
 #: Median relative noise from which the first projections fit wider neighbourhoods.
 WIDE_NOISE = 0.5
 #: The 48-neighbour residual's 10th percentile (over the spacing) from which the noise exceeds
@@ -99,7 +106,7 @@ def choose(points: np.ndarray) -> Choice:
     wide = 0.0
     if floor >= FLOOR:
         wide = float(np.percentile(estimate_noise(points, k=48, at=at).sigma, 10)) / spacing
-    if floor < FLOOR or wide > SCALE_RATIO * level:
+    if floor < FLOOR or (wide > SCALE_RATIO * level and floor < UNIFORM * level):
         why = (f"noise {level:.2f} x spacing; a tenth of the samples fit within {floor:.2f}"
                if floor < FLOOR else
                f"fit residuals grow with the neighbourhood ({wide:.2f} vs {level:.2f} x "
