@@ -73,3 +73,18 @@ def test_known_box_opens_the_faces_shared_with_the_cloud_box():
                        (np.zeros(3), np.ones(3)))
     assert lo[0] == -np.inf and lo[2] == -np.inf and hi[1] == hi[2] == np.inf
     assert 0.2 < lo[1] < 0.2 + 1e-8 and 0.5 - 1e-8 < hi[0] < 0.5
+
+
+def test_native_passes_name_a_bad_index():
+    native = pytest.importorskip("crustmesh._native")
+    points = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]])
+    tetrahedra = np.array([[0, 1, 2, 4]])  # vertex 4 of 4 points
+    neighbours = np.full((1, 4), -1)
+    centres = np.full((1, 3), 0.5)
+    with pytest.raises(ValueError, match="tetrahedra row 0 has vertex 4"):
+        native.certificate_pole_spread(points, tetrahedra, neighbours, centres,
+                                       np.array([0]), np.array([0]), points, np.ones(4))
+    with pytest.raises(ValueError, match=r"facet 0 is \(tet 0, face 5\)"):
+        native.certificate_pole_spread(points, tetrahedra - (tetrahedra == 4), neighbours,
+                                       centres, np.array([0]), np.array([5]), points,
+                                       np.ones(4))

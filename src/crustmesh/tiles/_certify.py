@@ -28,7 +28,10 @@ to balls the tile can compute, never to a whole Voronoi cell:
   whose balls lie in B' form a convex set; so checking those pieces against K on every edge of
   V_t(s) proves that no candidate of s is missing.
 
-Everything is vectorised NumPy over the facets in chunks, O(M) for M tetrahedra.
+The balls, reaches and pole bounds are vectorised NumPy, O(M) for M tetrahedra; the two walks
+over the facets (the cells' spread about their pole lines, then the decisions and the cores'
+edges) are the native module's (`crustmesh._native.certificate_pole_spread`,
+`certificate_decisions`).
 """
 
 from __future__ import annotations
@@ -38,7 +41,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..delaunay import opposite_faces
+from ..delaunay import opposite_faces, require_native
 from ..poles import circumcentres
 
 __all__ = ["CoconeCertificate", "certify_cocone", "known_box"]
@@ -47,7 +50,6 @@ __all__ = ["CoconeCertificate", "certify_cocone", "known_box"]
 SLACK = 1e-9
 #: Angle slack on every pole line, radians: a decision within it of a cone's edge is uncertain.
 ANGLE_SLACK = 1e-7
-_CHUNK = 200_000
 
 
 @dataclass(frozen=True)
@@ -157,7 +159,10 @@ def certify_cocone(
     """
     if box is None:  # no box the tile holds every point of: an empty one
         box = (np.full(3, np.nan), np.full(3, np.nan))
-    lo, hi = (np.asarray(c, dtype=np.float64) for c in box)
+    lo, hi = (np.ascontiguousarray(c, dtype=np.float64) for c in box)
+    points = np.ascontiguousarray(points, dtype=np.float64)
+    tetrahedra, neighbours = (np.ascontiguousarray(a, dtype=np.int64)
+                              for a in (tetrahedra, neighbours))
     n = len(points)
     theta = math.radians(angle_deg)
     if extra is None:
@@ -197,34 +202,10 @@ def certify_cocone(
     for k in range(4):
         np.maximum.at(reach, tetrahedra[known, k], radii[known])
     # Pass 1: how far each cell strays from its pole line within `reach` of the sample.
-    lateral = np.zeros(n)
-    rays = np.zeros((n, 2), dtype=bool)  # a ray of the cell leaves along +axis / -axis
-    bad = np.zeros(n, dtype=bool)
-    for facets, p, d, ray, _ in _facet_chunks(points, tetrahedra, neighbours, centres, tet, face):
-        broken = ~(np.isfinite(p).all(axis=1) & np.isfinite(d).all(axis=1))
-        dd = _dot(d, d)
-        for j in range(3):
-            v = facets[:, j]
-            bad[v[broken]] = True
-            w = p - points[v]
-            a = axis[v]
-            wa, da = _dot(w, a), _dot(d, a)
-            r = reach[v]
-            with np.errstate(divide="ignore", invalid="ignore"):
-                l0, l1 = np.sort(np.stack([(-r - wa) / da, (r - wa) / da]), axis=0)
-            level = da == 0
-            l0 = np.where(level, np.where(np.abs(wa) <= r, -np.inf, np.inf), l0)
-            l1 = np.where(level, np.where(np.abs(wa) <= r, np.inf, -np.inf), l1)
-            l0 = np.maximum(l0, 0.0)
-            l1 = np.minimum(l1, np.where(ray, np.inf, 1.0))
-            hit = ~broken & (l0 <= l1)
-            ends = np.stack([l0, np.where(np.isfinite(l1), l1, 0.0)])
-            side = np.sqrt(np.maximum(_dot(w, w) + 2 * ends * _dot(w, d) + ends**2 * dd
-                                      - (wa + ends * da)**2, 0.0)).max(axis=0)
-            side = np.where(np.isfinite(l1), side, np.inf)
-            np.maximum.at(lateral, v[hit], side[hit])
-            rays[v[ray & ~broken & (da > 0)], 0] = True
-            rays[v[ray & ~broken & (da <= 0)], 1] = True
+    native = require_native("the tiles' cocone certificate")
+    lateral, rays, bad = native.certificate_pole_spread(points, tetrahedra, neighbours, centres,
+                                                        tet, face, axis, reach)
+    rays, bad = rays.view(bool), bad.view(bool)
     exact = _exact_cells(n, tetrahedra, known, flat, neighbours)
     with np.errstate(divide="ignore", invalid="ignore"):
         delta = np.where(lateral < reach, np.arcsin(np.minimum(lateral / reach, 1.0)), np.pi / 2)
@@ -240,75 +221,18 @@ def certify_cocone(
         tet, face = tet[decide], face[decide]
     check = core if focus is None else core & focus
     # Pass 2: each owned facet's decision, and each core sample's edges.
-    incomplete = np.zeros(n, dtype=bool)
-    uncertain, accepted, rejected, n_flat = [], [], [], 0
     wide = np.sin(np.minimum(theta + delta, np.pi / 2))
     narrow = np.sin(np.maximum(theta - delta, 0.0))
-    for facets, p, d, ray, _ in _facet_chunks(points, tetrahedra, neighbours, centres, tet, face):
-        broken = ~(np.isfinite(p).all(axis=1) & np.isfinite(d).all(axis=1))
-        owned = core[facets.min(axis=1)]
-        n_flat += int((owned & broken).sum())
-        # An edge misses the widened cocone exactly when both ends lie in one of its cones
-        # (convex): then the whole run's edge, inside it, misses the cocone too.
-        touch = np.zeros(facets.shape, dtype=bool)
-        for j in range(3):
-            v = facets[:, j]
-            w = p - points[v]
-            first = _cone_side(w, axis[v], wide[v])
-            touch[:, j] = ~((first != 0) & (first == _cone_side(np.where(ray[:, None], d, w + d),
-                                                                  axis[v], wide[v])))
-        deciding = owned & ~broken & touch.all(axis=1)
-        rejected.append(facets[owned & ~broken & ~touch.all(axis=1)])
-        checking = ~broken[:, None] & touch & check[facets]
-        rows = np.flatnonzero(deciding | checking.any(axis=1))
-        if not len(rows):
-            continue
-        facets, p, d, deciding, checking = (x[rows] for x in (facets, p, d, deciding, checking))
-        end = np.where(ray[rows], np.inf, 1.0)
-        if np.isnan(lo).any():
-            k0, k1 = np.ones(len(rows)), np.zeros(len(rows))
-        else:
-            k0, k1 = _known_interval(p, d, points[facets[:, 0]], end, lo, hi)
-        for j in range(3):  # the hull of what each known box shows is on the whole edge
-            pick = np.flatnonzero(has_extra[facets[:, j]])
-            if len(pick):
-                e0, e1 = _known_interval(p[pick], d[pick], points[facets[pick, 0]], end[pick],
-                                         extra[0][facets[pick, j]], extra[1][facets[pick, j]])
-                fresh = e0 <= e1
-                grow = pick[fresh]
-                none = k0[grow] > k1[grow]
-                k0[grow] = np.where(none, e0[fresh], np.minimum(k0[grow], e0[fresh]))
-                k1[grow] = np.where(none, e1[fresh], np.maximum(k1[grow], e1[fresh]))
-        has_known = k0 <= k1
-        inside = deciding & has_known
-        before = np.where(has_known, k0, end)
-        after = np.where(has_known, k1, end)
-        for j in range(3):
-            v = facets[:, j]
-            w = p - points[v]
-            a = axis[v]
-            small = _cocone_quadratic(w, d, a, narrow[v])
-            inside &= (narrow[v] > 0) & (_quad_min(*small, k0, k1) <= 0)
-            big = _cocone_quadratic(w, d, a, wide[v])
-            ok = (((before <= 0) | (_quad_min(*big, 0.0, before) > 0))
-                  & ((after >= end) | (_quad_min(*big, after, end) > 0)))
-            incomplete[v[checking[:, j] & ~ok]] = True
-        uncertain.append(facets[deciding & ~inside])
-        accepted.append(facets[deciding & inside])
-    return CoconeCertificate(_stack(uncertain), incomplete, delta, n_flat, _stack(accepted),
-                             _stack(rejected))
+    incomplete, n_flat, uncertain, accepted, rejected = native.certificate_decisions(
+        points, tetrahedra, neighbours, centres, tet, face, axis, wide, narrow, _bytes(core),
+        _bytes(check), lo, hi, _bytes(has_extra), *(np.ascontiguousarray(e) for e in extra))
+    return CoconeCertificate(uncertain, incomplete.view(bool), delta, int(n_flat), accepted,
+                             rejected)
 
 
-def _stack(parts: list) -> np.ndarray:
-    """(k, 3) the facets of `parts`, vertices ascending in each row."""
-    return np.sort(np.concatenate(parts), axis=1) if parts else np.empty((0, 3), dtype=np.int64)
-
-
-def _cone_side(offset: np.ndarray, axis: np.ndarray, sin_psi: np.ndarray) -> np.ndarray:
-    """(c,) +1 / -1 where `offset` lies in the open cone around +axis / -axis, else 0."""
-    along = _dot(offset, axis)
-    limit = sin_psi * np.linalg.norm(offset, axis=1)
-    return np.where(along > limit, 1, np.where(along < -limit, -1, 0))
+def _bytes(mask: np.ndarray) -> np.ndarray:
+    """(n,) uint8 view of a bool mask, as the native passes read it."""
+    return np.ascontiguousarray(mask, dtype=bool).view(np.uint8)
 
 
 def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -320,26 +244,6 @@ def _ball_inside(centres: np.ndarray, radii: np.ndarray, lo: np.ndarray,
     """(m,) bool: the balls (m, 3), (m,) lie inside the box [lo, hi] (possibly infinite)."""
     with np.errstate(invalid="ignore"):
         return ((centres - radii[:, None] >= lo) & (centres + radii[:, None] <= hi)).all(axis=1)
-
-
-def _facet_chunks(points, tetrahedra, neighbours, centres, tet, face):
-    """Yield the Delaunay facets in chunks with their dual Voronoi edges.
-
-    Each chunk is (facets (c, 3) local indices, p (c, 3) the first end, d (c, 3) the edge
-    p + lambda d for lambda in [0, 1], or the unit outer normal of a ray (lambda >= 0), ray (c,)
-    bool, other (c,) the second tetrahedron or -1).
-    """
-    for start in range(0, len(tet), _CHUNK):
-        t, k = tet[start : start + _CHUNK], face[start : start + _CHUNK]
-        facets = opposite_faces(tetrahedra[t], k)  # outward seen from t
-        other = neighbours[t, k]
-        ray = other < 0
-        p = centres[t]
-        a, b, c = (points[facets[:, j]] for j in range(3))
-        normal = np.cross(b - a, c - a)
-        normal /= np.linalg.norm(normal, axis=1, keepdims=True)
-        d = np.where(ray[:, None], normal, centres[np.maximum(other, 0)] - p)
-        yield facets, p, d, ray, other
 
 
 def _reach_along(points, axis, positive, lo, hi) -> np.ndarray:
@@ -368,63 +272,3 @@ def _exact_cells(n, tetrahedra, known, flat, neighbours) -> np.ndarray:
     used = np.zeros(n, dtype=bool)
     used[tetrahedra.ravel()] = True
     return exact & used
-
-
-def _cocone_quadratic(w, d, a, sin_psi):
-    """Coefficients (A, B, C): A l^2 + 2 B l + C <= 0 where w + l d is in the cocone of a."""
-    wa, da = _dot(w, a), _dot(d, a)
-    s2 = sin_psi**2
-    return da**2 - s2 * _dot(d, d), wa * da - s2 * _dot(w, d), wa**2 - s2 * _dot(w, w)
-
-
-def _quad_min(A, B, C, a, b):
-    """(c,) min of A l^2 + 2 B l + C over [a, b] (b may be inf); +inf where a > b."""
-    a = np.broadcast_to(a, A.shape)
-    b = np.broadcast_to(b, A.shape)
-    with np.errstate(invalid="ignore", over="ignore"):
-        at_a = (A * a + 2 * B) * a + C
-        finite_b = np.isfinite(b)
-        bb = np.where(finite_b, b, 0.0)
-        at_b = np.where(finite_b, (A * bb + 2 * B) * bb + C,
-                        np.where((A < 0) | ((A == 0) & (B < 0)), -np.inf, np.inf))
-        best = np.minimum(at_a, at_b)
-        with np.errstate(divide="ignore"):
-            vertex = -B / A
-        interior = (A > 0) & (vertex > a) & (vertex < b)
-        best = np.where(interior, np.minimum(best, C - B * B / np.where(A > 0, A, 1.0)), best)
-    return np.where(a <= b, best, np.inf)
-
-
-def _known_interval(p, d, v, end, lo, hi):
-    """(c,), (c,): where on an edge the balls lie inside a box.
-
-    The interval of l in [0, end] where the ball centred at p + l d through v lies inside the
-    box [lo, hi] ((3,) or (c, 3), infinite sides allowed); empty when the first end exceeds the
-    second.
-    """
-    w = p - v
-    ww, wd = _dot(w, w), _dot(w, d)
-    lo, hi = np.broadcast_to(lo, p.shape), np.broadcast_to(hi, p.shape)
-    k0 = np.zeros(len(p))
-    k1 = np.array(np.broadcast_to(end, len(p)), dtype=np.float64, copy=True)
-    for i in range(3):
-        A = d[:, (i + 1) % 3] ** 2 + d[:, (i + 2) % 3] ** 2  # |d|^2 - d_i^2, never negative
-        for bound, sign in ((lo[:, i], 1.0), (hi[:, i], -1.0)):
-            active = np.isfinite(bound)
-            if not active.any():
-                continue
-            e = sign * (p[:, i] - np.where(active, bound, 0.0))  # to the face, inward positive
-            s = sign * d[:, i]
-            # |w + l d| <= e + l s:  (|d|^2 - s^2) l^2 + 2 (wd - e s) l + ww - e^2 <= 0 and
-            # e + l s >= 0 (the other branch of the square is empty while v is in the box).
-            B, C = wd - e * s, ww - e * e
-            with np.errstate(invalid="ignore", divide="ignore"):
-                disc = B * B - A * C
-                q = -(B + np.copysign(np.sqrt(np.maximum(disc, 0.0)), B))
-                r1, r2 = q / A, C / q
-                low = np.maximum(np.minimum(r1, r2), np.where(s > 0, -e / s, -np.inf))
-                high = np.minimum(np.maximum(r1, r2), np.where(s < 0, -e / s, np.inf))
-            empty = (disc < 0) | (q == 0) | ((s == 0) & (e < 0)) | np.isnan(low) | np.isnan(high)
-            k0 = np.where(active, np.maximum(k0, low), k0)
-            k1 = np.where(active, np.where(empty, -np.inf, np.minimum(k1, high)), k1)
-    return k0, k1
