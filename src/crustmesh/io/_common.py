@@ -106,13 +106,16 @@ def data_lines(data: bytes, start: int = 0, stop: int | None = None, comments: s
                 field.strip() for field in text.split(delimiter)]
 
 
-def parse_number(token: str, path: Path, where: str) -> float:
-    """Parse one coordinate; raise ReadError naming `where` and the token if it is not finite."""
+def parse_number(token: str, path: Path, where: str, finite: bool = True) -> float:
+    """Parse one number; raise ReadError naming `where` and the token if it is not one.
+
+    NaN and infinity are errors too if `finite` (coordinates); PCD keeps them, to drop the row.
+    """
     try:
         value = float(token)
     except ValueError:
         raise ReadError(f"{path}: {where}: {token!r} is not a number") from None
-    if not math.isfinite(value):
+    if finite and not math.isfinite(value):
         raise ReadError(
             f"{path}: {where}: non-finite value {token!r}; NaN and infinite coordinates are "
             "rejected (remove those rows)"
@@ -164,19 +167,10 @@ def check_finite(
 
 
 def fan_triangulate(counts: np.ndarray, flat: np.ndarray) -> np.ndarray:
-    """Split polygons into triangle fans.
+    """Split polygons into triangle fans ``(c0, ck, ck+1)``, ``k = 1 .. n-2``, in polygon order.
 
-    Parameters
-    ----------
-    counts : (F,) ndarray of int
-        Number of corners of each polygon, each >= 3.
-    flat : (sum(counts),) ndarray of int
-        The corners of all polygons, one polygon after the other.
-
-    Returns
-    -------
-    (sum(counts) - 2 F, 3) ndarray of int64
-        Triangles ``(c0, ck, ck+1)`` for ``k = 1 .. n-2`` of each polygon, in polygon order.
+    `counts` (F,) holds each polygon's number of corners (>= 3) and `flat` (sum(counts),) their
+    corners, one polygon after the other; the result is (sum(counts) - 2 F, 3) int64.
     """
     counts = np.asarray(counts, dtype=np.int64)
     flat = np.asarray(flat, dtype=np.int64)

@@ -37,23 +37,10 @@ def _laspy():
 
 
 def read_las(path: Path) -> PointCloud:
-    """Read the x, y, z of a LAS or LAZ file.
+    """Read the x, y, z and other dimensions of a LAS or LAZ file.
 
-    Parameters
-    ----------
-    path : Path
-        The file.
-
-    Returns
-    -------
-    PointCloud
-
-    Raises
-    ------
-    LasBackendError
-        If laspy (or, for ``.laz``, a LAZ backend) is not installed.
-    ReadError
-        If the file is not a readable LAS/LAZ file or holds no points.
+    Raises a `LasBackendError` if laspy (or, for ``.laz``, a LAZ backend) is not installed, a
+    `ReadError` if the file is not a readable LAS/LAZ file or holds no points.
     """
     laspy = _laspy()
     try:

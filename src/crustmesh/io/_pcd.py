@@ -21,7 +21,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..errors import ReadError
-from ._common import data_lines, loadtxt_fast, read_text
+from ._common import data_lines, loadtxt_fast, parse_number, read_text
 from ._pointcloud import PointCloud
 from ._registry import register_reader
 
@@ -152,13 +152,8 @@ def _ascii(raw: bytes, fields: list[_Field], n: int, first_line: int, path: Path
             if len(words) != len(names):
                 raise ReadError(f"{path}: line {lineno}: expected {len(names)} fields "
                                 f"({' '.join(names)}), found {len(words)}: {line.strip()!r}")
-            for name, token in zip(names, words, strict=True):
-                try:
-                    float(token)
-                except ValueError:
-                    raise ReadError(f"{path}: line {lineno}, field {name!r}: {token!r} is not "
-                                    "a number") from None
-            rows.append([float(token) for token in words])
+            rows.append([parse_number(token, path, f"line {lineno}, field {name!r}", finite=False)
+                         for name, token in zip(names, words, strict=True)])
         table = np.array(rows, dtype=np.float64).reshape(-1, len(names))
     if len(table) < n:
         raise ReadError(f"{path}: truncated PCD: DATA ascii declares {n} points but only "

@@ -20,6 +20,7 @@ from typing import BinaryIO
 import numpy as np
 
 from .._mesh import Mesh
+from ..delaunay import first_copies
 from ..errors import InputError, ReadError
 from ._common import check_finite, data_lines, parse_xyz_fields, read_bytes, write_rows
 from ._registry import register_reader, register_writer
@@ -72,17 +73,9 @@ def _read_ascii(data: bytes, path: Path) -> np.ndarray:
 def _merge(corners: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Distinct rows of `corners` in order of first appearance (-0.0 as 0.0), and (K, 3) faces."""
     corners = corners + 0.0
-    # lexsort is stable, so the first row of each run of equal rows is its first appearance.
-    order = np.lexsort(corners.T[::-1])
-    ordered = corners[order]
-    starts = np.ones(len(corners), dtype=bool)
-    starts[1:] = (ordered[1:] != ordered[:-1]).any(axis=1)
-    by_appearance = np.argsort(order[starts], kind="stable")
-    rank = np.empty(len(by_appearance), dtype=np.int64)
-    rank[by_appearance] = np.arange(len(by_appearance))
-    inverse = np.empty(len(corners), dtype=np.int64)
-    inverse[order] = rank[np.cumsum(starts) - 1]
-    return ordered[starts][by_appearance], inverse.reshape(-1, 3)
+    first, copy_of = first_copies(corners)
+    index = np.cumsum(first) - 1
+    return corners[first], (index if copy_of is None else index[copy_of]).reshape(-1, 3)
 
 
 def read_stl(path: Path, *, faces: bool = True) -> Mesh:
