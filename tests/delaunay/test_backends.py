@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from crustmesh import DegenerateInputError
-from crustmesh.delaunay import delaunay_tetrahedra, resolve_backend
+from crustmesh.delaunay import delaunay_tetrahedra, first_copies, resolve_backend
 
 
 def tet_set(tri):
@@ -72,6 +72,39 @@ def test_exact_duplicates_are_merged_and_mapped(native, backend):
     assert list(tri.vertex_map[300:]) == [4, 4, 17, 0, 1]
     assert tri.tetrahedra.max() < 300
     assert tet_set(tri) == tet_set(delaunay_tetrahedra(base, backend=backend))
+
+
+def _first_copies_by_sorting_rows(points):
+    """The oracle: exact duplicates found by sorting the rows themselves."""
+    order = np.lexsort(points.T[::-1])
+    sorted_rows = points[order]
+    new_group = np.r_[True, np.any(sorted_rows[1:] != sorted_rows[:-1], axis=1)]
+    first_of_group = order[new_group][np.cumsum(new_group) - 1]
+    vertex_map = np.empty(len(points), dtype=np.int64)
+    vertex_map[order] = first_of_group
+    return vertex_map
+
+
+@pytest.mark.parametrize("collide", [False, True])
+def test_first_copies_match_sorting_the_rows(monkeypatch, collide):
+    """Hashed grouping gives the lowest index of each exact copy, -0.0 equal to 0.0, also when
+    every hash collides (then it sorts the rows)."""
+    from crustmesh.delaunay import _backends
+
+    if collide:
+        monkeypatch.setattr(_backends, "_row_hash", lambda bits: np.zeros(len(bits), np.uint64))
+    rng = np.random.default_rng(3)
+    for scale in (1.0, 0.5, 1e-300, 1e300):
+        points = rng.integers(-2, 3, (2000, 3)) * scale  # many copies, zeros of both signs
+        points[rng.random(2000) < 0.3] *= -1.0
+        first, vertex_map = first_copies(points)
+        expected = _first_copies_by_sorting_rows(points)
+        np.testing.assert_array_equal(vertex_map, expected)
+        np.testing.assert_array_equal(first, expected == np.arange(2000))
+        assert np.all(points[vertex_map] == points)
+    distinct = rng.random((500, 3))
+    first, vertex_map = first_copies(distinct)
+    assert first.all() and vertex_map is None
 
 
 @pytest.mark.parametrize("backend", ["cgal", "scipy"])
