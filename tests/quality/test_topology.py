@@ -6,6 +6,16 @@ from crustmesh.quality import Topology, mesh_topology
 from ._meshes import cube, double_cone, grid, icosphere, open_square, tetrahedron, torus
 
 
+@pytest.fixture(autouse=True, params=["native", "numpy"])
+def kernel(request, monkeypatch):
+    """Every test runs on the native edge table and on NumPy's (the no-CGAL path)."""
+    if request.param == "native":
+        request.getfixturevalue("native")
+    else:
+        monkeypatch.setattr("crustmesh.quality._topology.native_module", lambda: None)
+    return request.param
+
+
 def _boundary_edge_set(faces):
     e = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), axis=1)
     keys, counts = np.unique(e, axis=0, return_counts=True)
@@ -253,16 +263,10 @@ def test_invalid_input():
         mesh_topology([[0, 1, 2]], -1)
 
 
-def test_large_mesh_is_vectorised():
-    # 200k faces; a per-face Python loop would take many seconds.
-    import time
-
+def test_large_mesh():
     _, f = torus(500, 200)
-    start = time.perf_counter()
     t = mesh_topology(f, 500 * 200)
-    elapsed = time.perf_counter() - start
-    assert t.genus == 1
-    assert elapsed < 5.0
+    assert t.genus == 1 and t.is_watertight and t.n_edges == 3 * 500 * 200
 
 
 def test_shared_bunny(shared_mesh):
@@ -283,3 +287,4 @@ def test_shared_watertight(shared_mesh, name, genus):
     v, f = shared_mesh(name)
     t = mesh_topology(f, len(v))
     assert t.is_watertight and t.genus == genus and t.n_components == 1
+

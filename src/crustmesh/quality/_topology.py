@@ -12,6 +12,7 @@ from scipy.sparse import coo_matrix, csr_matrix
 from scipy.sparse.csgraph import connected_components
 
 from .._validation import as_faces
+from ..delaunay import native_module
 from ..errors import InputError, InputTypeError
 
 logger = logging.getLogger(__name__)
@@ -269,25 +270,73 @@ def _boundary_loops(
     return loops
 
 
+def _edge_table(good: np.ndarray, n: int) -> tuple[np.ndarray, ...]:
+    """Return the edges of `good` (K, 3) faces of distinct indices (NumPy's `edge_table`).
+
+    Returns
+    -------
+    eid : (3K,) ndarray of int64
+        The edge of each half-edge h = 3 f + j, ``good[f, j] -> good[f, (j + 1) % 3]``.
+    edges : (E, 2) ndarray of int64
+        ``lo < hi``, in lexicographic order.
+    count : (E,) ndarray of int64
+        Half-edges per edge.
+    first_half : (E,) ndarray of int64
+        One half-edge of each edge.
+    twin : (3K,) ndarray of int64
+        The other half of an edge in exactly two faces, else -1.
+    """
+    tail = good.reshape(-1)
+    head = good[:, [1, 2, 0]].reshape(-1)
+    lo = np.minimum(tail, head)
+    hi = np.maximum(tail, head)
+    key = lo * n + hi
+    n_half = len(key)
+    if n_half and float(n) * n * n_half < 2.0**62:
+        # Pack the half-edge index into the key: a plain sort is several times faster than an
+        # argsort of the same length.
+        packed = np.sort(key * n_half + np.arange(n_half))
+        order = packed % n_half
+        ks = packed // n_half
+        del packed
+    else:
+        order = np.argsort(key)
+        ks = key[order]
+    new = np.empty(len(ks), bool)
+    if len(ks):
+        new[0] = True
+        np.not_equal(ks[1:], ks[:-1], out=new[1:])
+    edge_of_sorted = np.cumsum(new) - 1
+    n_edges = int(edge_of_sorted[-1] + 1) if len(ks) else 0
+    eid = np.empty(len(ks), np.int64)
+    eid[order] = edge_of_sorted
+    first_half = order[new]
+    edges = np.stack([lo[first_half], hi[first_half]], axis=1)
+    count = np.bincount(eid, minlength=n_edges)
+    twin = np.full(n_half, -1, np.int64)
+    starts = np.flatnonzero(new)
+    pair = starts[count[eid[order[starts]]] == 2]
+    twin[order[pair]] = order[pair + 1]
+    twin[order[pair + 1]] = order[pair]
+    return eid, edges, count, first_half, twin
+
+
 def _fans_oriented(
-    tail: np.ndarray,
-    order: np.ndarray,
-    new: np.ndarray,
-    count: np.ndarray,
-    eid: np.ndarray,
+    good: np.ndarray,
+    twin: np.ndarray,
     edges: np.ndarray,
     b_edges: np.ndarray,
     n: int,
 ) -> tuple[np.ndarray, np.ndarray] | None:
     """Find the vertices with more than one fan, on an oriented mesh without non-manifold edges.
 
-    Corner c = 3 f + j sits at vertex ``tail[c]`` and owns the outgoing half-edge c. Rotating
+    Corner c = 3 f + j sits at vertex ``good[f, j]`` and owns the outgoing half-edge c. Rotating
     about its vertex, c moves to the corner, at the same vertex, of the face across that
     half-edge; a corner whose outgoing half-edge is on the boundary ends an open fan, and one
     whose incoming half-edge is on the boundary starts one. A vertex with b boundary edges has
     b / 2 open fans, so it is a single fan iff b <= 2 and one walk, from its fan start (or from
-    any corner when b = 0), visits all its corners. All vertices walk together; the walk costs
-    the largest valence in steps, each over the vertices still walking.
+    any corner when b = 0), visits all its corners. Native when built; else all vertices walk
+    together, which costs the largest valence in steps, each over the vertices still walking.
 
     Returns
     -------
@@ -297,16 +346,15 @@ def _fans_oriented(
         vertex ends more than two boundary edges. None when some vertex ends four or more
         boundary edges: the caller then uses the general method.
     """
-    n_half = len(tail)
     b_per_vertex = np.bincount(edges[b_edges].reshape(-1), minlength=n)
     if len(b_per_vertex) and b_per_vertex.max() > 2:
         return None
-    corner = np.arange(n_half)
-    twin = np.full(n_half, -1, np.int64)
-    starts = np.flatnonzero(new)
-    pair = starts[count[eid[order[starts]]] == 2]
-    twin[order[pair]] = order[pair + 1]
-    twin[order[pair + 1]] = order[pair]
+    end_fan = edges[b_edges].reshape(-1).astype(np.int64)
+    native = native_module()
+    if native is not None:
+        return np.asarray(native.oriented_fans(good, twin, n)), end_fan
+    tail = good.reshape(-1)
+    corner = np.arange(len(tail))
     has_twin = twin >= 0
     rot = np.where(has_twin, 3 * (twin // 3) + (twin % 3 + 1) % 3, corner)
     # The incoming half-edge of corner c is the previous one of its face.
@@ -331,7 +379,6 @@ def _fans_oriented(
         visited[active] += 1
     fans = np.zeros(n, np.int64)
     fans[walkers] = np.where(visited == corners_per_vertex[walkers], 1, 2)
-    end_fan = edges[b_edges].reshape(-1).astype(np.int64)
     return fans, end_fan
 
 
@@ -387,11 +434,12 @@ def mesh_topology(faces: ArrayLike, n_vertices: int) -> Topology:
 
     Notes
     -----
-    Fully vectorised: one sort of the 3K half-edges, a walk around all vertices at once (or,
-    when the faces are not consistently oriented or an edge is non-manifold, the connected
-    components of the vertex links), and sparse connected components of the vertices (and of
-    the orientation double cover when the faces are not consistently oriented). A 2-million-face
-    mesh takes about a second on an idle core.
+    The edges come from the native edge table (a counting sort of the 3K half-edges by their
+    smaller end) or, without the native module, from one NumPy sort; then a walk around every
+    vertex (native, or all vertices at once in NumPy; when the faces are not consistently
+    oriented or an edge is non-manifold, the connected components of the vertex links), and
+    sparse connected components of the vertices (and of the orientation double cover when the
+    faces are not consistently oriented). Both paths give the same result.
 
     Degenerate faces (a repeated index) are counted in ``n_faces`` and ``n_degenerate_faces`` and
     make the mesh non-manifold, but they take no part in the edges, the links, the loops or the
@@ -422,35 +470,18 @@ def mesh_topology(faces: ArrayLike, n_vertices: int) -> Topology:
     good = tri[~degenerate] if n_degenerate else tri
     k = len(good)
 
-    # Half-edge h = 3 f + j runs good[f, j] -> good[f, (j + 1) % 3].
-    tail = good.reshape(-1)
-    head = good[:, [1, 2, 0]].reshape(-1)
-    lo = np.minimum(tail, head)
-    hi = np.maximum(tail, head)
-    key = lo * n + hi
-    n_half = len(key)
-    if n_half and float(n) * n * n_half < 2.0**62:
-        # Pack the half-edge index into the key: a plain sort is several times faster than an
-        # argsort of the same length.
-        packed = np.sort(key * n_half + np.arange(n_half))
-        order = packed % n_half
-        ks = packed // n_half
-        del packed
+    native = native_module()
+    if native is not None and k:
+        good = np.ascontiguousarray(good, dtype=np.int64)
+        table = native.edge_table(good, n)
+        eid, edges, count, first_half, twin = (np.asarray(table[name]) for name in (
+            "edge_of_half", "edges", "count", "first_half", "twin"))
+        del table
     else:
-        order = np.argsort(key)
-        ks = key[order]
-    new = np.empty(len(ks), bool)
-    if len(ks):
-        new[0] = True
-        np.not_equal(ks[1:], ks[:-1], out=new[1:])
-    edge_of_sorted = np.cumsum(new) - 1
-    n_edges = int(edge_of_sorted[-1] + 1) if len(ks) else 0
-    eid = np.empty(len(ks), np.int64)
-    eid[order] = edge_of_sorted
-    first_half = order[new]  # one half-edge per edge
-    edges = np.stack([lo[first_half], hi[first_half]], axis=1)
-    count = np.bincount(eid, minlength=n_edges)
-    forward = tail < head
+        eid, edges, count, first_half, twin = _edge_table(good, n)
+    n_edges = len(edges)
+    # Half-edge h = 3 f + j runs good[f, j] -> good[f, (j + 1) % 3].
+    forward = good.reshape(-1) < good[:, [1, 2, 0]].reshape(-1)
     n_forward = np.bincount(eid[forward], minlength=n_edges)
 
     boundary = count == 1
@@ -479,7 +510,7 @@ def mesh_topology(faces: ArrayLike, n_vertices: int) -> Topology:
     b_dir = forward[b_half]
     fans = None
     if n_nonmanifold_edges == 0 and is_oriented:
-        fans = _fans_oriented(tail, order, new, count, eid, edges, b_edges, n)
+        fans = _fans_oriented(good, twin, edges, b_edges, n)
     if fans is None:
         fans = _fans_general(edges, eid, forward, b_edges)
     fans_per_vertex, end_fan = fans

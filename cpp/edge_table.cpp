@@ -1,0 +1,106 @@
+#include "edge_table.hpp"
+
+#include <algorithm>
+#include <utility>
+
+#include "interrupt.hpp"
+
+namespace crustmesh {
+
+namespace {
+
+inline std::int64_t tail_of(const std::int64_t* faces, std::int64_t h) {
+  return faces[h];  // faces is row-major (K, 3): half-edge h starts at corner h
+}
+
+inline std::int64_t head_of(const std::int64_t* faces, std::int64_t h) {
+  return faces[3 * (h / 3) + (h % 3 + 1) % 3];
+}
+
+}  // namespace
+
+EdgeTable edge_table(const std::int64_t* faces, std::size_t n_faces, std::size_t n) {
+  const std::int64_t n_half = static_cast<std::int64_t>(3 * n_faces);
+  // Bucket the half-edges by their smaller endpoint (a counting sort, each entry carrying the
+  // larger endpoint so that no face is read out of order again), then sort each bucket by
+  // (larger endpoint, half-edge): the edges come out in the order of the key lo * n + hi.
+  std::vector<std::int64_t> start(n + 1, 0);
+  for (std::int64_t h = 0; h < n_half; ++h) {
+    ++start[std::min(tail_of(faces, h), head_of(faces, h)) + 1];
+  }
+  for (std::size_t v = 0; v < n; ++v) start[v + 1] += start[v];
+  std::vector<std::pair<std::int64_t, std::int64_t>> bucket(n_half);
+  {
+    std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
+    for (std::int64_t h = 0; h < n_half; ++h) {
+      const std::int64_t a = tail_of(faces, h), b = head_of(faces, h);
+      bucket[fill[std::min(a, b)]++] = {std::max(a, b), h};
+    }
+  }
+  EdgeTable table;
+  table.edge_of_half.resize(n_half);
+  table.twin.assign(n_half, -1);
+  table.edges.reserve(n_half + 2);  // a closed mesh has 3K / 2 edges
+  table.count.reserve(n_half / 2 + 1);
+  table.first_half.reserve(n_half / 2 + 1);
+  InterruptPoller poller;
+  for (std::size_t v = 0; v < n; ++v) {
+    const auto begin = bucket.begin() + start[v], end = bucket.begin() + start[v + 1];
+    std::sort(begin, end);
+    for (auto it = begin; it != end; ++it) {
+      const auto [hi, h] = *it;
+      if (it == begin || (it - 1)->first != hi) {
+        table.edges.push_back(static_cast<std::int64_t>(v));
+        table.edges.push_back(hi);
+        table.count.push_back(0);
+        table.first_half.push_back(h);
+      }
+      const std::size_t e = table.count.size() - 1;
+      table.edge_of_half[h] = static_cast<std::int64_t>(e);
+      ++table.count[e];
+      // The second half of an edge follows its first in the sorted bucket.
+      if (table.count[e] == 2 && (it + 1 == end || (it + 1)->first != hi)) {
+        table.twin[h] = (it - 1)->second;
+        table.twin[(it - 1)->second] = h;
+      }
+    }
+    poller.tick();
+  }
+  return table;
+}
+
+std::vector<std::int64_t> oriented_fans(const std::int64_t* faces, std::size_t n_faces,
+                                        const std::int64_t* twin, std::size_t n) {
+  const std::int64_t n_half = static_cast<std::int64_t>(3 * n_faces);
+  // Corner c sits at faces[c] and owns the outgoing half-edge c; rotating about its vertex it
+  // moves to the corner of the face across that half-edge, at the same vertex.
+  auto rotate = [&](std::int64_t c) {
+    const std::int64_t t = twin[c];
+    return t < 0 ? c : 3 * (t / 3) + (t % 3 + 1) % 3;
+  };
+  std::vector<std::int64_t> corners(n, 0), first(n, -1);
+  for (std::int64_t c = 0; c < n_half; ++c) {
+    const std::int64_t v = faces[c];
+    ++corners[v];
+    const std::int64_t incoming = 3 * (c / 3) + (c % 3 + 2) % 3;
+    if (first[v] < 0 || twin[incoming] < 0) first[v] = c;  // a fan's start if it has one
+  }
+  std::vector<std::int64_t> fans(n, 0);
+  InterruptPoller poller;
+  for (std::size_t v = 0; v < n; ++v) {
+    if (corners[v] == 0) continue;
+    std::int64_t visited = 1, c = first[v];
+    // At most corners[v] steps: a walk that does not return to its start ends at a boundary.
+    while (visited <= corners[v]) {
+      const std::int64_t next = rotate(c);
+      if (next == first[v] || next == c) break;
+      c = next;
+      ++visited;
+    }
+    fans[v] = visited == corners[v] ? 1 : 2;
+    poller.tick();
+  }
+  return fans;
+}
+
+}  // namespace crustmesh
