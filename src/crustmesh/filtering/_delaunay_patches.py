@@ -97,6 +97,7 @@ def delaunay_patches(
     *,
     max_edges: int,
     near: np.ndarray | None = None,
+    pairs: list[tuple[np.ndarray, np.ndarray]] | None = None,
 ) -> DelaunayPatches:
     """Close the boundary loops of an oriented mesh with faces of the Delaunay triangulation.
 
@@ -113,6 +114,11 @@ def delaunay_patches(
         Longest loop tried, in edges.
     near : (N,) ndarray of bool, optional
         When given, only the loops through one of these vertices are tried.
+    pairs : list of ((L1,) ndarray, (L2,) ndarray) of int64, optional
+        When given, only these pairs of boundary loops (as `mesh_topology` walks them, of at
+        most `max_edges` edges) are tried, each pair joined by one strip of faces (an annulus)
+        instead of two disks; other loops the strip's region reaches are closed by disks with
+        it.
 
     Returns
     -------
@@ -146,9 +152,14 @@ def delaunay_patches(
         loop_of[loop] = i
     done = np.zeros(len(loops), dtype=bool)
     n_closed = 0
-    for i in range(len(loops)):
-        if not done[i]:
-            closed = _close_loop(mesh, region, loops, loop_of, done, i)
+    if pairs is None:
+        tasks = [(i, None) for i in range(len(loops))]
+    else:  # the pairs' loops by their first vertex; other loops only close along with them
+        tasks = [(int(loop_of[a[0]]), int(loop_of[b[0]])) for a, b in pairs]
+        tasks = [(i, j) for i, j in tasks if min(i, j) >= 0 and i != j]
+    for i, j in tasks:
+        if not done[i] and (j is None or not done[j]):
+            closed = _close_loop(mesh, region, loops, loop_of, done, i, joined=j)
             done[closed] = True
             n_closed += len(closed)
     logger.info("delaunay_patches: %d of %d loops closed (%d faces peeled, %d added)", n_closed,
@@ -312,11 +323,17 @@ class _Tetrahedra:
         return facet[is_cut]
 
 
-def _close_loop(mesh: _Mesh, region: _Tetrahedra, loops, loop_of, done, i) -> list[int]:
-    """Try to close loop i (and the loops its region reaches); return the loops closed."""
+def _close_loop(mesh: _Mesh, region: _Tetrahedra, loops, loop_of, done, i,
+                joined: int | None = None) -> list[int]:
+    """Try to close loop i (and the loops its region reaches); return the loops closed.
+
+    With `joined`, loops i and `joined` are to be joined by one strip (an annulus), not capped.
+    """
     n, points = mesh.n, mesh.points
-    loop = loops[i]
-    scale = float(np.linalg.norm(points[loop] - points[np.roll(loop, 1)], axis=1).mean())
+    rings = [loops[i]] if joined is None else [loops[i], loops[joined]]
+    loop = np.concatenate(rings)
+    scale = float(np.mean(np.concatenate(
+        [np.linalg.norm(points[r] - points[np.roll(r, 1)], axis=1) for r in rings])))
     peeled = np.zeros(n, dtype=bool)  # vertices whose faces are rebuilt
     peeled[loop] = True
     for attempt in range(_ROUNDS):
@@ -345,7 +362,8 @@ def _close_loop(mesh: _Mesh, region: _Tetrahedra, loops, loop_of, done, i) -> li
                          i, attempt, len(patch), len(stray))
             peeled[stray] = True
             continue
-        trouble = _check(mesh, region, dropped, patch, [loops[j] for j in touched])
+        trouble = _check(mesh, region, dropped, patch, [loops[j] for j in touched],
+                         strips=0 if joined is None else 1)
         if trouble is None:
             mesh.replace(dropped, patch)
             logger.debug("delaunay_patches: loops %s closed after %d peels", touched, attempt)
@@ -365,11 +383,11 @@ def _close_loop(mesh: _Mesh, region: _Tetrahedra, loops, loop_of, done, i) -> li
 
 
 def _check(mesh: _Mesh, region: _Tetrahedra, dropped: np.ndarray, patch: np.ndarray,
-           closing: list) -> np.ndarray | None:
+           closing: list, strips: int = 0) -> np.ndarray | None:
     """Check that replacing faces `dropped` by `patch` closes just the loops `closing`.
 
     None when it does, keeps the mesh an oriented manifold, raises its Euler characteristic by
-    one per loop, leaves out no sample the stray step would not put back (farther than its
+    one per loop less two per strip (`strips` pairs of the loops joined by an annulus), leaves out no sample the stray step would not put back (farther than its
     spacing from the patch) and crosses nothing; else the vertices where it fails (possibly
     none).
     """
@@ -412,9 +430,9 @@ def _check(mesh: _Mesh, region: _Tetrahedra, dropped: np.ndarray, patch: np.ndar
         logger.debug("delaunay_patches: check: %d boundary edges left, %d expected",
                      len(boundary(after)), len(expected))
         return np.empty(0, dtype=np.int64)
-    if euler(after) - euler(before) != len(closing):
-        logger.debug("delaunay_patches: check: Euler characteristic up by %d for %d loops",
-                     euler(after) - euler(before), len(closing))
+    if euler(after) - euler(before) != len(closing) - 2 * strips:
+        logger.debug("delaunay_patches: check: Euler characteristic up by %d for %d loops, "
+                     "%d strips", euler(after) - euler(before), len(closing), strips)
         return np.empty(0, dtype=np.int64)
     lost = np.setdiff1d(np.unique(before), after)
     if len(lost):  # a sample the patch leaves out must be one the stray step puts back

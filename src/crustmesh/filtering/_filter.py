@@ -116,6 +116,7 @@ from .._validation import as_faces, as_points
 from ..delaunay import require_native
 from ..errors import InputError
 from ._delaunay_patches import delaunay_patches
+from ._facing_loops import join_facing_loops
 from ._handles import remove_small_handles
 from ._nesting import orient_components
 from ._strays import merge_stray_pieces
@@ -176,6 +177,10 @@ class FilterResult:
     n_handles_removed : int
         Handles a few sample spacings wide cut out and closed with Delaunay faces
         (`remove_small_handles`); the new faces are in `n_faces_filled`.
+    n_loops_joined : int
+        Boundary loops joined in pairs by a strip of Delaunay faces (`join_facing_loops`: two
+        loops facing each other across a gap, as at a concave junction), counted in
+        `n_holes_filled` too; their faces are in `n_faces_filled`.
     timings : dict of str to float
         Wall-clock seconds per step.
     """
@@ -192,6 +197,7 @@ class FilterResult:
     n_inner_shells: int = 0
     n_holes_delaunay: int = 0
     n_handles_removed: int = 0
+    n_loops_joined: int = 0
     timings: dict[str, float] = field(default_factory=dict)
 
     def __repr__(self) -> str:
@@ -352,14 +358,27 @@ def filter_crust(
     # 9. the loops still open: Delaunay patches (peeling around them where needed).
     n_holes_delaunay = 0
     n_handles_removed = 0
+    n_loops_joined = 0
     if fill_holes and max_hole_edges >= 3 and out["n_boundary_edges"] > 0:
+        # 8a. Two loops facing each other across a gap (a concave junction): one strip.
+        t0 = time.perf_counter()
+        face_cost = cost[kept]
+        strips = join_facing_loops(pts, oriented, tri, max_edges=int(max_delaunay_edges))
+        if strips.n_loops:  # the strips' faces are checked: the cleanup keeps them first
+            face_cost = np.concatenate([face_cost[strips.keep], np.zeros(len(strips.faces))])
+            oriented, source, removed["peeled"] = _swap_faces(oriented, source, strips.keep,
+                                                              strips.faces)
+            n_loops_joined = strips.n_loops
+            n_holes_filled += strips.n_loops
+            n_faces_filled += len(strips.faces)
+        timings["facing_loops"] = time.perf_counter() - t0
         t0 = time.perf_counter()
         patch, _, n_loops_filled = native.fill_holes(pts, oriented, int(max_hole_edges))
         patch = np.asarray(patch)
         if len(patch):
             both = np.concatenate([oriented, patch])
             worst = float(cost.max()) + 1.0 if len(cost) else 1.0
-            both_cost = np.concatenate([cost[kept], np.full(len(patch), worst)])
+            both_cost = np.concatenate([face_cost, np.full(len(patch), worst)])
             again = native.cleanup_faces(pts, both, np.ascontiguousarray(both_cost))
             state2 = np.asarray(again["state"])
             lost = state2[: len(oriented)]
@@ -369,13 +388,14 @@ def filter_crust(
             oriented = _apply_flip(both[keep2], np.asarray(again["flip"])[keep2])
             source = np.concatenate([source, np.full(len(patch), -1)])[keep2]
             n_holes_filled += int(n_loops_filled)
-            n_faces_filled += int((keep2 >= len(kept)).sum())
+            n_faces_filled += int((keep2 >= len(face_cost)).sum())
         timings["hole_filling"] = time.perf_counter() - t0
         t0 = time.perf_counter()
         closing = delaunay_patches(pts, oriented, tri, max_edges=int(max_delaunay_edges))
         if closing.n_loops:
-            oriented, source, removed["peeled"] = _swap_faces(oriented, source, closing.keep,
-                                                              closing.faces)
+            oriented, source, n_peeled = _swap_faces(oriented, source, closing.keep,
+                                                     closing.faces)
+            removed["peeled"] += n_peeled
             n_holes_delaunay = closing.n_loops
             n_holes_filled += closing.n_loops
             n_faces_filled += len(closing.faces)
@@ -428,6 +448,7 @@ def filter_crust(
         n_inner_shells=n_inner_shells,
         n_holes_delaunay=n_holes_delaunay,
         n_handles_removed=n_handles_removed,
+        n_loops_joined=n_loops_joined,
         timings=timings,
     )
 
