@@ -145,17 +145,9 @@ def test_real_mesh_watertight_and_close(shared_file, name):
                 "density needs; neither minimum-area nor Delaunay patches close them",
             )],
         ),
-        pytest.param(
-            "block.mat",
-            marks=pytest.mark.xfail(
-                strict=True,
-                raises=AssertionError,
-                reason="measured: watertight (the Delaunay patches close the 88-edge loop "
-                "along the block's sharp edges) but two components: the base (686 faces, "
-                "z -19 to -10) and the top part (3580 faces, genus 3, as the power crust also "
-                "finds) come out as two closed shells touching at z = -10",
-            ),
-        ),
+        # Measured before the facing-loop step: two closed shells back to back at z = -10 (the
+        # bottom column's open end and the slab's opening each capped by its own patch).
+        "block.mat",
     ],
 )
 def test_mycrust_samples_watertight(shared_file, name):

@@ -387,9 +387,9 @@ def _check(mesh: _Mesh, region: _Tetrahedra, dropped: np.ndarray, patch: np.ndar
     """Check that replacing faces `dropped` by `patch` closes just the loops `closing`.
 
     None when it does, keeps the mesh an oriented manifold, raises its Euler characteristic by
-    one per loop less two per strip (`strips` pairs of the loops joined by an annulus), leaves out no sample the stray step would not put back (farther than its
-    spacing from the patch) and crosses nothing; else the vertices where it fails (possibly
-    none).
+    one per loop less two per strip (`strips` pairs of the loops joined by an annulus), leaves
+    out no sample the stray step would not put back (farther than its spacing from the patch)
+    and crosses nothing; else the vertices where it fails (possibly none).
     """
     n = mesh.n
     if not len(patch):

@@ -85,7 +85,8 @@ def facing_loop_pairs(points: np.ndarray, faces: np.ndarray,
             if j < i or component[loops[j][0]] == component[lp[0]]:
                 continue
             scale = float(np.concatenate([lengths[i], lengths[j]]).mean())
-            gap = max(trees[j].query(points[lp])[0].max(), trees[i].query(points[loops[j]])[0].max())
+            gap = max(trees[j].query(points[lp])[0].max(),
+                      trees[i].query(points[loops[j]])[0].max())
             if gap <= REACH * scale:
                 for a, b in ((i, j), (j, i)):
                     if a not in best or gap / scale < best[a][0]:
@@ -115,12 +116,13 @@ def join_facing_loops(points: np.ndarray, faces: np.ndarray, candidates: np.ndar
     Returns
     -------
     DelaunayPatches
-        `n_loops` counts the loops joined (two per strip).
+        `n_loops` counts the loops closed: two per strip, and the loops its region reached,
+        closed by disks with it.
     """
     pairs = facing_loop_pairs(points, faces, max_edges)
     if not pairs:
         return DelaunayPatches(np.ones(len(faces), dtype=bool), np.empty((0, 3), np.int64), 0, 0)
     joined = delaunay_patches(points, faces, candidates, max_edges=max_edges, pairs=pairs)
-    logger.info("join_facing_loops: %d of %d pairs of facing loops joined", joined.n_loops // 2,
-                len(pairs))
+    logger.info("join_facing_loops: %d pairs of facing loops, %d loops closed with their strips",
+                len(pairs), joined.n_loops)
     return joined

@@ -72,6 +72,14 @@ alternatives and on guaranteeing the output rules, in this order:
    boundary edges; the result stays 1.2-1.35% of the diagonal from the true surface either
    way), cuts the crust of a 20k torus with noise of 0.1% of the diagonal from 2,085 to 255
    boundary edges, and leaves a single range scan open (bun000: its 586-edge outer border).
+   Before the patches, *facing loops* (`join_facing_loops`): at a concave junction (a
+   column standing on a slab) the umbrellas of both walls can leave the corner out all the way
+   round, so the crust is two pieces whose boundary loops face each other a spacing or two
+   apart; two loops of different components, every vertex of each within 3 mean edge lengths
+   of the other, are joined by one strip of Delaunay faces (the minimum cut of step 9, taken
+   only as an annulus: nothing crossing, no boundary added). Measured: block.mat's bottom
+   column (loops of 56 and 53 edges) had come out as its own closed shell, each loop capped by
+   its minimum-area patch, two shells back to back at z = -10.
 9. **Delaunay patches** (`delaunay_patches`), with `fill_holes`: each loop still open, of at most
    `max_delaunay_edges` edges is closed by faces of the samples' Delaunay triangulation chosen
    by a minimum cut between the tetrahedra the oriented mesh puts inside and outside (Tight
@@ -178,9 +186,10 @@ class FilterResult:
         Handles a few sample spacings wide cut out and closed with Delaunay faces
         (`remove_small_handles`); the new faces are in `n_faces_filled`.
     n_loops_joined : int
-        Boundary loops joined in pairs by a strip of Delaunay faces (`join_facing_loops`: two
-        loops facing each other across a gap, as at a concave junction), counted in
-        `n_holes_filled` too; their faces are in `n_faces_filled`.
+        Boundary loops closed by `join_facing_loops`: pairs of loops facing each other across a
+        gap (as at a concave junction) joined by a strip of Delaunay faces, and the loops the
+        strip's region reached, closed with it; counted in `n_holes_filled` too, their faces in
+        `n_faces_filled`.
     timings : dict of str to float
         Wall-clock seconds per step.
     """

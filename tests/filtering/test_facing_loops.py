@@ -1,0 +1,141 @@
+"""join_facing_loops: two boundary loops facing each other across a concave junction are joined
+by one strip (one closed shell, not two back to back); shapes made of boxes (a column on a
+slab, a plus-shaped profile, a frame) come out whole and of their true genus."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import crustmesh
+from crustmesh.filtering._facing_loops import facing_loop_pairs, join_facing_loops
+from crustmesh.filtering._strays import merge_stray_pieces
+from crustmesh.quality import mesh_topology, sample_surface
+
+from ._checks import assert_output_rules, signed_volume
+
+pytestmark = pytest.mark.usefixtures("native")
+
+
+def box_union(boxes):
+    """Closed outward mesh (V, 3), (F, 3) of a union of axis-aligned boxes [(lo, hi), ...]:
+    the faces between the cells of the boxes' coordinate grid that are inside and outside."""
+    boxes = np.asarray(boxes, dtype=float)
+    axes = [np.unique(boxes[:, :, k]) for k in range(3)]
+    mid = np.meshgrid(*[(a[:-1] + a[1:]) / 2 for a in axes], indexing="ij")
+    inside = np.zeros(mid[0].shape, dtype=bool)
+    for lo, hi in boxes:
+        inside |= np.all([(m > lo[k]) & (m < hi[k]) for k, m in enumerate(mid)], axis=0)
+    padded = np.pad(inside, 1)
+    index, vertices, faces = {}, [], []
+
+    def vertex(corner):
+        key = tuple(int(c) for c in corner)
+        if key not in index:
+            index[key] = len(vertices)
+            vertices.append([axes[k][key[k]] for k in range(3)])
+        return index[key]
+
+    unit = np.eye(3, dtype=int)
+    for cell in np.argwhere(inside):
+        for d in range(3):
+            u, v = unit[(d + 1) % 3], unit[(d + 2) % 3]
+            for side in (1, -1):
+                if padded[tuple(cell + 1 + side * unit[d])]:
+                    continue
+                base = cell + (unit[d] if side > 0 else 0)
+                quad = [vertex(base), vertex(base + u), vertex(base + u + v), vertex(base + v)]
+                if side < 0:
+                    quad = quad[::-1]
+                faces += [quad[:3], [quad[0], quad[2], quad[3]]]
+    return np.array(vertices), np.array(faces, dtype=np.int64)
+
+
+# name: (boxes, genus); a slab with a column on it, one with a column above and a narrower one
+# below (block.mat's layout), a plus-shaped and a T-shaped profile, a square frame, an
+# arch standing on a slab.
+SHAPES = {
+    "column_slab": ([[(0, 0, 0), (2, 2, 0.5)], [(0.6, 0.6, 0.5), (1.4, 1.4, 1.2)]], 0),
+    "two_columns": ([[(0, 0, 0), (2, 2, 0.6)], [(0.5, 0.5, 0.6), (1.5, 1.5, 1.3)],
+                     [(0.7, 0.5, -0.7), (1.5, 1.3, 0)]], 0),
+    "plus": ([[(0, 0.8, 0), (2.4, 1.6, 0.6)], [(0.8, 0, 0), (1.6, 2.4, 0.6)]], 0),
+    "tee": ([[(0, 1.4, 0), (2, 2, 0.8)], [(0.7, 0, 0), (1.3, 1.4, 0.8)]], 0),
+    "frame": ([[(0, 0, 0), (2, 0.5, 0.5)], [(0, 1.5, 0), (2, 2, 0.5)],
+               [(0, 0, 0), (0.5, 2, 0.5)], [(1.5, 0, 0), (2, 2, 0.5)]], 1),
+    "arch": ([[(0, 0, 0), (3, 1, 0.4)], [(0.3, 0.2, 0.4), (0.9, 0.8, 1.2)],
+              [(2.1, 0.2, 0.4), (2.7, 0.8, 1.2)], [(0.3, 0.2, 1.2), (2.7, 0.8, 1.6)]], 1),
+}
+
+
+def test_box_union_is_a_closed_solid():
+    # The oracle itself: watertight, the true genus, the union's volume.
+    vertices, faces = box_union(SHAPES["frame"][0])
+    topo = mesh_topology(faces, len(vertices))
+    assert topo.is_watertight and topo.genus == 1
+    assert signed_volume(vertices, faces) == pytest.approx(4 * 0.5 - 1 * 0.5)
+
+
+@pytest.mark.parametrize("name", sorted(SHAPES))
+@pytest.mark.parametrize("n", [3000, 12000])
+def test_box_shapes_whole_and_of_their_genus(name, n):
+    boxes, genus = SHAPES[name]
+    vertices, faces = box_union(boxes)
+    points, _ = sample_surface(vertices, faces, n, rng=np.random.default_rng(n))
+    mesh = crustmesh.reconstruct(points)
+    topo = assert_output_rules(mesh.vertices, mesh.faces)
+    assert topo.is_watertight, topo.n_boundary_edges
+    assert topo.n_components == 1
+    assert topo.genus == genus
+    # Measured: 0-4 samples of 3,000-12,000 in no face, next to the sharp edges, as on the
+    # benchmark's sharp shapes (with or without the facing-loop step).
+    assert len(mesh.vertices) - topo.n_vertices_used <= 0.002 * n
+    assert signed_volume(mesh.vertices, mesh.faces) > 0
+
+
+def _cut_junction(seed):
+    """A column on a slab, reconstructed, with the faces that join the column's walls (z > 0.5)
+    to the slab taken out: two pieces whose loops face each other a spacing apart."""
+    vertices, faces = box_union(SHAPES["column_slab"][0])
+    points, _ = sample_surface(vertices, faces, 4000, rng=np.random.default_rng(seed))
+    mesh = crustmesh.reconstruct(points, "crust")
+    up = mesh.vertices[:, 2] > 0.5 + 1e-9
+    across = up[mesh.faces].any(axis=1) & ~up[mesh.faces].all(axis=1)
+    return mesh.vertices, mesh.faces[~across], mesh.faces
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_facing_loops_across_a_junction_joined_by_one_strip(seed):
+    points, faces, candidates = _cut_junction(seed)
+    cut = mesh_topology(faces, len(points))
+    assert cut.n_components == 2 and cut.n_boundary_loops == 2
+    pairs = facing_loop_pairs(points, faces, 200)
+    assert len(pairs) == 1
+    joined = join_facing_loops(points, faces, candidates, max_edges=200)
+    assert joined.n_loops == 2
+    result = np.concatenate([faces[joined.keep], joined.faces])
+    strays = merge_stray_pieces(points, result)  # puts back the samples the strip left out
+    result = strays.faces(result)
+    topo = assert_output_rules(points, result)
+    assert topo.is_watertight and topo.n_components == 1 and topo.genus == 0
+    # every sample of the uncut mesh is a vertex again
+    assert topo.n_vertices_used == mesh_topology(candidates, len(points)).n_vertices_used
+    assert signed_volume(points, result) > 0
+
+
+def test_loops_of_one_component_are_not_paired():
+    # An arch on a slab with the junction of one leg cut: its two loops face each other as at
+    # the column above, but the arch still holds the leg to the slab (a strip would make a
+    # handle, which this step does not decide); with both legs cut, both pairs are found.
+    vertices, faces = box_union(SHAPES["arch"][0])
+    points, _ = sample_surface(vertices, faces, 6000, rng=np.random.default_rng(5))
+    mesh = crustmesh.reconstruct(points, "crust")
+    points, faces = mesh.vertices, mesh.faces
+    up = points[faces, 2] > 0.4 + 1e-9
+    across = up.any(axis=1) & ~up.all(axis=1)
+    left = (points[faces, 0] < 1.5).all(axis=1)
+    one_cut, two_cuts = faces[~(across & left)], faces[~across]
+    one, two = mesh_topology(one_cut, len(points)), mesh_topology(two_cuts, len(points))
+    assert (one.n_components, one.n_boundary_loops) == (1, 2)
+    assert (two.n_components, two.n_boundary_loops) == (2, 4)
+    assert facing_loop_pairs(points, one_cut, 200) == []
+    assert len(facing_loop_pairs(points, two_cuts, 200)) == 2
