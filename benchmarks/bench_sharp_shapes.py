@@ -3,7 +3,9 @@
 Uniform random samples of a unit cube, a cylinder (radius 0.5, height 1), a thin box
 (1 x 1 x 0.05), a thin disk (radius 0.5, height 0.03), boxes of other aspect ratios (a 2 x 1 x
 0.3 slab, a 3 x 0.5 x 0.5 bar), right prisms over triangles with acute angles of 30, 45 and 60
-degrees, an L-shaped block (a concave edge) and a cone (an apex). For each shape, point count
+degrees, an L-shaped block (a concave edge), a cone (an apex), and unions of boxes with concave
+junctions: a column on a slab, a slab with a column above and a narrower one below (block.mat's
+layout), a plus-shaped and a T-shaped profile. For each shape, point count
 and seed the raw crust is filtered with ``max_delaunay_edges=0`` (no Delaunay patches, so no
 handle repair either) and by default, and the samples go through the default path
 (`crustmesh.reconstruct`). A run succeeds when the mesh is watertight, in one component and of
@@ -70,6 +72,40 @@ def revolved(profile, segments=128):
     return np.array(vertices), np.array(faces)
 
 
+def box_union(boxes):
+    """Closed outward mesh of a union of axis-aligned boxes [(lo, hi), ...]: the faces between
+    the cells of the boxes' coordinate grid that are inside and outside."""
+    boxes = np.asarray(boxes, dtype=float)
+    axes = [np.unique(boxes[:, :, k]) for k in range(3)]
+    mid = np.meshgrid(*[(a[:-1] + a[1:]) / 2 for a in axes], indexing="ij")
+    inside = np.zeros(mid[0].shape, dtype=bool)
+    for lo, hi in boxes:
+        inside |= np.all([(m > lo[k]) & (m < hi[k]) for k, m in enumerate(mid)], axis=0)
+    padded = np.pad(inside, 1)
+    index, vertices, faces = {}, [], []
+
+    def vertex(corner):
+        key = tuple(int(c) for c in corner)
+        if key not in index:
+            index[key] = len(vertices)
+            vertices.append([axes[k][key[k]] for k in range(3)])
+        return index[key]
+
+    unit = np.eye(3, dtype=int)
+    for cell in np.argwhere(inside):
+        for d in range(3):
+            u, v = unit[(d + 1) % 3], unit[(d + 2) % 3]
+            for side in (1, -1):
+                if padded[tuple(cell + 1 + side * unit[d])]:
+                    continue
+                base = cell + (unit[d] if side > 0 else 0)
+                quad = [vertex(base), vertex(base + u), vertex(base + u + v), vertex(base + v)]
+                if side < 0:
+                    quad = quad[::-1]
+                faces += [quad[:3], [quad[0], quad[2], quad[3]]]
+    return np.array(vertices), np.array(faces, dtype=np.int64)
+
+
 def box(size):
     return prism([(0, 0), (size[0], 0), (size[0], size[1]), (0, size[1])], size[2])
 
@@ -91,6 +127,12 @@ SHAPES = {
     "tri60": lambda: prism([(0, 0), (1, 0), (0.5, np.sqrt(3) / 2)], 0.4),
     "lblock": lambda: prism([(0, 0), (2, 0), (2, 1), (1, 1), (1, 2), (0, 2)], 0.7, fan=3),
     "cone": lambda: revolved([(0, 0), (0.5, 0), (0, 1)]),
+    "column_slab": lambda: box_union([[(0, 0, 0), (2, 2, 0.5)],
+                                      [(0.6, 0.6, 0.5), (1.4, 1.4, 1.2)]]),
+    "two_columns": lambda: box_union([[(0, 0, 0), (2, 2, 0.6)], [(0.5, 0.5, 0.6), (1.5, 1.5, 1.3)],
+                                      [(0.7, 0.5, -0.7), (1.5, 1.3, 0)]]),
+    "plus": lambda: box_union([[(0, 0.8, 0), (2.4, 1.6, 0.6)], [(0.8, 0, 0), (1.6, 2.4, 0.6)]]),
+    "tee": lambda: box_union([[(0, 1.4, 0), (2, 2, 0.8)], [(0.7, 0, 0), (1.3, 1.4, 0.8)]]),
 }
 VARIANTS = ("without", "with", "reconstruct")
 
