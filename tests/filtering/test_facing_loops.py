@@ -139,3 +139,22 @@ def test_loops_of_one_component_are_not_paired():
     assert (two.n_components, two.n_boundary_loops) == (2, 4)
     assert facing_loop_pairs(points, one_cut, 200) == []
     assert len(facing_loop_pairs(points, two_cuts, 200)) == 2
+
+
+def test_block_bottom_column_joined_to_the_slab(shared_file):
+    # block.mat: the bottom column's open end and the slab's opening around it (loops of 56 and
+    # 53 edges) face each other; joined, the block is one closed shell of genus 3, and every
+    # candidate is still counted once, kept or under the rule that removed it.
+    from crustmesh.filtering import filter_crust
+    from crustmesh.io import read_points
+
+    cloud = read_points(shared_file("block.mat")).points
+    crust = crustmesh.reconstruct(cloud, "crust", filter=None)
+    result = filter_crust(crust.vertices, crust.faces, crust.vertex_data["pole_vector"])
+    assert result.n_loops_joined >= 2
+    topo = assert_output_rules(crust.vertices, result.faces, result.source)
+    assert topo.is_watertight and topo.n_components == 1 and topo.genus == 3
+    assert topo.n_vertices_used == len(crust.vertices)
+    kept = result.source >= 0
+    assert sum(result.removed.values()) + kept.sum() == len(crust.faces)
+    assert len(np.unique(result.source[kept])) == kept.sum()

@@ -390,7 +390,7 @@ def filter_crust(
             both_cost = np.concatenate([face_cost, np.full(len(patch), worst)])
             again = native.cleanup_faces(pts, both, np.ascontiguousarray(both_cost))
             state2 = np.asarray(again["state"])
-            lost = state2[: len(oriented)]
+            lost = state2[: len(oriented)][source >= 0]  # candidates only, not strips
             for code in np.unique(lost[lost != 0]):
                 removed[RULES[code]] += int((lost == code).sum())
             keep2 = np.flatnonzero(state2 == 0)
