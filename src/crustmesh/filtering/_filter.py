@@ -72,6 +72,14 @@ alternatives and on guaranteeing the output rules, in this order:
    boundary edges; the result stays 1.2-1.35% of the diagonal from the true surface either
    way), cuts the crust of a 20k torus with noise of 0.1% of the diagonal from 2,085 to 255
    boundary edges, and leaves a single range scan open (bun000: its 586-edge outer border).
+   Before the patches, *facing loops* (`join_facing_loops`): at a concave junction (a
+   column standing on a slab) the umbrellas of both walls can leave the corner out all the way
+   round, so the crust is two pieces whose boundary loops face each other a spacing or two
+   apart; two loops of different components, every vertex of each within 3 mean edge lengths
+   of the other, are joined by one strip of Delaunay faces (the minimum cut of step 9, taken
+   only as an annulus: nothing crossing, no boundary added). Measured: block.mat's bottom
+   column (loops of 56 and 53 edges) had come out as its own closed shell, each loop capped by
+   its minimum-area patch, two shells back to back at z = -10.
 9. **Delaunay patches** (`delaunay_patches`), with `fill_holes`: each loop still open, of at most
    `max_delaunay_edges` edges is closed by faces of the samples' Delaunay triangulation chosen
    by a minimum cut between the tetrahedra the oriented mesh puts inside and outside (Tight
@@ -116,6 +124,7 @@ from .._validation import as_faces, as_points
 from ..delaunay import require_native
 from ..errors import InputError
 from ._delaunay_patches import delaunay_patches
+from ._facing_loops import join_facing_loops
 from ._handles import remove_small_handles
 from ._nesting import orient_components
 from ._strays import merge_stray_pieces
@@ -176,6 +185,11 @@ class FilterResult:
     n_handles_removed : int
         Handles a few sample spacings wide cut out and closed with Delaunay faces
         (`remove_small_handles`); the new faces are in `n_faces_filled`.
+    n_loops_joined : int
+        Boundary loops closed by `join_facing_loops`: pairs of loops facing each other across a
+        gap (as at a concave junction) joined by a strip of Delaunay faces, and the loops the
+        strip's region reached, closed with it; counted in `n_holes_filled` too, their faces in
+        `n_faces_filled`.
     timings : dict of str to float
         Wall-clock seconds per step.
     """
@@ -192,6 +206,7 @@ class FilterResult:
     n_inner_shells: int = 0
     n_holes_delaunay: int = 0
     n_handles_removed: int = 0
+    n_loops_joined: int = 0
     timings: dict[str, float] = field(default_factory=dict)
 
     def __repr__(self) -> str:
@@ -352,30 +367,44 @@ def filter_crust(
     # 9. the loops still open: Delaunay patches (peeling around them where needed).
     n_holes_delaunay = 0
     n_handles_removed = 0
+    n_loops_joined = 0
     if fill_holes and max_hole_edges >= 3 and out["n_boundary_edges"] > 0:
+        # 8a. Two loops facing each other across a gap (a concave junction): one strip.
+        t0 = time.perf_counter()
+        face_cost = cost[kept]
+        strips = join_facing_loops(pts, oriented, tri, max_edges=int(max_delaunay_edges))
+        if strips.n_loops:  # the strips' faces are checked: the cleanup keeps them first
+            face_cost = np.concatenate([face_cost[strips.keep], np.zeros(len(strips.faces))])
+            oriented, source, removed["peeled"] = _swap_faces(oriented, source, strips.keep,
+                                                              strips.faces)
+            n_loops_joined = strips.n_loops
+            n_holes_filled += strips.n_loops
+            n_faces_filled += len(strips.faces)
+        timings["facing_loops"] = time.perf_counter() - t0
         t0 = time.perf_counter()
         patch, _, n_loops_filled = native.fill_holes(pts, oriented, int(max_hole_edges))
         patch = np.asarray(patch)
         if len(patch):
             both = np.concatenate([oriented, patch])
             worst = float(cost.max()) + 1.0 if len(cost) else 1.0
-            both_cost = np.concatenate([cost[kept], np.full(len(patch), worst)])
+            both_cost = np.concatenate([face_cost, np.full(len(patch), worst)])
             again = native.cleanup_faces(pts, both, np.ascontiguousarray(both_cost))
             state2 = np.asarray(again["state"])
-            lost = state2[: len(oriented)]
+            lost = state2[: len(oriented)][source >= 0]  # candidates only, not strips
             for code in np.unique(lost[lost != 0]):
                 removed[RULES[code]] += int((lost == code).sum())
             keep2 = np.flatnonzero(state2 == 0)
             oriented = _apply_flip(both[keep2], np.asarray(again["flip"])[keep2])
             source = np.concatenate([source, np.full(len(patch), -1)])[keep2]
             n_holes_filled += int(n_loops_filled)
-            n_faces_filled += int((keep2 >= len(kept)).sum())
+            n_faces_filled += int((keep2 >= len(face_cost)).sum())
         timings["hole_filling"] = time.perf_counter() - t0
         t0 = time.perf_counter()
         closing = delaunay_patches(pts, oriented, tri, max_edges=int(max_delaunay_edges))
         if closing.n_loops:
-            oriented, source, removed["peeled"] = _swap_faces(oriented, source, closing.keep,
-                                                              closing.faces)
+            oriented, source, n_peeled = _swap_faces(oriented, source, closing.keep,
+                                                     closing.faces)
+            removed["peeled"] += n_peeled
             n_holes_delaunay = closing.n_loops
             n_holes_filled += closing.n_loops
             n_faces_filled += len(closing.faces)
@@ -428,6 +457,7 @@ def filter_crust(
         n_inner_shells=n_inner_shells,
         n_holes_delaunay=n_holes_delaunay,
         n_handles_removed=n_handles_removed,
+        n_loops_joined=n_loops_joined,
         timings=timings,
     )
 
