@@ -164,6 +164,12 @@ struct HoleFill {
 HoleFill fill_holes(const double* points, std::size_t n_vertices, const Index* faces,
                     std::size_t n_faces, std::size_t max_edges);
 
+// Whether triangles a and b (vertex indices into row-major (n, 3) points, neither with collinear
+// corners) intersect beyond what their shared vertices explain, as
+// Polygon_mesh_processing::self_intersections decides (exact predicates).
+bool faces_cross(const double* points, const std::array<Index, 3>& a,
+                 const std::array<Index, 3>& b);
+
 // For each query triangle (none with collinear corners), 1 when it crosses one of the faces
 // (exact predicates, CGAL's notion of a self-intersection: a shared edge or vertex alone is none).
 std::vector<std::uint8_t> crossing_faces(const double* points, const Index* faces,

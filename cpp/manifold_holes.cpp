@@ -45,8 +45,8 @@ using Tree = CGAL::AABB_tree<
 
 Point point(const double* p, Index v) { return Point(p[3 * v], p[3 * v + 1], p[3 * v + 2]); }
 
-// Whether triangles a and b (vertex indices, neither with collinear corners) intersect beyond
-// what their shared vertices explain, as Polygon_mesh_processing::self_intersections decides.
+}  // namespace
+
 bool faces_cross(const double* p, const std::array<Index, 3>& a, const std::array<Index, 3>& b) {
   int shared = 0, ia = -1, ib = -1;  // ia, ib: a corner of a and of b that is shared
   for (int i = 0; i < 3; ++i) {
@@ -81,6 +81,8 @@ bool faces_cross(const double* p, const std::array<Index, 3>& a, const std::arra
   }
   return CGAL::do_intersect(ta, tb);
 }
+
+namespace {
 
 // The mesh's faces in an AABB tree, built on first use (most calls find no loop to fill).
 class CrossingTest {
