@@ -4,7 +4,7 @@ At a sharp crease the crust's triangles can be chords: an edge joins samples on 
 of the crease and the surface cuts the corner. Flipping the interior edge (a, b) of the faces
 (a, b, c), (b, a, d) to (c, d) changes the dihedral angles at that edge and at the four sides
 of the quad only; the pass takes a flip when it lowers the total absolute mean curvature, the
-sum over edges of length x |dihedral angle| (Dyn, Hormann, Kim & Levin 2001), by more than a
+sum over edges of length x absolute dihedral angle (Dyn, Hormann, Kim & Levin 2001), by more than a
 bend of `min_turn_deg` along the flipped edge would, best gain first, until no flip passes.
 A flip is refused when the edge (c, d) is in the mesh already, when a new face's smallest
 angle falls below ``min(min_angle_deg, the old faces' smallest angle)``, or when a new face
@@ -88,9 +88,9 @@ def recover_creases(
         face with collinear corners: `filter_crust`'s output, for example.
     min_turn_deg : float
         A flip of the edge (a, b) must lower the total absolute mean curvature (the sum over
-        edges of length x |dihedral angle in radians|) by more than
-        ``radians(min_turn_deg) * |ab|``; degrees, in (0, 180). Default: about 1.15 (0.02
-        radians; see the module notes for the measurements).
+        edges of length x absolute dihedral angle in radians) by more than
+        ``radians(min_turn_deg) * length(a, b)``; degrees, in (0, 180). Default: about 1.15
+        (0.02 radians; see the module notes for the measurements).
     min_angle_deg : float
         The new faces' smallest angle must reach ``min(min_angle_deg, the smallest angle of the
         two faces they replace)``; degrees in [0, 60). Default: 1.
