@@ -1,15 +1,27 @@
-"""The command line starts fast: importing it loads none of the heavy optional modules."""
+"""The command line starts fast: building its parser loads none of the heavy modules."""
 
 import subprocess
 import sys
 
 
-def test_cli_import_leaves_heavy_modules_unloaded():
-    # scipy.spatial alone cost 0.25 s of the CLI's start (python -X importtime), matplotlib more;
-    # they are imported where they are used.
-    # importlib.metadata (for __version__) was a sixth of it; it loads when the version is asked.
-    code = ("import sys, crustmesh.cli; "
-            "heavy = ('scipy.spatial', 'matplotlib', 'laspy', 'importlib.metadata'); "
+def test_cli_parser_leaves_heavy_modules_unloaded():
+    # NumPy's import alone is most of a 0.3 s budget; scipy.spatial cost 0.25 s more (python -X
+    # importtime), matplotlib more, importlib.metadata (for the version) 0.3 s with this venv.
+    # They load where they are used, so `crustmesh --help` and `--version` need none of them.
+    code = ("import sys; from crustmesh.cli._main import build_parser; build_parser(); "
+            "import crustmesh; crustmesh.__version__; "
+            "heavy = ('numpy', 'scipy', 'matplotlib', 'laspy', 'importlib.metadata', "
+            "'crustmesh._native'); "
             "print(sorted(m for m in heavy if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]", out.stdout
+
+
+def test_public_names_load_on_first_use():
+    code = ("import sys, crustmesh; before = 'crustmesh.methods' in sys.modules; "
+            "from crustmesh import reconstruct, Mesh, io; "
+            "print(before, reconstruct.__module__, Mesh.__name__, io.__name__, "
+            "sorted(set(crustmesh.__all__) ^ set(crustmesh._SOURCES))); "
+            "exec('from crustmesh import *')")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["False", "crustmesh.methods._api", "Mesh", "crustmesh.io", "[]"]

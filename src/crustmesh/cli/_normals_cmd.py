@@ -5,7 +5,7 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from ..delaunay import BACKENDS
+from .._choices import BACKENDS
 from ..errors import InputError
 
 #: Point formats whose writer stores a ``"normal"`` entry of ``point_data`` (PLY: nx, ny, nz).

@@ -20,7 +20,7 @@ import os
 import sys
 from pathlib import Path
 
-from ..delaunay import BACKENDS
+from .._choices import BACKENDS
 from ..errors import InputError
 
 REFERENCES = ("seed", "none")

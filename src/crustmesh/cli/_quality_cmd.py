@@ -8,7 +8,6 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
-from ..io import write_text_atomic
 
 _MESH_EXTENSIONS = (".ply", ".obj", ".off", ".stl")
 _SHAPES = ("sphere", "torus", "knot")
@@ -91,7 +90,7 @@ def resolve_reference(spec: str | None) -> Any:
 
 def run(args) -> int:
     """Measure the mesh and print the table (and the JSON when asked)."""
-    from crustmesh.io import check_writable, read_mesh
+    from crustmesh.io import check_writable, read_mesh, write_text_atomic
     from crustmesh.quality import mesh_quality
 
     if args.json and args.json != "-":

@@ -6,10 +6,8 @@ import json
 import time
 from pathlib import Path
 
-from ..delaunay import BACKENDS
+from .._choices import BACKENDS, HOLES, METHODS
 from ..errors import InputError
-from ..io import write_text_atomic
-from ..methods import HOLES, METHODS
 
 
 def register(subparsers) -> None:
@@ -170,7 +168,7 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
     is written with it.
     """
     from .. import reconstruct
-    from ..io import write_mesh
+    from ..io import write_mesh, write_text_atomic
 
     start = time.perf_counter()
     mesh = reconstruct(
