@@ -25,6 +25,7 @@ import argparse
 import numpy as np
 
 import crustmesh
+from crustmesh.datasets import box_union
 from crustmesh.filtering import filter_crust
 from crustmesh.quality import mesh_topology, point_mesh_distance, sample_surface, self_intersections
 
@@ -70,40 +71,6 @@ def revolved(profile, segments=128):
             else:
                 faces += [(low[k], low[j], high[j]), (low[k], high[j], high[k])]
     return np.array(vertices), np.array(faces)
-
-
-def box_union(boxes):
-    """Closed outward mesh of a union of axis-aligned boxes [(lo, hi), ...]: the faces between
-    the cells of the boxes' coordinate grid that are inside and outside."""
-    boxes = np.asarray(boxes, dtype=float)
-    axes = [np.unique(boxes[:, :, k]) for k in range(3)]
-    mid = np.meshgrid(*[(a[:-1] + a[1:]) / 2 for a in axes], indexing="ij")
-    inside = np.zeros(mid[0].shape, dtype=bool)
-    for lo, hi in boxes:
-        inside |= np.all([(m > lo[k]) & (m < hi[k]) for k, m in enumerate(mid)], axis=0)
-    padded = np.pad(inside, 1)
-    index, vertices, faces = {}, [], []
-
-    def vertex(corner):
-        key = tuple(int(c) for c in corner)
-        if key not in index:
-            index[key] = len(vertices)
-            vertices.append([axes[k][key[k]] for k in range(3)])
-        return index[key]
-
-    unit = np.eye(3, dtype=int)
-    for cell in np.argwhere(inside):
-        for d in range(3):
-            u, v = unit[(d + 1) % 3], unit[(d + 2) % 3]
-            for side in (1, -1):
-                if padded[tuple(cell + 1 + side * unit[d])]:
-                    continue
-                base = cell + (unit[d] if side > 0 else 0)
-                quad = [vertex(base), vertex(base + u), vertex(base + u + v), vertex(base + v)]
-                if side < 0:
-                    quad = quad[::-1]
-                faces += [quad[:3], [quad[0], quad[2], quad[3]]]
-    return np.array(vertices), np.array(faces, dtype=np.int64)
 
 
 def box(size):

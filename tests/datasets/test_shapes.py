@@ -2,6 +2,7 @@ import numpy as np
 import pytest
 
 from crustmesh import datasets
+from crustmesh.quality import mesh_topology
 
 
 @pytest.mark.parametrize("make", [datasets.sphere, datasets.torus, datasets.knot])
@@ -61,3 +62,28 @@ def test_invalid_input():
         datasets.Torus(1.0, 2.0)
     with pytest.raises(ValueError, match="shape must be one of"):
         datasets.shape_by_name("cube")
+
+
+@pytest.mark.parametrize(
+    ("boxes", "genus", "volume"),
+    [
+        ([[(0, 0, 0), (2, 1, 1)], [(0, 0, 1), (1, 1, 2)]], 0, 3.0),  # an L
+        ([[(0, 0, 0), (2, 0.5, 0.5)], [(0, 1.5, 0), (2, 2, 0.5)],  # a square frame
+          [(0, 0, 0), (0.5, 2, 0.5)], [(1.5, 0, 0), (2, 2, 0.5)]], 1, 1.5),
+        ([[(0, 0, 0), (1, 1, 1)], [(0.2, 0.2, 0.2), (0.8, 0.8, 3)]], 0, 1.0 + 0.36 * 2),
+    ],
+)
+def test_box_union_is_a_closed_outward_solid(boxes, genus, volume):
+    vertices, faces = datasets.box_union(boxes)
+    topo = mesh_topology(faces, len(vertices))
+    assert topo.is_watertight and topo.is_oriented and topo.n_components == 1
+    assert topo.genus == genus
+    a, b, c = (vertices[faces[:, k]] for k in range(3))
+    assert np.einsum("ij,ij->", a, np.cross(b, c)) / 6 == pytest.approx(volume)
+
+
+@pytest.mark.parametrize("boxes", [[], [[0, 0, 0], [1, 1, 1]], [[(0, 0, 0), (1, 0, 1)]],
+                                   [[(0, 0, 0), (1, np.nan, 1)]]])
+def test_box_union_refuses_bad_boxes(boxes):
+    with pytest.raises(ValueError, match="box"):
+        datasets.box_union(boxes)

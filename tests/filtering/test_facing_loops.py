@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import crustmesh
+from crustmesh.datasets import box_union
 from crustmesh.filtering._facing_loops import facing_loop_pairs, join_facing_loops
 from crustmesh.filtering._strays import merge_stray_pieces
 from crustmesh.quality import mesh_topology, sample_surface
@@ -15,40 +16,6 @@ from crustmesh.quality import mesh_topology, sample_surface
 from ._checks import assert_output_rules, signed_volume
 
 pytestmark = pytest.mark.usefixtures("native")
-
-
-def box_union(boxes):
-    """Closed outward mesh (V, 3), (F, 3) of a union of axis-aligned boxes [(lo, hi), ...]:
-    the faces between the cells of the boxes' coordinate grid that are inside and outside."""
-    boxes = np.asarray(boxes, dtype=float)
-    axes = [np.unique(boxes[:, :, k]) for k in range(3)]
-    mid = np.meshgrid(*[(a[:-1] + a[1:]) / 2 for a in axes], indexing="ij")
-    inside = np.zeros(mid[0].shape, dtype=bool)
-    for lo, hi in boxes:
-        inside |= np.all([(m > lo[k]) & (m < hi[k]) for k, m in enumerate(mid)], axis=0)
-    padded = np.pad(inside, 1)
-    index, vertices, faces = {}, [], []
-
-    def vertex(corner):
-        key = tuple(int(c) for c in corner)
-        if key not in index:
-            index[key] = len(vertices)
-            vertices.append([axes[k][key[k]] for k in range(3)])
-        return index[key]
-
-    unit = np.eye(3, dtype=int)
-    for cell in np.argwhere(inside):
-        for d in range(3):
-            u, v = unit[(d + 1) % 3], unit[(d + 2) % 3]
-            for side in (1, -1):
-                if padded[tuple(cell + 1 + side * unit[d])]:
-                    continue
-                base = cell + (unit[d] if side > 0 else 0)
-                quad = [vertex(base), vertex(base + u), vertex(base + u + v), vertex(base + v)]
-                if side < 0:
-                    quad = quad[::-1]
-                faces += [quad[:3], [quad[0], quad[2], quad[3]]]
-    return np.array(vertices), np.array(faces, dtype=np.int64)
 
 
 # name: (boxes, genus); a slab with a column on it, one with a column above and a narrower one
@@ -65,14 +32,6 @@ SHAPES = {
     "arch": ([[(0, 0, 0), (3, 1, 0.4)], [(0.3, 0.2, 0.4), (0.9, 0.8, 1.2)],
               [(2.1, 0.2, 0.4), (2.7, 0.8, 1.2)], [(0.3, 0.2, 1.2), (2.7, 0.8, 1.6)]], 1),
 }
-
-
-def test_box_union_is_a_closed_solid():
-    # The oracle itself: watertight, the true genus, the union's volume.
-    vertices, faces = box_union(SHAPES["frame"][0])
-    topo = mesh_topology(faces, len(vertices))
-    assert topo.is_watertight and topo.genus == 1
-    assert signed_volume(vertices, faces) == pytest.approx(4 * 0.5 - 1 * 0.5)
 
 
 @pytest.mark.parametrize("name", sorted(SHAPES))

@@ -1,5 +1,6 @@
-"""Built-in analytic shapes with known answers: sphere, torus and trefoil-knot tube."""
+"""Built-in shapes with known answers: sphere, torus and trefoil-knot tube, unions of boxes."""
 
+from ._box_union import box_union
 from ._shapes import (
     SHAPES,
     KnotTube,
@@ -20,6 +21,7 @@ __all__ = [
     "Shape",
     "Sphere",
     "Torus",
+    "box_union",
     "knot",
     "shape_by_name",
     "sphere",

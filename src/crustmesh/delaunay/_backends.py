@@ -11,7 +11,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._choices import BACKENDS
+from .. import _choices
 from .._validation import as_points, check_choice
 from ..errors import BackendUnavailableError, DegenerateInputError
 from ._triangulation import Triangulation
@@ -19,6 +19,8 @@ from ._triangulation import Triangulation
 logger = logging.getLogger(__name__)
 
 Backend = Literal["auto", "cgal", "scipy"]
+#: The values of ``backend=``: "auto" (CGAL when built), "cgal", or SciPy's Qhull.
+BACKENDS = _choices.BACKENDS
 #: What a machine needs to build crustmesh's native module (scripts/setup.sh installs it).
 BUILD_REQUIREMENTS = (
     "a C++17 compiler, CMake and CGAL (Debian/Ubuntu: apt-get install g++ cmake libcgal-dev "

@@ -8,8 +8,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .. import interop
-from .._choices import HOLES, METHODS
+from .. import _choices, interop
 from .._diagnostics import Diagnostics, topology_fields
 from .._memory import check_memory
 from .._mesh import Mesh
@@ -24,6 +23,10 @@ from ._auto import choose
 
 logger = logging.getLogger(__name__)
 
+#: The values of `reconstruct`'s ``method=``.
+METHODS = _choices.METHODS
+#: The values of `reconstruct`'s ``holes=``.
+HOLES = _choices.HOLES
 #: Relative noise (`NoiseEstimate.relative`) above which an open crust gets a warning: the
 #: clean shared data measure at most 0.08 except at sharp edges and on the sparse knot.pts.
 NOISY = 0.2
