@@ -20,7 +20,8 @@ class Diagnostics:
     `denoise_steps` the projection steps applied to the samples first, when asked for;
     `n_candidates` the candidate triangles before filtering (the raw crust, or the cocone's);
     `n_holes_filled` the holes the filter patched, `n_holes_delaunay` those of them closed with
-    faces of the samples' Delaunay triangulation; `n_handles_removed` the handles a few sample
+    faces of the samples' Delaunay triangulation, `n_loops_joined` the boundary loops of them joined
+    in facing pairs by one strip of such faces; `n_handles_removed` the handles a few sample
     spacings wide (spurious, at sharp edges) cut out and closed that way; `n_inner_shells` the
     closed shells facing inward, as inner walls of a hollow solid;
     `n_stray_components` the pieces of a few triangles next to a bigger sheet that were merged
@@ -49,6 +50,7 @@ class Diagnostics:
     removed: dict[str, int] = field(default_factory=dict)
     n_holes_filled: int | None = None
     n_holes_delaunay: int | None = None
+    n_loops_joined: int | None = None
     n_handles_removed: int | None = None
     n_inner_shells: int | None = None
     n_stray_components: int | None = None

@@ -117,3 +117,6 @@ def test_block_bottom_column_joined_to_the_slab(shared_file):
     kept = result.source >= 0
     assert sum(result.removed.values()) + kept.sum() == len(crust.faces)
     assert len(np.unique(result.source[kept])) == kept.sum()
+    mesh = crustmesh.reconstruct(cloud, "crust")
+    assert mesh.diagnostics.n_loops_joined == result.n_loops_joined
+    assert mesh.diagnostics.n_holes_filled >= mesh.diagnostics.n_loops_joined

@@ -234,6 +234,11 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
                                                                   else "")
             lines.append(f"openings   {len(d.openings)} ({shown} edges)"
                          + (", kept as asked" if args.holes == "keep" else ""))
+        if d.n_holes_filled or d.n_handles_removed:
+            lines.append(f"repaired   {d.n_holes_filled or 0} hole(s) filled "
+                         f"({d.n_holes_delaunay or 0} with Delaunay faces, "
+                         f"{d.n_loops_joined or 0} joined in facing pairs), "
+                         f"{d.n_handles_removed or 0} spurious handle(s) cut")
         if d.n_stray_components or d.n_samples_inserted:
             lines.append(f"strays     {d.n_stray_components or 0} small piece(s) merged into the "
                          f"sheet, {d.n_samples_inserted or 0} skipped sample(s) inserted")

@@ -363,6 +363,7 @@ def finish_surface(
             "removed": {k: v for k, v in result.removed.items() if v},
             "n_holes_filled": result.n_holes_filled,
             "n_holes_delaunay": result.n_holes_delaunay,
+            "n_loops_joined": result.n_loops_joined,
             "n_handles_removed": result.n_handles_removed,
             "n_inner_shells": result.n_inner_shells,
             "n_stray_components": result.n_stray_components,

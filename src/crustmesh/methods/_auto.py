@@ -107,7 +107,8 @@ def choose(points: np.ndarray) -> Choice:
     if floor >= FLOOR:
         wide = float(np.percentile(estimate_noise(points, k=48, at=at).sigma, 10)) / spacing
     if floor < FLOOR or (wide > SCALE_RATIO * level and floor < UNIFORM * level):
-        why = (f"noise {level:.2f} x spacing; a tenth of the samples fit within {floor:.2f}"
+        why = (f"noise {level:.2f} x spacing; a tenth of the samples fit a quadric "
+               f"within {floor:.2g} x spacing"
                if floor < FLOOR else
                f"fit residuals grow with the neighbourhood ({wide:.2f} vs {level:.2f} x "
                "spacing): sharp edges or sparse parts, not noise")
