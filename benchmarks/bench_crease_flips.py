@@ -2,11 +2,12 @@
 
 For each sharp shape of `bench_sharp_shapes.py`, each built-in smooth shape (`crustmesh.datasets`)
 and each shared mesh given with ``--meshes`` (its vertices in, the mesh as the truth), point
-count and seed: `crustmesh.reconstruct`, then `recover_creases` on its faces. Prints one line
-per run (flips, flips refused for a crossing, CPU seconds of the pass, the largest distance
-both ways in % of the diagonal and the 1st percentile of the smallest angle, before -> after,
-and whether the topology and the crossing count stayed), then per group the runs that came
-closer or went farther and the median distance ratio after/before.
+count and seed: `crustmesh.reconstruct` with ``creases=False``, then `recover_creases` on its
+faces. Prints one line per run (whether ``method="auto"`` turns the flips on for these samples,
+flips, flips refused for a crossing, CPU seconds of the pass, the largest distance both ways in
+% of the diagonal and the 1st percentile of the smallest angle, before -> after, and whether
+the topology and the crossing count stayed), then per group the runs that came closer or went
+farther and the median distance ratio after/before.
 
     python benchmarks/bench_crease_flips.py --shapes cube,wedge30,lblock --sizes 3000,10000
     python benchmarks/bench_crease_flips.py --shapes sphere,torus,knot --sizes 3000,30000 \
@@ -26,6 +27,7 @@ from bench_sharp_shapes import SHAPES, _distance
 
 import crustmesh
 from crustmesh.filtering import recover_creases
+from crustmesh.methods import choose
 from crustmesh.quality import (
     mesh_topology,
     point_mesh_distance,
@@ -66,7 +68,8 @@ def truth_distance(truth_vertices, truth_faces):
 
 
 def run(label, points, distance, ratios):
-    mesh = crustmesh.reconstruct(points)
+    auto = "on " if choose(points).creases else "off"
+    mesh = crustmesh.reconstruct(points, creases=False)
     vertices, faces = mesh.vertices, mesh.faces
     started = time.process_time()
     result = recover_creases(vertices, faces)
@@ -79,7 +82,8 @@ def run(label, points, distance, ratios):
                      (topo.is_watertight, topo.genus, topo.n_components)))
     (d0, a0, x0, t0), (d1, a1, x1, t1) = rows
     ratios[label.split()[0]].append(d1 / d0 if d0 else 1.0)
-    print(f"{label:24s} flips {result.n_flips:6d} refused {result.n_crossing:3d} cpu {cpu:6.3f} s "
+    print(f"{label:24s} auto {auto} flips {result.n_flips:6d} refused {result.n_crossing:3d} "
+          f"cpu {cpu:6.3f} s "
           f"distance {d0:.3f}% -> {d1:.3f}% angle p1 {a0:.2f} -> {a1:.2f} "
           f"crossings {x0} -> {x1} topology {'kept' if t0 == t1 else f'{t0} -> {t1}'}",
           flush=True)

@@ -26,6 +26,7 @@ class Diagnostics:
     closed shells facing inward, as inner walls of a hollow solid;
     `n_stray_components` the pieces of a few triangles next to a bigger sheet that were merged
     into it, `n_samples_inserted` the samples in no face that were inserted into the sheet;
+    `n_crease_flips` the edges flipped onto sharp creases (``creases=True``);
     `openings` the edge counts of the boundary loops, longest first; `auto_reason` why
     ``method="auto"`` chose `method`;
     `tiling`, for a tiled run (`crustmesh.tiles`), the tile count ("n_tiles"), the points
@@ -55,6 +56,7 @@ class Diagnostics:
     n_inner_shells: int | None = None
     n_stray_components: int | None = None
     n_samples_inserted: int | None = None
+    n_crease_flips: int | None = None
     is_manifold: bool | None = None
     is_watertight: bool | None = None
     is_oriented: bool | None = None

@@ -131,7 +131,7 @@ def test_sampled_cube_rules_kept(seed):
     """Random cube samples: the default crust cuts its corners; the flips keep the topology
     and every output rule."""
     points = _sampled_cube(3000, seed)
-    mesh = crustmesh.reconstruct(points)
+    mesh = crustmesh.reconstruct(points, creases=False)
     before = mesh_topology(mesh.faces, len(points))
     result = recover_creases(mesh.vertices, mesh.faces)
     assert result.n_flips > 0

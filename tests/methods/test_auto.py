@@ -170,3 +170,72 @@ def test_heavy_noise_on_a_50k_torus_at_one_percent():
     distance = sample.shape.distance(mesh.vertices)
     sigma = 0.01 * sample.shape.bbox_diagonal()
     assert distance.mean() < 0.3 * sigma and distance.max() < 1.5 * sigma
+
+
+# Known answers: box unions are piecewise flat with sharp edges, the built-in shapes smooth.
+BOXES = {
+    "cube": [[(0, 0, 0), (1, 1, 1)]],
+    "bar": [[(0, 0, 0), (3, 0.5, 0.5)]],
+    "tee": [[(0, 1.4, 0), (2, 2, 0.8)], [(0.7, 0, 0), (1.3, 1.4, 0.8)]],
+}
+
+
+@pytest.mark.parametrize("name", sorted(BOXES))
+@pytest.mark.parametrize("n", [3000, 12000])
+def test_creased_samples_get_crease_flips(name, n):
+    from crustmesh.quality import sample_surface
+
+    vertices, faces = datasets.box_union(BOXES[name])
+    points, _ = sample_surface(vertices, faces, n, rng=np.random.default_rng(n))
+    choice = choose(points)
+    assert choice.creases and choice.schedule == (), choice.reason
+    assert "creased" in choice.reason
+
+
+@pytest.mark.parametrize("name", sorted(SHAPES))
+@pytest.mark.parametrize("n", [3000, 20000])
+def test_smooth_samples_get_no_crease_flips(name, n):
+    choice = choose(SHAPES[name](n, rng=7).points)
+    assert not choice.creases, choice.reason
+
+
+@pytest.mark.parametrize("name, creased", [("fandisk.off", True), ("block.mat", True),
+                                           ("hotdogs.pts", False), ("knot.mat", False),
+                                           ("spot.obj", False), ("bunny.ply", False)])
+def test_shared_data_creases_as_their_surfaces_have_them(shared_file, name, creased):
+    from crustmesh.io import read_points
+
+    assert choose(read_points(shared_file(name)).points).creases == creased
+
+
+def test_fandisk_by_default_within_one_percent_of_its_surface(shared_file):
+    """The issue's bound for a closed shared model: watertight, one component, genus 0, every
+    sample a vertex, within 1% of the diagonal both ways (1.43% without the crease flips)."""
+    from filtering._checks import assert_output_rules, hausdorff_to_mesh
+
+    from crustmesh.io import read_mesh
+
+    truth = read_mesh(shared_file("fandisk.off"))
+    mesh = crustmesh.reconstruct(truth.vertices)
+    d = mesh.diagnostics
+    assert d.n_crease_flips > 0 and "creased" in d.auto_reason
+    topo = assert_output_rules(mesh.vertices, mesh.faces)
+    assert topo.is_watertight and topo.n_components == 1 and topo.genus == 0
+    assert topo.n_vertices_used == len(truth.vertices)
+    diag = float(np.linalg.norm(np.ptp(truth.vertices, axis=0)))
+    forward, backward = hausdorff_to_mesh(mesh.vertices, mesh.faces, truth.vertices, truth.faces)
+    assert forward <= 0.01 * diag and backward <= 0.01 * diag, (forward / diag, backward / diag)
+    plain = crustmesh.reconstruct(truth.vertices, creases=False)
+    assert plain.diagnostics.n_crease_flips is None
+    assert "creases=False as asked" in plain.diagnostics.auto_reason
+    assert hausdorff_to_mesh(plain.vertices, plain.faces, truth.vertices, truth.faces)[0] > forward
+
+
+def test_creases_need_the_umbrella_filter():
+    points = datasets.sphere(500).points
+    with pytest.raises(ValueError, match="creases=True needs method 'crust' or 'cocone'"):
+        crustmesh.reconstruct(points, "powercrust", creases=True)
+    with pytest.raises(ValueError, match="creases=True needs"):
+        crustmesh.reconstruct(points, "crust", filter=None, creases=True)
+    with pytest.raises(ValueError, match="creases must be True, False or None"):
+        crustmesh.reconstruct(points, creases="yes")

@@ -85,6 +85,14 @@ def add_reconstruction_options(parser) -> None:
         "edges; default: chosen by --method auto from the noise, else 0)",
     )
     parser.add_argument(
+        "--creases",
+        choices=("on", "off"),
+        default=None,
+        help="crust and cocone: flip edges onto sharp creases after the filter (CAD parts; "
+        "default: chosen by --method auto, on when the samples fit exactly except along "
+        "creases, else off)",
+    )
+    parser.add_argument(
         "--decimate",
         nargs="?",
         const=True,
@@ -181,6 +189,7 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
         merge_tolerance=args.merge_tolerance,
         small_pole_ratio=args.small_pole_ratio,
         denoise=args.denoise,
+        creases=None if args.creases is None else args.creases == "on",
         decimate=args.decimate,
         backend=args.backend,
         tiles=args.tiles,
@@ -239,6 +248,8 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
                          f"({d.n_holes_delaunay or 0} with Delaunay faces, "
                          f"{d.n_loops_joined or 0} joined in facing pairs), "
                          f"{d.n_handles_removed or 0} spurious handle(s) cut")
+        if d.n_crease_flips is not None:
+            lines.append(f"creases    {d.n_crease_flips} edge(s) flipped onto sharp creases")
         if d.n_stray_components or d.n_samples_inserted:
             lines.append(f"strays     {d.n_stray_components or 0} small piece(s) merged into the "
                          f"sheet, {d.n_samples_inserted or 0} skipped sample(s) inserted")

@@ -25,7 +25,8 @@ Measured (native pass after the default filter, ``min_turn_deg`` about 1.15, i.e
   the knot the criterion aligns edges with the principal curvature directions (500-7,600
   flips): the knot at 3k moves from 0.95% to 0.73% of the diagonal, the torus from 0.29% to
   0.31%, the 1st percentile of the smallest angle drops by up to 1.5 degrees. That is why the
-  pass is not part of `filter_crust`'s default path.
+  pass is not part of `filter_crust`; `crustmesh.reconstruct` runs it after the filter with
+  ``creases=True``, which ``method="auto"`` chooses for samples that look creased.
 """
 
 from __future__ import annotations

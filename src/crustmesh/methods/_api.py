@@ -45,6 +45,7 @@ def reconstruct(
     merge_tolerance: float | None = None,
     small_pole_ratio: float = 4.0,
     denoise: int | None = None,
+    creases: bool | None = None,
     decimate: bool | int = False,
     backend: Literal["auto", "cgal", "scipy"] = "auto",
     tiles: int | Literal["auto"] | None = None,
@@ -116,6 +117,14 @@ def reconstruct(
         It also rounds sharp edges and thin or sparsely sampled parts, so it is off by default.
         The crust's vertices are then the moved samples. Default: None, chosen by "auto" from
         the measured noise, 0 for the other methods.
+    creases : bool or None
+        For the filtered crust and cocone: flip edges toward sharp creases after the filter
+        (`crustmesh.filtering.recover_creases`; same vertices, faces and topology, no face
+        crossing). On fandisk.off's vertices the largest distance to the true mesh falls from
+        1.43% to 0.65% of the diagonal; on smooth shapes the flips line edges up with the
+        curvature and thin the triangles a little. Default: None, chosen by "auto" (on when
+        the samples fit their local quadrics exactly except along creases), off for the other
+        methods.
     decimate : bool or int
         For the power crust: decimate its surface to about this many vertices (True: the number
         of distinct samples); see `crustmesh.methods._power_crust.power_crust`. Default: False.
@@ -194,6 +203,10 @@ def reconstruct(
             choice = choose(pts)
         method, auto_reason, auto_noise = choice.method, choice.reason, choice.noise_level
         schedule = choice.schedule if denoise is None else schedule
+        if creases is None:
+            creases = choice.creases and filter == "umbrella"
+        elif creases != choice.creases:
+            auto_reason += f" (creases={creases!r} as asked)"
         logger.info("auto: %s: %s", method, auto_reason)
     n_steps = sum(steps for _, steps in schedule)
     if method == "powercrust" and holes == "keep":
@@ -206,6 +219,12 @@ def reconstruct(
     if merge_tolerance is not None:
         merge_tolerance = check_range(merge_tolerance, "merge_tolerance", 0.0, 1.0)
     small_pole_ratio = check_range(small_pole_ratio, "small_pole_ratio", 0.0)
+    if creases is not None and not isinstance(creases, bool):
+        raise InputError(f"creases must be True, False or None; got {creases!r}")
+    if creases and (method == "powercrust" or filter_name != "umbrella"):
+        raise InputError("creases=True needs method 'crust' or 'cocone' with filter='umbrella' "
+                         f"(its flips keep a manifold a manifold); got method={method!r}, "
+                         f"filter={filter!r}")
     if decimate is not False and method != "powercrust":
         raise InputError(f"decimate applies to method='powercrust' only; got method={method!r}")
     if method == "powercrust" and backend == "scipy":
@@ -215,7 +234,7 @@ def reconstruct(
 
         return reconstruct_tiled(
             samples, method, filter=filter_name, max_angle_deg=max_angle_deg, denoise=n_steps,
-            backend=backend, tiles=tiles, scheduler=scheduler,
+            creases=bool(creases), backend=backend, tiles=tiles, scheduler=scheduler,
         )
     if scheduler is not None:
         raise InputError(f"scheduler needs tiles; got scheduler={scheduler!r} and tiles=None")
@@ -285,7 +304,8 @@ def reconstruct(
         pts, faces, vertex_data, method=method, filter=filter_name, holes=holes,
         max_angle_deg=max_angle_deg, timer=timer, backend=tri.backend,
         n_duplicates=tri.n_duplicates, n_tetrahedra=n_tetrahedra, counts=counts,
-        denoise=n_steps, extra={"auto_reason": auto_reason, "noise_level": auto_noise},
+        denoise=n_steps, creases=bool(creases),
+        extra={"auto_reason": auto_reason, "noise_level": auto_noise},
     )
     return require_faces(frame.mesh_back(mesh, None if n_steps else samples))
 
@@ -305,6 +325,7 @@ def finish_surface(
     counts: dict,
     holes: str = "fill",
     denoise: int = 0,
+    creases: bool = False,
     extra: dict | None = None,
 ) -> Mesh:
     """Filter candidate triangles into a surface and describe it: the stages after the method.
@@ -338,6 +359,8 @@ def finish_surface(
         See `reconstruct`. Default: "fill".
     denoise : int
         Denoising steps applied to the samples first. Default: 0.
+    creases : bool
+        Flip the filtered surface's edges toward sharp creases. Default: False.
     extra : dict, optional
         Further `Diagnostics` fields: the tiled runner's, `reconstruct`'s "auto_reason" and
         "noise_level" (the noise measured by ``method="auto"``, None when not measured).
@@ -369,6 +392,13 @@ def finish_surface(
             "n_stray_components": result.n_stray_components,
             "n_samples_inserted": result.n_inserted,
         }
+        if creases:
+            from ..filtering import recover_creases
+
+            with timer.stage("creases"):
+                flips = recover_creases(pts, faces)
+            faces = flips.faces
+            filtered["n_crease_flips"] = flips.n_flips
     with timer.stage("topology"):
         topology_fields = _topology_fields(faces, len(pts), n_duplicates)
     warnings, noise_level = [], extra.pop("noise_level", None)

@@ -49,6 +49,18 @@ VERY_WIDE_NOISE = 0.9
 #: with noise 1.6 x the spacing, 64 then 16 gave genus 1 where 16 alone left 1,959 boundary
 #: edges.
 SCHEDULES = {"light": ((16, 2),), "wide": ((32, 2), (16, 2)), "very wide": ((64, 2), (16, 2))}
+#: Clean samples of a piecewise-smooth surface (a CAD part) fit their quadrics exactly on the
+#: smooth patches and not at all across a crease: the samples look creased when the 10th
+#: percentile of the residual over the spacing is at most EXACT_FIT and at least CREASED_SHARE
+#: of them miss their fit by more than CREASE_MISS. Measured share: 0.09-0.44 on the sharp
+#: shapes of `benchmarks/bench_sharp_shapes.py` at 3k-10k samples, 0.35 on fandisk.off's
+#: vertices; 0 on the sphere and torus at 3k-20k, at most 0.021 on the knot (3k), 0.005 on
+#: hotdogs.pts, 0.006 on knot.mat (the other clean shared data have a 10th percentile over
+#: 0.01). Then the crust's chords across the creases are flipped onto them
+#: (`crustmesh.filtering.recover_creases`).
+EXACT_FIT = 0.005
+CREASE_MISS = 0.1
+CREASED_SHARE = 0.05
 #: Samples `measure_noise` fits at for a noisy input (the median over 1,000 fits is within 2% of
 #: the median over all).
 SIGMA_QUERIES = 1000
@@ -71,12 +83,16 @@ class Choice:
         duplicates).
     reason : str
         One sentence for the diagnostics and the CLI summary.
+    creases : bool
+        Whether the samples look creased (see `EXACT_FIT`): the filtered crust's edges are then
+        flipped onto the creases.
     """
 
     method: str
     schedule: tuple[tuple[int, int], ...]
     noise_level: float | None
     reason: str
+    creases: bool = False
 
 
 def choose(points: np.ndarray) -> Choice:
@@ -112,6 +128,13 @@ def choose(points: np.ndarray) -> Choice:
                if floor < FLOOR else
                f"fit residuals grow with the neighbourhood ({wide:.2f} vs {level:.2f} x "
                "spacing): sharp edges or sparse parts, not noise")
+        residual = near.sigma / spacing
+        share = float(np.mean(residual > CREASE_MISS))
+        if floor <= EXACT_FIT and share >= CREASED_SHARE:
+            return Choice("crust", (), level,
+                          f"the samples look clean and creased ({why}; {share:.0%} miss their "
+                          f"fit by over {CREASE_MISS} x spacing): crease flips after the "
+                          "filter", creases=True)
         return Choice("crust", (), level, f"the samples look clean ({why})")
     kind = ("very wide" if wide >= VERY_WIDE_NOISE else
             "wide" if level >= WIDE_NOISE else "light")

@@ -52,6 +52,7 @@ def reconstruct_tiled(
     filter: str = "umbrella",
     max_angle_deg: float = 60.0,
     denoise: int = 0,
+    creases: bool = False,
     backend: str = "auto",
     tiles: int | str = "auto",
     scheduler=None,
@@ -80,6 +81,9 @@ def reconstruct_tiled(
         The umbrella filter's normal test angle, degrees. Default: 60.
     denoise : int
         Must be 0: denoising is not tiled. Default: 0.
+    creases : bool
+        Flip the stitched surface's edges toward sharp creases, as in `crustmesh.reconstruct`.
+        Default: False.
     backend : {"auto", "cgal", "scipy"}
         Delaunay backend of the tiles. Default: "auto".
     tiles : int or "auto"
@@ -167,7 +171,7 @@ def reconstruct_tiled(
             work, stitched.faces, stitched.vertex_data, method=method, filter=filter,
             max_angle_deg=max_angle_deg, timer=timer, backend=_backend_name(backend),
             n_duplicates=stitched.n_duplicates, n_tetrahedra=stitched.n_tetrahedra,
-            counts={}, extra={"tiling": tiling},
+            counts={}, creases=creases, extra={"tiling": tiling},
         )
     finally:
         shutil.rmtree(folder, ignore_errors=True)
