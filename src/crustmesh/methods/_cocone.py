@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from .._rows import lexsorted_rows
 from ..delaunay import Triangulation, opposite_faces
 from ..poles import Poles, circumcentres
 
@@ -56,8 +57,7 @@ def cocone_triangles(
         faces = np.asarray(triangulation.native.cocone_candidates(theta))
     else:
         faces = _numpy_cocone(triangulation, poles, theta)
-    faces = np.sort(faces, axis=1)
-    return faces[np.lexsort(faces.T[::-1])]
+    return lexsorted_rows(np.sort(faces, axis=1))
 
 
 def _numpy_cocone(triangulation: Triangulation, poles: Poles, theta: float) -> np.ndarray:

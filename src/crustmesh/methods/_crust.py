@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._rows import lexsorted_rows
 from ..delaunay import Triangulation, native_module, use_parallel
 from ..poles import Poles, merge_poles
 
@@ -66,7 +67,7 @@ def crust_triangles(
     faces = np.sort(samples[local], axis=1)
     # Rows in lexicographic order: the triangulation's own order can change from call to call
     # within one process, and the filter breaks its ties by position.
-    faces = faces[np.lexsort(faces.T[::-1])]
+    faces = lexsorted_rows(faces)
     return faces, len(centres)
 
 

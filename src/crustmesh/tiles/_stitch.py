@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._rows import lexsorted_rows
 from ..errors import CrustmeshError
 from ._worker import VERTEX_FIELDS
 
@@ -76,7 +77,7 @@ def stitch_tiles(results: Iterable, n_points: int) -> Stitched:
     if not seen.all():
         raise CrustmeshError(f"{int((~seen).sum())} points are in no tile's core")
     union = np.concatenate(faces) if faces else np.empty((0, 3), dtype=np.int64)
-    union = union[np.lexsort(union.T[::-1])]
+    union = lexsorted_rows(union)
     repeated = (union[1:] == union[:-1]).all(axis=1)
     if repeated.any():
         raise CrustmeshError(f"{int(repeated.sum())} triangles are owned by two tiles")
