@@ -24,6 +24,7 @@ find_package(TBB QUIET)
 
 # Every kernel is a cpp/*.cpp file; bind_*.cpp files register their Python functions themselves.
 file(GLOB NATIVE_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cpp/*.cpp")
+# NOMINSIZE: nanobind would append -Os, which made the CGAL kernels 10-40% slower than -O3.
 nanobind_add_module(_native NB_STATIC NOMINSIZE ${NATIVE_SOURCES})
 target_include_directories(_native PRIVATE cpp)
 target_link_libraries(_native PRIVATE CGAL::CGAL)
