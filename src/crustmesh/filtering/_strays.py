@@ -17,6 +17,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
+from ..delaunay import require_native
 from ..quality import self_intersections
 
 #: Components of at most this many faces are stray when they lie next to a bigger sheet.
@@ -114,15 +115,31 @@ def merge_stray_pieces(points: np.ndarray, faces: np.ndarray) -> StrayResult:
         still, new_faces = inserter.result()
         after = kept.copy()
         after[np.flatnonzero(local)[~still]] = False
-        pairs = self_intersections(points, np.concatenate([faces[after], new_faces]))
-        n_old = int(after.sum())
-        involved = pairs[pairs >= n_old] - n_old
-        culprits = inserted.intersection(new_faces[np.unique(involved)].ravel().tolist())
+        involved = _crossing_new_faces(points, faces[after], new_faces)
+        culprits = inserted.intersection(new_faces[involved].ravel().tolist())
         if not culprits:
             return StrayResult(after, ~kept, new_faces, n_stray, len(inserted),
                                len(candidates) - len(inserted))
         refused |= culprits
     return StrayResult(kept, ~kept, none, n_stray, 0, len(candidates))
+
+
+def _crossing_new_faces(points: np.ndarray, old: np.ndarray, new: np.ndarray) -> np.ndarray:
+    """Rows of `new` (K, 3) that cross a face of `old` (F, 3) or of `new` (exact predicates).
+
+    The same rows as the new faces in CGAL's self-intersecting pairs of the union, without
+    testing the old faces against each other (on a 100k-sample box that took 1.8 s a round,
+    half the filter's time). The new faces are tested among themselves as a mesh of their own,
+    or within the union where their fans alone touch at a vertex and form no manifold.
+    """
+    native = require_native("merge_stray_pieces")
+    against_old = np.flatnonzero(np.asarray(native.crossing_faces(points, old, new)))
+    try:
+        among_new = self_intersections(points, new).ravel()
+    except ValueError:
+        pairs = self_intersections(points, np.concatenate([old, new]))
+        among_new = pairs[pairs >= len(old)] - len(old)
+    return np.union1d(against_old, among_new)
 
 
 def _stray_components(points: np.ndarray, faces: np.ndarray,
