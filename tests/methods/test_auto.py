@@ -32,7 +32,7 @@ def test_sharp_edges_and_sparse_samples_are_not_taken_for_noise(shared_file, nam
     assert choice.method == "crust" and choice.schedule == (), choice.reason
 
 
-@pytest.mark.parametrize("noise, neighbours", [(0.001, 16), (0.0025, 16), (0.005, 32),
+@pytest.mark.parametrize("noise, neighbours", [(0.001, 32), (0.0025, 32), (0.005, 32),
                                                (0.01, 64)])
 def test_more_noise_gets_wider_denoising(noise, neighbours):
     choice = choose(datasets.torus(10000, noise=noise, rng=0).points)
@@ -69,6 +69,18 @@ def test_noisy_shapes_come_back_closed_with_the_true_topology(name, noise):
     failures, worst_mean = _failures(name, noise)
     assert failures == []
     assert worst_mean < 1.5  # the moved samples lie within 1.5 sigma of the surface on average
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["sphere", "torus"])
+def test_light_noise_is_moved_within_one_and_a_half_sigma(name):
+    """The issue's distance bound at light noise (0.25% of the diagonal, 1.6-1.9 sigma largest
+    when 16 neighbours were fitted first): every moved sample of every seed within 1.5 sigma."""
+    for seed in SEEDS:
+        sample = SHAPES[name](6000, noise=0.0025, rng=seed)
+        mesh = crustmesh.reconstruct(sample.points)
+        sigma = 0.0025 * sample.shape.bbox_diagonal()
+        assert sample.shape.distance(mesh.vertices).max() < 1.5 * sigma, seed
 
 
 @pytest.mark.slow

@@ -37,18 +37,17 @@ SCALE_RATIO = 1.25
 #: (48/16 ratio up to 1.35); 0.00-0.39 on the clean shared data, sparse knots and the sharp
 #: shapes of `benchmarks/bench_sharp_shapes.py` whose residuals pass FLOOR.
 UNIFORM = 0.6
-#: Median relative noise from which the first projections fit wider neighbourhoods.
-WIDE_NOISE = 0.5
 #: The 48-neighbour residual's 10th percentile (over the spacing) from which the noise exceeds
 #: the sample spacing, and 16 or 32 neighbours fit the noise itself rather than the surface.
 VERY_WIDE_NOISE = 0.9
-#: Projection schedules, as (neighbours, steps) pairs applied in order. Measured on 10k samples
-#: of the built-in shapes, five seeds (`benchmarks/bench_noise.py`): at noise of 0.5% of the
-#: diagonal, 32 then 16 neighbours closed 15 of 15 (16 alone, six steps: 15, but 2.2 x the
-#: largest distance); at 1%, 64 then 16 closed 14 of 15 (16 alone: 12); on 25k torus samples
-#: with noise 1.6 x the spacing, 64 then 16 gave genus 1 where 16 alone left 1,959 boundary
-#: edges.
-SCHEDULES = {"light": ((16, 2),), "wide": ((32, 2), (16, 2)), "very wide": ((64, 2), (16, 2))}
+#: Projection schedules, as (neighbours, steps) pairs applied in order. Every noisy input gets
+#: 32 neighbours first: 16 alone leave the fit's own error at a third of sigma, so the largest
+#: distance of 6,000 moved samples is 1.6-2.2 sigma at noise of 0.1-0.25% of the diagonal (32
+#: then 16: 0.9-1.4 on the sphere and torus, 3 seeds each). Measured on 10k samples of the
+#: built-in shapes, five seeds (`benchmarks/bench_noise.py`): at 0.5%, 32 then 16 closed 15 of
+#: 15; at 1%, 64 then 16 closed 14 of 15 (16 alone: 12); on 25k torus samples with noise 1.6 x
+#: the spacing, 64 then 16 gave genus 1 where 16 alone left 1,959 boundary edges.
+SCHEDULES = {"wide": ((32, 2), (16, 2)), "very wide": ((64, 2), (16, 2))}
 #: Samples `measure_noise` fits at for a noisy input (the median over 1,000 fits is within 2% of
 #: the median over all).
 SIGMA_QUERIES = 1000
@@ -112,8 +111,7 @@ def choose(points: np.ndarray) -> Choice:
                f"fit residuals grow with the neighbourhood ({wide:.2f} vs {level:.2f} x "
                "spacing): sharp edges or sparse parts, not noise")
         return Choice("crust", (), level, f"the samples look clean ({why})")
-    kind = ("very wide" if wide >= VERY_WIDE_NOISE else
-            "wide" if level >= WIDE_NOISE else "light")
+    kind = "very wide" if wide >= VERY_WIDE_NOISE else "wide"
     # The 16-neighbour residual reads low once the noise nears the spacing; measure_noise does
     # not, and says how many neighbours reach 4 sigma: the first projections take at least as
     # many (noise of 5 x the spacing needs 256), so that they fit the surface, not the noise.
