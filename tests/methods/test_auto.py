@@ -40,6 +40,14 @@ def test_more_noise_gets_wider_denoising(noise, neighbours):
     assert "noisy" in choice.reason and f"{neighbours} neighbours" in choice.reason
 
 
+def test_light_noise_keeps_to_16_neighbours_where_32_wrap_around_a_thin_part():
+    """3,000 knot samples at 0.25%: 32 neighbours reach around the tube (their fit's residual is
+    1.24-1.53 x the 16-neighbour one; noise alone: 1.02-1.06) and the moved samples came back
+    with holes or a wrong genus on 3 of 3 seeds; the sphere at the same size and noise fits."""
+    assert choose(datasets.knot(3000, noise=0.0025, rng=0).points).schedule == ((16, 2),)
+    assert choose(datasets.sphere(3000, noise=0.0025, rng=0).points).schedule[0] == (32, 2)
+
+
 # The issue's grid: every built-in shape at noise of 0.1-1% of the diagonal, five seeds each,
 # all kept (no seed picking). benchmarks/bench_noise.py prints the same grid at other sizes.
 SEEDS = range(5)

@@ -40,14 +40,25 @@ UNIFORM = 0.6
 #: The 48-neighbour residual's 10th percentile (over the spacing) from which the noise exceeds
 #: the sample spacing, and 16 or 32 neighbours fit the noise itself rather than the surface.
 VERY_WIDE_NOISE = 0.9
-#: Projection schedules, as (neighbours, steps) pairs applied in order. Every noisy input gets
-#: 32 neighbours first: 16 alone leave the fit's own error at a third of sigma, so the largest
-#: distance of 6,000 moved samples is 1.6-2.2 sigma at noise of 0.1-0.25% of the diagonal (32
-#: then 16: 0.9-1.4 on the sphere and torus, 3 seeds each). Measured on 10k samples of the
-#: built-in shapes, five seeds (`benchmarks/bench_noise.py`): at 0.5%, 32 then 16 closed 15 of
-#: 15; at 1%, 64 then 16 closed 14 of 15 (16 alone: 12); on 25k torus samples with noise 1.6 x
-#: the spacing, 64 then 16 gave genus 1 where 16 alone left 1,959 boundary edges.
-SCHEDULES = {"wide": ((32, 2), (16, 2)), "very wide": ((64, 2), (16, 2))}
+#: Projection schedules, as (neighbours, steps) pairs applied in order. Noisy inputs get 32
+#: neighbours first where a quadric still follows the surface over them: 16 alone leave the
+#: fit's own error at a third of sigma, so the largest distance of 6,000-10,000 moved samples
+#: is 1.8-2.7 sigma at noise of 0.1-0.25% of the diagonal (32 then 16: 1.0-1.5 except the knot
+#: at 6,000, 1.7-1.9; five shapes, five seeds). Measured on 10k samples of the built-in shapes,
+#: five seeds (`benchmarks/bench_noise.py`): at 0.5%, 32 then 16 closed 15 of 15; at 1%, 64
+#: then 16 closed 14 of 15 (16 alone: 12); on 25k torus samples with noise 1.6 x the spacing,
+#: 64 then 16 gave genus 1 where 16 alone left 1,959 boundary edges.
+SCHEDULES = {"light": ((16, 2),), "wide": ((32, 2), (16, 2)), "very wide": ((64, 2), (16, 2))}
+#: Median relative noise below which 16 neighbours do not follow the noise, so that their
+#: residual against that of 32 neighbours tells whether a quadric follows the surface over 32.
+WIDE_NOISE = 0.5
+#: Below WIDE_NOISE, the median 32-neighbour residual over the 16-neighbour one above which a
+#: quadric no longer follows the surface over 32 neighbours, and the first projections keep to
+#: 16. Noise alone
+#: gives 1.02-1.06 (sphere, torus, ellipsoid at 3k-20k samples, 0.1-0.25% of the diagonal), a
+#: thin torus or the knot at 6k 1.04-1.12; the knot at 3k 1.24-1.53, where 32 neighbours wrap
+#: around the tube and the moved samples came back with holes or a wrong genus (3 of 3 seeds).
+FIT_SCALE = 1.15
 #: Samples `measure_noise` fits at for a noisy input (the median over 1,000 fits is within 2% of
 #: the median over all).
 SIGMA_QUERIES = 1000
@@ -112,6 +123,9 @@ def choose(points: np.ndarray) -> Choice:
                "spacing): sharp edges or sparse parts, not noise")
         return Choice("crust", (), level, f"the samples look clean ({why})")
     kind = "very wide" if wide >= VERY_WIDE_NOISE else "wide"
+    if kind == "wide" and level < WIDE_NOISE:
+        grown = np.median(estimate_noise(points, k=32, at=at).sigma) / np.median(near.sigma)
+        kind = "light" if grown > FIT_SCALE else "wide"
     # The 16-neighbour residual reads low once the noise nears the spacing; measure_noise does
     # not, and says how many neighbours reach 4 sigma: the first projections take at least as
     # many (noise of 5 x the spacing needs 256), so that they fit the surface, not the noise.
