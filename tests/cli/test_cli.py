@@ -219,3 +219,24 @@ def test_decimate_brings_the_power_crust_to_the_sample_count(tmp_path, capsys):
     assert abs(read_mesh(out).n_vertices - 1500) <= 30
     assert main(["reconstruct", str(path), "-o", str(out), "--method", "crust", "--decimate"]) == 2
     assert "decimate applies to method='powercrust' only" in capsys.readouterr().err
+
+
+def test_creases_option_and_summary(tmp_path, capsys):
+    from crustmesh.datasets import box_union
+    from crustmesh.io import write_points
+    from crustmesh.quality import sample_surface
+
+    vertices, faces = box_union([[(0, 0, 0), (1, 1, 1)]])
+    points, _ = sample_surface(vertices, faces, 3000, rng=np.random.default_rng(3))
+    cube = tmp_path / "cube.xyz"
+    write_points(cube, points)
+    out = tmp_path / "cube.ply"
+    assert main(["reconstruct", str(cube), "-o", str(out)]) == 0
+    summary = capsys.readouterr().out
+    assert "look clean and creased" in summary and "edge(s) flipped onto sharp creases" in summary
+    assert main(["reconstruct", str(cube), "-o", str(out), "--creases", "off"]) == 0
+    summary = capsys.readouterr().out
+    assert "creases=False as asked" in summary and "flipped onto" not in summary
+    raw = tmp_path / "raw.ply"
+    assert main(["reconstruct", str(cube), "-o", str(raw), "--raw", "--creases", "on"]) == 2
+    assert "--creases on needs" in capsys.readouterr().err and not raw.exists()

@@ -163,6 +163,9 @@ def check_outputs(args) -> None:
 
     if args.medial_axis is not None and args.method != "powercrust":
         raise InputError("--medial-axis needs --method powercrust")
+    if args.creases == "on" and (args.raw or args.method == "powercrust"):
+        raise InputError("--creases on needs --method auto, crust or cocone without --raw (its "
+                         "flips work on the filtered surface)")
     for path, kind in ((args.output, "mesh"), (args.medial_axis, "mesh"),
                        (None if args.json in (None, "-") else args.json, "file")):
         if path is not None:
