@@ -1,4 +1,5 @@
-"""Shapes the tests do not use, for the benchmarks: an ellipsoid with three different axes."""
+"""Shapes the tests do not use, for the benchmarks: an ellipsoid with three different axes, a
+thin torus, and a closed mesh (a shared model) standing in for an analytic shape."""
 
 from __future__ import annotations
 
@@ -56,6 +57,43 @@ def thin_torus(n: int, *, noise: float = 0.0, rng=0) -> Sample:
     from crustmesh import datasets
 
     return datasets.torus(n, minor_radius=0.2, noise=noise, rng=rng)
+
+
+class MeshTruth:
+    """A closed triangle mesh as the truth: its vertices are the clean samples.
+
+    Parameters
+    ----------
+    path : path-like
+        A closed mesh file (OFF, OBJ, PLY, STL).
+    """
+
+    def __init__(self, path) -> None:
+        from crustmesh import read_mesh
+        from crustmesh.quality import mesh_topology
+
+        mesh = read_mesh(path)
+        used = np.unique(mesh.faces)
+        self.vertices, self.faces = mesh.vertices, mesh.faces
+        self.points = mesh.vertices[used]
+        self.genus = mesh_topology(mesh.faces, len(mesh.vertices)).genus
+
+    def distance(self, points) -> np.ndarray:
+        """(M,) distance from (M, 3) points to the mesh's surface."""
+        from crustmesh.quality import point_mesh_distance
+
+        return point_mesh_distance(points, self.vertices, self.faces)[0]
+
+    def bbox_diagonal(self) -> float:
+        """Length of the bounding-box diagonal of the mesh's vertices."""
+        return float(np.linalg.norm(self.points.max(axis=0) - self.points.min(axis=0)))
+
+    def sample(self, n=None, *, noise: float = 0.0, rng=None) -> Sample:
+        """The used vertices (`n` is ignored), with Gaussian noise of `noise` x the diagonal."""
+        rng = np.random.default_rng(rng)
+        moved = self.points + rng.normal(scale=noise * self.bbox_diagonal(),
+                                         size=self.points.shape)
+        return Sample(moved, np.full_like(moved, np.nan), self)
 
 
 def make(name: str):
