@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from crustmesh.datasets import box_union
-from crustmesh.filtering._strays import _crossing_new_faces
+from crustmesh.filtering._strays import _crossing_new_faces, _pinching
 from crustmesh.quality import self_intersections
 
 pytestmark = pytest.mark.usefixtures("native")
@@ -63,3 +63,12 @@ def _random_fans(seed):
     got = _crossing_new_faces(points, faces[keep], new)
     np.testing.assert_array_equal(got, _oracle(points, faces[keep], new))
     return len(got)
+
+
+def test_an_insertion_meeting_the_sheet_at_one_vertex_is_refused():
+    """Sample 5 goes in as face (0, 4, 5), which meets the fan (0, 1, 2), (0, 2, 3) only at
+    vertex 0 (two fans there: not a manifold); a face along the fan's edge (0, 3) does not."""
+    old = np.array([[0, 1, 2], [0, 2, 3]])
+    assert _pinching(6, old, np.array([[0, 4, 5]]), {5}) == {5}
+    assert _pinching(6, old, np.array([[0, 3, 5]]), {5}) == set()
+    assert _pinching(6, old, np.array([[0, 4, 5]]), {4}) == {4}

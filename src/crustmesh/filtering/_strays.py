@@ -18,7 +18,7 @@ from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
 from ..delaunay import require_native
-from ..quality import self_intersections
+from ..quality import mesh_topology, self_intersections
 
 #: Components of at most this many faces are stray when they lie next to a bigger sheet.
 MAX_STRAY_FACES = 16
@@ -117,6 +117,7 @@ def merge_stray_pieces(points: np.ndarray, faces: np.ndarray) -> StrayResult:
         after[np.flatnonzero(local)[~still]] = False
         involved = _crossing_new_faces(points, faces[after], new_faces)
         culprits = inserted.intersection(new_faces[involved].ravel().tolist())
+        culprits |= _pinching(n, faces[after], new_faces, inserted)
         if not culprits:
             return StrayResult(after, ~kept, new_faces, n_stray, len(inserted),
                                len(candidates) - len(inserted))
@@ -140,6 +141,19 @@ def _crossing_new_faces(points: np.ndarray, old: np.ndarray, new: np.ndarray) ->
         pairs = self_intersections(points, np.concatenate([old, new]))
         among_new = pairs[pairs >= len(old)] - len(old)
     return np.union1d(against_old, among_new)
+
+
+def _pinching(n: int, old: np.ndarray, new: np.ndarray, inserted: set[int]) -> set[int]:
+    """The inserted samples of the `new` faces at a vertex the insertions left non-manifold.
+
+    An insertion only sees the faces near it, so it can split a face at the rim of the sheet
+    into one that meets another fan at a single vertex; such a sample stays out.
+    """
+    pinched = mesh_topology(np.concatenate([old, new]), n).nonmanifold_vertices
+    if not len(pinched):
+        return set()
+    at = new[np.isin(new, pinched).any(axis=1)]
+    return inserted.intersection(at.ravel().tolist())
 
 
 def _stray_components(points: np.ndarray, faces: np.ndarray,
