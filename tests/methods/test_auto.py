@@ -1,4 +1,5 @@
-"""`method="auto"` (the default): clean samples get the plain crust, noisy ones denoising first."""
+"""`method="auto"` (the default): clean smooth samples get the cocone, creased or sparse ones the
+crust, noisy ones denoising first."""
 
 import numpy as np
 import pytest
@@ -11,25 +12,27 @@ SHAPES = {"sphere": datasets.sphere, "torus": datasets.torus, "knot": datasets.k
 
 
 @pytest.mark.parametrize("name", sorted(SHAPES))
-def test_clean_samples_get_the_crust_unchanged(name):
+def test_clean_smooth_samples_get_the_cocone_unchanged(name):
     points = SHAPES[name](6000, rng=5).points
     auto = crustmesh.reconstruct(points)
-    crust = crustmesh.reconstruct(points, "crust")
-    assert auto.diagnostics.method == "crust" and auto.diagnostics.denoise_steps is None
-    assert auto.diagnostics.auto_reason.startswith("the samples look clean")
-    np.testing.assert_array_equal(auto.faces, crust.faces)
+    cocone = crustmesh.reconstruct(points, "cocone")
+    assert auto.diagnostics.method == "cocone" and auto.diagnostics.denoise_steps is None
+    assert auto.diagnostics.auto_reason.startswith("the samples look clean and smooth")
+    np.testing.assert_array_equal(auto.faces, cocone.faces)
     np.testing.assert_array_equal(auto.vertices, points)
     assert auto.diagnostics.n_vertices_unused == 0  # every clean sample is a vertex
 
 
-@pytest.mark.parametrize("name", ["block.mat", "knot.pts", "fandisk.off", "hotdogs.pts"])
-def test_sharp_edges_and_sparse_samples_are_not_taken_for_noise(shared_file, name):
+@pytest.mark.parametrize("name, method", [("block.mat", "crust"), ("knot.pts", "crust"),
+                                          ("fandisk.off", "crust"), ("hotdogs.pts", "cocone")])
+def test_sharp_edges_and_sparse_samples_are_not_taken_for_noise(shared_file, name, method):
     """Creases (block, fandisk) and sparse tubes (knot.pts) raise some fit residuals; denoising
-    them would round the edges and change the knot's genus."""
+    them would round the edges and change the knot's genus. They get the crust, which closes
+    them where the cocone leaves holes (block.mat, knot.pts) or chords (fandisk)."""
     from crustmesh.io import read_points
 
     choice = choose(read_points(shared_file(name)).points)
-    assert choice.method == "crust" and choice.schedule == (), choice.reason
+    assert choice.method == method and choice.schedule == (), choice.reason
 
 
 @pytest.mark.parametrize("noise, neighbours", [(0.001, 32), (0.0025, 32), (0.005, 32),

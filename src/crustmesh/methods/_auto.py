@@ -8,6 +8,18 @@ within reach of the crust, and keeps what the data says: the vertices are the (m
 openings stay open, and the triangles are the crust's well-shaped ones. The power crust closes
 every opening and has several times as many vertices as samples, so it is chosen only on
 request.
+
+Clean samples of a smooth surface get the cocone: one Delaunay triangulation instead of the
+crust's two, the same vertices and filter. Creased samples, samples whose fit residuals grow
+with the neighbourhood (sparse parts) and noisy ones get the crust. Measured with auto's own
+options, cocone against crust: on the built-in sphere, torus and knot and `benchmarks/`' ellipsoid
+and thin torus at 2k, 5k and 20k samples (two seeds), both watertight with the true genus in 30
+of 30, largest distance 0.03-1.6% of the diagonal (crust 0.03-1.7%), 1st-percentile smallest
+angle 3.6-4.6 degrees (crust 2.3-4.4), 1.3-2 x faster; on the clean shared spot, fertility,
+armadillo, bunny, knot.mat and hotdogs the same topology and distance; on the open scan bun000
+one component where the crust gives five. The cocone fails on creased samples (fandisk: chords
+across its flat faces, 4.9% off; block.mat: 130 boundary edges) and sparse ones (knot.pts: a
+19-edge hole), which the crust closes.
 """
 
 from __future__ import annotations
@@ -83,7 +95,7 @@ class Choice:
     Attributes
     ----------
     method : str
-        "crust" (the only method `auto` picks today, see the module notes).
+        "cocone" or "crust" (see the module notes).
     schedule : tuple of (int, int)
         Projections applied first, as (neighbours, steps) pairs in order; empty for none.
     noise_level : float or None
@@ -143,9 +155,12 @@ def choose(points: np.ndarray) -> Choice:
         if floor <= EXACT_FIT and share >= CREASED_SHARE:
             return Choice("crust", (), level,
                           f"the samples look clean and creased ({why}; {share:.0%} miss their "
-                          f"fit by over {CREASE_MISS} x spacing): crease flips after the "
-                          "filter", creases=True)
-        return Choice("crust", (), level, f"the samples look clean ({why})")
+                          f"fit by over {CREASE_MISS} x spacing): the crust, then crease "
+                          "flips after the filter", creases=True)
+        if floor >= FLOOR:
+            return Choice("crust", (), level, f"the samples look clean ({why}): the crust")
+        return Choice("cocone", (), level, f"the samples look clean and smooth ({why}): the "
+                                           "cocone")
     kind = "very wide" if wide >= VERY_WIDE_NOISE else "wide"
     if kind == "wide" and level < WIDE_NOISE:
         grown = np.median(estimate_noise(points, k=32, at=at).sigma) / np.median(near.sigma)
