@@ -34,7 +34,7 @@ def test_reconstruct_refuses_before_the_work(little_memory, monkeypatch):
                                                r"Reduce the input \(e\.g\. subsample it\) or "
                                                r"free memory; or use method 'cocone' with tiles "
                                                r"\(--method cocone --tiles auto"):
-        crustmesh.reconstruct(points)
+        crustmesh.reconstruct(points, "crust")
     with pytest.raises(MemoryLimitError, match="method='powercrust'"):
         crustmesh.reconstruct(points, "powercrust")
     with pytest.raises(MemoryLimitError, match=r"method='cocone' .* Reconstruct it in tiles "

@@ -101,9 +101,9 @@ def test_mesh_outcome_from_faces_or_diagnostics(torus_points):
 def test_mesh_outcome_with_the_real_reconstruct():
     points = datasets.sphere(1500, rng=2).points
     sweep = pole_sweep(points, [0.5, 0.6], backend="scipy",
-                       reconstruct=lambda p, r: crustmesh.reconstruct(p, noise_threshold=r,
-                                                                      backend="scipy"))
-    mesh = crustmesh.reconstruct(points, noise_threshold=0.6, backend="scipy")
+                       reconstruct=lambda p, r: crustmesh.reconstruct(
+                           p, "crust", noise_threshold=r, backend="scipy"))
+    mesh = crustmesh.reconstruct(points, "crust", noise_threshold=0.6, backend="scipy")
     assert sweep.n_faces[1] == mesh.n_faces
     assert sweep.n_boundary_edges[1] == boundary_edge_count(mesh.faces)[0]
     assert sweep.is_watertight[1] == mesh.diagnostics.is_watertight

@@ -262,3 +262,24 @@ def test_creases_need_the_umbrella_filter():
         crustmesh.reconstruct(points, "crust", filter=None, creases=True)
     with pytest.raises(ValueError, match="creases must be True, False or None"):
         crustmesh.reconstruct(points, creases="yes")
+
+
+@pytest.mark.parametrize("option", [{"merge_tolerance": 0.0}, {"noise_threshold": 0.5},
+                                    {"bad_pole_policy": "both"}])
+def test_the_crusts_pole_options_pick_the_crust(option):
+    """The cocone reads only the pole vectors: options of the crust's poles would be ignored."""
+    points = datasets.sphere(3000, rng=2).points
+    d = crustmesh.reconstruct(points, **option).diagnostics
+    assert d.method == "crust" and "pole options" in d.auto_reason
+    assert crustmesh.reconstruct(points).diagnostics.method == "cocone"
+
+
+def test_tiles_make_auto_pick_the_cocone(shared_file):
+    """block.mat gets the crust on its own, which does not run in tiles."""
+    pytest.importorskip("distributed", reason="tiles need dask.distributed")
+    from crustmesh.io import read_points
+
+    points = read_points(shared_file("block.mat")).points
+    assert choose(points).method == "crust"
+    d = crustmesh.reconstruct(points, tiles=1, scheduler="threads").diagnostics
+    assert d.method == "cocone" and "runs in tiles" in d.auto_reason

@@ -21,7 +21,8 @@ def triangle_points(vertices, faces):
 @pytest.mark.parametrize("make", [datasets.sphere, datasets.torus, datasets.knot])
 def test_raw_crust_uses_the_samples_and_hugs_the_surface(make, merge_tolerance):
     sample = make(20000, rng=11)
-    mesh = crustmesh.reconstruct(sample.points, filter=None, merge_tolerance=merge_tolerance)
+    mesh = crustmesh.reconstruct(sample.points, "crust", filter=None,
+                                merge_tolerance=merge_tolerance)
     used = np.unique(mesh.faces)
     assert len(used) >= 0.99 * len(sample.points)
     far = sample.shape.distance(triangle_points(mesh.vertices, mesh.faces))
@@ -34,8 +35,8 @@ def test_raw_crust_uses_the_samples_and_hugs_the_surface(make, merge_tolerance):
 
 def test_backends_give_the_same_crust(native):
     sample = datasets.torus(3000, rng=3)
-    a = crustmesh.reconstruct(sample.points, filter=None, backend="cgal")
-    b = crustmesh.reconstruct(sample.points, filter=None, backend="scipy")
+    a = crustmesh.reconstruct(sample.points, "crust", filter=None, backend="cgal")
+    b = crustmesh.reconstruct(sample.points, "crust", filter=None, backend="scipy")
     assert a.diagnostics.backend == "cgal" and b.diagnostics.backend == "scipy"
     # Samples plus poles are far from general position (each pole is equidistant from four
     # samples); Qhull's inexact predicates may resolve a few near-cospherical sets differently.
@@ -48,8 +49,8 @@ def test_merging_poles_only_adds_candidate_triangles(native, make):
     # Every empty ball of the full crust stays empty when poles are left out; on a tube the
     # merge leaves out most of the poles, which crowd along the medial curve.
     points = make(8000, rng=5).points
-    exact = crustmesh.reconstruct(points, filter=None, merge_tolerance=0.0)
-    merged = crustmesh.reconstruct(points, filter=None)
+    exact = crustmesh.reconstruct(points, "crust", filter=None, merge_tolerance=0.0)
+    merged = crustmesh.reconstruct(points, "crust", filter=None)
     assert exact.diagnostics.n_merged_poles == 0
     assert merged.diagnostics.n_merged_poles > 0.3 * merged.diagnostics.n_poles
     fe, fm = set(map(tuple, exact.faces)), set(map(tuple, merged.faces))
@@ -59,7 +60,7 @@ def test_merging_poles_only_adds_candidate_triangles(native, make):
 
 def test_duplicates_are_reported_and_never_faces():
     pts = datasets.sphere(2000, rng=0).points
-    mesh = crustmesh.reconstruct(np.concatenate([pts, pts[:10], pts[:10]]), filter=None)
+    mesh = crustmesh.reconstruct(np.concatenate([pts, pts[:10], pts[:10]]), "crust", filter=None)
     assert mesh.diagnostics.n_duplicates == 20
     assert mesh.faces.max() < 2000
     assert mesh.n_vertices == 2020
@@ -67,7 +68,7 @@ def test_duplicates_are_reported_and_never_faces():
 
 def test_mesh_carries_pole_data():
     sample = datasets.torus(2000, rng=0)
-    mesh = crustmesh.reconstruct(sample.points, filter=None)
+    mesh = crustmesh.reconstruct(sample.points, "crust", filter=None)
     data = mesh.vertex_data
     # Pole vectors are unit normal estimates: within 20 degrees of the torus's true normal at
     # every sample (measured: 99% within 7 degrees).
@@ -109,6 +110,6 @@ def test_the_same_input_gives_the_same_mesh_whatever_ran_before(native):
     first = crustmesh.reconstruct(shell)
     crustmesh.reconstruct(datasets.knot(3000, rng=1).points)
     again = crustmesh.reconstruct(shell)
-    raw = crustmesh.reconstruct(shell, filter=None).faces
+    raw = crustmesh.reconstruct(shell, "crust", filter=None).faces
     assert np.array_equal(first.faces, again.faces)
     assert (np.diff(raw[:, 0]) >= 0).all()

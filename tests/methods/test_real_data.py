@@ -17,7 +17,7 @@ CASES = [  # file, points, duplicates
 @pytest.mark.parametrize(("name", "n_points", "n_duplicates"), CASES)
 def test_crust_on_real_point_sets(shared_file, name, n_points, n_duplicates):
     points = read_points(shared_file(name)).points
-    mesh = crustmesh.reconstruct(points, filter=None)
+    mesh = crustmesh.reconstruct(points, "crust", filter=None)
     d = mesh.diagnostics
     assert d.n_points == n_points and d.n_duplicates == n_duplicates
     # A closed surface triangulation has about 2 triangles per vertex; the raw crust keeps a
@@ -32,7 +32,7 @@ def test_crust_triangles_follow_the_bunny_surface(shared_file):
     from scipy.spatial import cKDTree
 
     truth = read_mesh(shared_file("bunny.ply"))
-    mesh = crustmesh.reconstruct(truth.vertices, filter=None)
+    mesh = crustmesh.reconstruct(truth.vertices, "crust", filter=None)
     # Most crust triangles are true triangles of the scanner's mesh (same vertices).
     true_faces = set(map(tuple, np.sort(truth.faces, axis=1)))
     shared = sum(tuple(f) in true_faces for f in mesh.faces)

@@ -18,7 +18,7 @@ N = 20000
 @pytest.fixture(scope="module", params=["sphere", "torus"])
 def unit(request, native):
     sample = getattr(datasets, request.param)(N, rng=7)
-    return sample, crustmesh.reconstruct(sample.points)
+    return sample, crustmesh.reconstruct(sample.points, "crust")  # the crust's pole data too
 
 
 def _face_set(faces):
@@ -29,7 +29,7 @@ def _face_set(faces):
 def test_power_of_two_scaling_gives_the_same_faces_and_scaled_data(unit, exponent):
     sample, reference = unit
     scale = 2.0**exponent
-    mesh = crustmesh.reconstruct(sample.points * scale)
+    mesh = crustmesh.reconstruct(sample.points * scale, "crust")
     # Exact: the working coordinates are bit-identical, so is every decision.
     assert np.array_equal(mesh.faces, reference.faces)
     assert np.array_equal(mesh.vertices, sample.points * scale)
@@ -46,7 +46,7 @@ def test_decimal_scaling_far_from_one_gives_the_same_mesh(unit, scale):
     sample, reference = unit
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # no overflow or underflow RuntimeWarning
-        mesh = crustmesh.reconstruct(sample.points * scale)
+        mesh = crustmesh.reconstruct(sample.points * scale, "crust")
     # Scaling by 1e±150 rounds every coordinate once (relative 1.1e-16); random samples are in
     # general position far above that, so no Delaunay decision changes.
     assert _face_set(mesh.faces) == _face_set(reference.faces)

@@ -45,7 +45,7 @@ def test_bad_tile_options_exit_2(tmp_path, capsys):
     out = str(tmp_path / "m.ply")
     assert main(["reconstruct", str(path), "-o", out, "--method", "cocone", "--tiles", "0"]) == 2
     assert "must be a positive integer or 'auto'; got '0'" in capsys.readouterr().err
-    assert main(["reconstruct", str(path), "-o", out, "--tiles", "2"]) == 2
+    assert main(["reconstruct", str(path), "-o", out, "--method", "crust", "--tiles", "2"]) == 2
     assert "tiles support method 'cocone' only; got method='crust'" in capsys.readouterr().err
     assert main(["reconstruct", str(path), "-o", out, "--method", "cocone", "--scheduler",
                  "threads"]) == 2

@@ -265,7 +265,7 @@ def pole_sweep(
         ``reconstruct(points, threshold) -> mesh``, called once per threshold with the
         original points; the mesh needs ``.faces`` (K, 3) and may have ``.diagnostics`` with
         ``is_watertight`` and ``n_boundary_edges`` (computed from the faces when absent or
-        None). For example ``lambda p, r: crustmesh.reconstruct(p, noise_threshold=r)``.
+        None). For example ``lambda p, r: crustmesh.reconstruct(p, "crust", noise_threshold=r)``.
         Default: None (no mesh columns).
     reference : mapping of float to (int, int), optional
         Published (bad poles, total poles) per threshold, e.g. `SEED_TABLE_1`.

@@ -144,7 +144,7 @@ def _crossing_new_faces(points: np.ndarray, old: np.ndarray, new: np.ndarray) ->
 
 
 def _pinching(n: int, old: np.ndarray, new: np.ndarray, inserted: set[int]) -> set[int]:
-    """The inserted samples of the `new` faces at a vertex the insertions left non-manifold.
+    """Find the inserted samples of `new` faces at a vertex the insertions left non-manifold.
 
     An insertion only sees the faces near it, so it can split a face at the rim of the sheet
     into one that meets another fan at a single vertex; such a sample stays out.

@@ -64,7 +64,8 @@ def reconstruct(
         name.
     method : {"auto", "crust", "cocone", "powercrust"}
         "auto" measures the noise of the samples against their spacing and chooses the method
-        and its options (`crustmesh.methods.choose`; the choice and the reason are in
+        and its options (`crustmesh.methods.choose`: the cocone for clean smooth samples, the
+        crust for creased, sparse or noisy ones; the choice and the reason are in
         ``diagnostics.method`` and ``diagnostics.auto_reason``). "crust": Delaunay triangles
         of samples and poles between samples (Amenta, Bern & Kamvysselis); the mesh's vertices
         are the input points. "cocone": the Delaunay triangles whose dual Voronoi edge meets
@@ -89,7 +90,9 @@ def reconstruct(
         Bad-pole threshold r > 0 (Power Crust's ``-R``): a sample whose Voronoi cell is not long
         and skinny under r has bad poles, which are left out of the crust's second
         triangulation and of the power crust (the cocone reads only the pole vectors). r >= 1
-        turns the test off. Default: 0.6.
+        turns the test off. Default: 0.6. With "auto", a value other than the default (or
+        `bad_pole_policy` or `merge_tolerance` given) picks the crust where the cocone would
+        do.
     bad_pole_policy : {"second", "both"}
         Poles left out at a bad sample. Default: "second".
     max_angle_deg : float
@@ -136,7 +139,8 @@ def reconstruct(
         its triangles are certified to be the whole cloud's), compute the candidates tile by
         tile on Dask and run the filter once on their union (`crustmesh.tiles`). "auto" picks
         the count from the point count and the memory per worker. Only the cocone supports
-        tiles; needs ``crustmesh[distributed]``. Default: None (one piece, no Dask).
+        tiles ("auto" then picks it); needs ``crustmesh[distributed]``. Default: None (one
+        piece, no Dask).
     scheduler : {"threads", "processes"}, str, distributed.Client or None
         Where the tiles run: "threads" (one local worker process's threads), "processes" (a
         local cluster of worker processes), the address of a running Dask scheduler
@@ -202,6 +206,13 @@ def reconstruct(
         with timer.stage("auto"):
             choice = choose(pts)
         method, auto_reason, auto_noise = choice.method, choice.reason, choice.noise_level
+        if method == "cocone" and (merge_tolerance is not None or noise_threshold != 0.6
+                                   or bad_pole_policy != "second"):
+            method = "crust"  # the options below apply to the crust's poles only
+            auto_reason += "; the crust instead, for the crust's pole options given"
+        if method == "crust" and tiles is not None:
+            method = "cocone"
+            auto_reason += "; the cocone instead, the one method that runs in tiles"
         schedule = choice.schedule if denoise is None else schedule
         if creases is None:
             creases = choice.creases and filter == "umbrella"
@@ -232,10 +243,14 @@ def reconstruct(
     if tiles is not None:
         from ..tiles import reconstruct_tiled
 
-        return reconstruct_tiled(
+        mesh = reconstruct_tiled(
             samples, method, filter=filter_name, max_angle_deg=max_angle_deg, denoise=n_steps,
             creases=bool(creases), backend=backend, tiles=tiles, scheduler=scheduler,
         )
+        if auto_reason is not None:
+            mesh.diagnostics = mesh.diagnostics.replace(auto_reason=auto_reason,
+                                                        noise_level=auto_noise)
+        return mesh
     if scheduler is not None:
         raise InputError(f"scheduler needs tiles; got scheduler={scheduler!r} and tiles=None")
     check_memory(len(pts), method)  # refuse before the work rather than be OOM-killed in it

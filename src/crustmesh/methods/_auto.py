@@ -12,10 +12,11 @@ request.
 Clean samples of a smooth surface get the cocone: one Delaunay triangulation instead of the
 crust's two, the same vertices and filter. Creased samples, samples whose fit residuals grow
 with the neighbourhood (sparse parts) and noisy ones get the crust. Measured with auto's own
-options, cocone against crust: on the built-in sphere, torus and knot and `benchmarks/`' ellipsoid
-and thin torus at 2k, 5k and 20k samples (two seeds), both watertight with the true genus in 30
-of 30, largest distance 0.03-1.6% of the diagonal (crust 0.03-1.7%), 1st-percentile smallest
-angle 3.6-4.6 degrees (crust 2.3-4.4), 1.3-2 x faster; on the clean shared spot, fertility,
+options, cocone against crust: on the built-in sphere, torus and knot and `benchmarks/`'
+ellipsoid and thin torus at 2k, 5k and 20k samples (two seeds), both watertight with the true
+genus in 30 of 30, largest distance 0.03-1.6% of the diagonal (crust 0.03-1.7%),
+1st-percentile smallest angle 3.6-4.6 degrees (crust 2.3-4.4), 1.1-1.9 x faster in CPU time
+(at 100k samples 0.71-0.94 of the crust's time); on the clean shared spot, fertility,
 armadillo, bunny, knot.mat and hotdogs the same topology and distance; on the open scan bun000
 one component where the crust gives five. The cocone fails on creased samples (fandisk: chords
 across its flat faces, 4.9% off; block.mat: 130 boundary edges) and sparse ones (knot.pts: a
