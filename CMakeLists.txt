@@ -21,6 +21,12 @@ if(NOT CGAL_FOUND)
     "elsewhere, install CGAL 5.x and set CGAL_DIR to the folder holding CGALConfig.cmake.")
 endif()
 find_package(TBB QUIET)
+# CGAL's parallel insertion needs its concurrent triangulation data structure, which costs every
+# triangulation ~10-25% even when it inserts sequentially (measured: 1M torus samples 55-61 s
+# against 44-49 s for CGAL's sequential one), and on 2 cores parallel insertion itself was no
+# faster. So it is opt-in; TBB still runs the other parallel loops (cpp/parallel.hpp).
+option(CRUSTMESH_PARALLEL_DELAUNAY
+       "Build CGAL's parallel Delaunay/regular insertion (TBB) into crustmesh._native" OFF)
 
 # Every kernel is a cpp/*.cpp file; bind_*.cpp files register their Python functions themselves.
 file(GLOB NATIVE_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cpp/*.cpp")
@@ -31,9 +37,19 @@ target_link_libraries(_native PRIVATE CGAL::CGAL)
 if(TBB_FOUND)
   target_link_libraries(_native PRIVATE TBB::tbb TBB::tbbmalloc)
   target_compile_definitions(_native PRIVATE CGAL_LINKED_WITH_TBB CRUSTMESH_WITH_TBB)
-  message(STATUS "crustmesh: TBB found, parallel triangulation enabled")
+  if(CRUSTMESH_PARALLEL_DELAUNAY)
+    target_compile_definitions(_native PRIVATE CRUSTMESH_PARALLEL_DELAUNAY)
+    message(STATUS "crustmesh: TBB found, parallel loops and parallel triangulation enabled")
+  else()
+    message(STATUS "crustmesh: TBB found, parallel loops enabled, sequential triangulation "
+                   "(CRUSTMESH_PARALLEL_DELAUNAY=ON builds parallel insertion)")
+  endif()
 else()
-  message(STATUS "crustmesh: TBB not found, sequential triangulation")
+  if(CRUSTMESH_PARALLEL_DELAUNAY)
+    message(WARNING "crustmesh: CRUSTMESH_PARALLEL_DELAUNAY=ON needs TBB (libtbb-dev), which "
+                    "was not found: building the sequential triangulation")
+  endif()
+  message(STATUS "crustmesh: TBB not found, sequential loops and triangulation")
 endif()
 target_compile_definitions(_native PRIVATE CGAL_NO_GMP_NO_MPFR_DIAGNOSTIC)
 install(TARGETS _native LIBRARY DESTINATION crustmesh)

@@ -1,8 +1,8 @@
 """The power crust on uniform torus (or sphere, knot) samples, against one native Delaunay.
 
 Prints, per size: the median time of one native Delaunay of the input
-(``crustmesh.delaunay.delaunay_tetrahedra``, CGAL, parallel when built with TBB), the median
-power crust time (``power_crust``: everything from the points to the two meshes and their
+(``crustmesh.delaunay.delaunay_tetrahedra``, CGAL, parallel as ``use_parallel()`` says), the
+median power crust time (``power_crust``: everything from the points to the two meshes and their
 topology) as a multiple of it, the power crust's own first stage (its sequential Delaunay of the
 samples and 8 box corners) for a second, machine-independent reference, the surface size and
 topology, the full ``reconstruct(points, "powercrust")`` ("rec": it adds the pole tests, a
@@ -13,8 +13,8 @@ native allocations).
 
     python benchmarks/bench_power_crust.py --sizes 100k,1M [--shape torus] [--repeats 3]
 
-Both insert sequentially or both in parallel (crustmesh's policy: TBB with 4+ cores, or
-CRUSTMESH_PARALLEL=1/0), so "pc/dt" compares like with like.
+Both insert sequentially or both in parallel (crustmesh's policy, see
+``crustmesh.delaunay.use_parallel``), so "pc/dt" compares like with like.
 """
 
 from __future__ import annotations

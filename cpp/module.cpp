@@ -38,6 +38,9 @@ NB_MODULE(_native, m) {
   });
   crustmesh::interrupt_checker().store(&python_signal_raised);
   m.attr("cgal_version") = CGAL_VERSION_STR;
+  // parallel: CGAL's parallel insertion is built in (CRUSTMESH_PARALLEL_DELAUNAY);
+  // tbb: the chunked loops (poles, cocone, umbrella filter) run on TBB threads.
   m.attr("parallel") = crustmesh::kParallel;
+  m.attr("tbb") = crustmesh::kTbb;
   for (crustmesh::Binder bind : crustmesh::binders()) bind(m);
 }

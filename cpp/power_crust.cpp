@@ -368,7 +368,7 @@ std::unique_ptr<Regular> regular_triangulation(const PoleSet& set, const PowerCr
                       static_cast<std::int64_t>(n_poles + corner));
   }
   auto rt = std::make_unique<Regular>();
-#ifdef CRUSTMESH_WITH_TBB
+#ifdef CRUSTMESH_PARALLEL_DELAUNAY
   if (parallel) {
     CGAL::Bbox_3 bbox;
     for (const auto& p : wpts) bbox += p.first.point().bbox();

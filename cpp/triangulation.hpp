@@ -19,12 +19,20 @@ namespace crustmesh {
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = Kernel::Point_3;
 
-#ifdef CRUSTMESH_WITH_TBB
+// CGAL's concurrent data structure only when the build asks for parallel insertion
+// (CRUSTMESH_PARALLEL_DELAUNAY, which needs TBB): sequentially it is slower than the plain one.
+#ifdef CRUSTMESH_PARALLEL_DELAUNAY
 using Concurrency = CGAL::Parallel_tag;
 constexpr bool kParallel = true;
 #else
 using Concurrency = CGAL::Sequential_tag;
 constexpr bool kParallel = false;
+#endif
+// Whether the chunked loops of parallel.hpp run on TBB threads.
+#ifdef CRUSTMESH_WITH_TBB
+constexpr bool kTbb = true;
+#else
+constexpr bool kTbb = false;
 #endif
 
 using VertexBase = CGAL::Triangulation_vertex_base_with_info_3<std::int64_t, Kernel>;
@@ -36,9 +44,9 @@ using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
 using IndexedPoints = std::vector<std::pair<Point, std::int64_t>>;
 
 // Delaunay triangulation of the points inserted with TBB threads (CGAL's range insertion with a
-// lock grid); without TBB, sequentially. Exact duplicates keep the first vertex CGAL meets.
+// lock grid); built without CRUSTMESH_PARALLEL_DELAUNAY, sequentially. Exact duplicates keep the first vertex CGAL meets.
 inline std::unique_ptr<Delaunay> build_delaunay_in_parallel(const IndexedPoints& pts) {
-#ifdef CRUSTMESH_WITH_TBB
+#ifdef CRUSTMESH_PARALLEL_DELAUNAY
   CGAL::Bbox_3 box;
   for (const auto& p : pts) box += p.first.bbox();
   Delaunay::Lock_data_structure lock(box, 50);

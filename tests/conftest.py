@@ -76,10 +76,14 @@ def no_self_intersections(native):
 
 
 @pytest.fixture(scope="session")
-def native_tbb(native):
-    """The native module built with TBB (parallel insertion); skip or fail as `native` does."""
+def native_parallel(native):
+    """The native module built with CGAL's parallel insertion; skip when the build left it out.
+
+    Parallel insertion is opt-in (``pip install -Ccmake.define.CRUSTMESH_PARALLEL_DELAUNAY=ON``),
+    so its absence is not a broken install and skips even under CRUSTMESH_REQUIRE_NATIVE=1.
+    """
     if not native.parallel:
-        _skip_unless_required("crustmesh._native was built without TBB (libtbb-dev)")
+        pytest.skip("crustmesh._native was built without CRUSTMESH_PARALLEL_DELAUNAY=ON")
     return native
 
 

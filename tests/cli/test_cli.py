@@ -205,6 +205,10 @@ def test_info_reports_the_native_module(native, capsys):
     out = capsys.readouterr().out
     assert "native module       built" in out
     assert f"CGAL                {native.cgal_version}" in out
+    if native.parallel:
+        assert "parallel insertion  off (CRUSTMESH_PARALLEL=1 turns it on)" in out
+    else:
+        assert "parallel insertion  not built (" in out
 
 
 def test_decimate_brings_the_power_crust_to_the_sample_count(tmp_path, capsys):

@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from crustmesh import DegenerateInputError
-from crustmesh.delaunay import delaunay_tetrahedra, first_copies, resolve_backend
+from crustmesh.delaunay import delaunay_tetrahedra, first_copies, resolve_backend, use_parallel
 
 
 def tet_set(tri):
@@ -161,7 +161,16 @@ def test_native_rejects_bad_buffers(native):
         native.sample_triangles(np.random.default_rng(0).random((10, 3)), 11)
 
 
-def test_parallel_insertion_gives_the_same_tetrahedra(native_tbb, monkeypatch):
+def test_crustmesh_parallel_cannot_turn_on_what_the_build_left_out(native, monkeypatch):
+    # The default build has no parallel insertion (CRUSTMESH_PARALLEL_DELAUNAY=OFF): asking for
+    # it must not claim it, or every caller would pass parallel=True to a sequential kernel.
+    monkeypatch.setenv("CRUSTMESH_PARALLEL", "1")
+    assert use_parallel() is bool(native.parallel)
+    monkeypatch.setenv("CRUSTMESH_PARALLEL", "0")
+    assert use_parallel() is False
+
+
+def test_parallel_insertion_gives_the_same_tetrahedra(native_parallel, monkeypatch):
     points = np.random.default_rng(9).random((20000, 3))
     monkeypatch.setenv("CRUSTMESH_PARALLEL", "1")
     parallel = delaunay_tetrahedra(points)

@@ -64,7 +64,7 @@ def test_the_cli_writes_byte_identical_files(native, tmp_path):
 
 
 @pytest.mark.parametrize("method", ["crust", "powercrust"])
-def test_parallel_insertion_gives_the_same_faces(native_tbb, monkeypatch, tmp_path, method):
+def test_parallel_insertion_gives_the_same_faces(native_parallel, monkeypatch, tmp_path, method):
     # Random samples of a smooth surface are in general position (no five cospherical points
     # almost surely), so the Delaunay triangulations are unique and the insertion order, which
     # parallel insertion changes, cannot show in the faces. (Exactly cospherical inputs such as

@@ -239,13 +239,13 @@ def test_duplicates_are_merged_and_share_their_poles(native):
     assert np.array_equal(dup.sample_poles[:3000], plain.sample_poles)
 
 
-def test_parallel_and_sequential_insertion_give_the_same_arrays(native_tbb):
+def test_parallel_and_sequential_insertion_give_the_same_arrays(native_parallel):
     # Both triangulations are unique and the output is ordered by pole ids, so the thread
     # schedule and CGAL's memory layout do not show.
     pts = datasets.knot(5000, rng=7).points
     ok = np.zeros((5000, 2), bool)
-    a = native_tbb.power_crust(pts, ok, None, 1.0, False, 0.0, -0.5, 0.25, False)
-    b = native_tbb.power_crust(pts, ok, None, 1.0, False, 0.0, -0.5, 0.25, True)
+    a = native_parallel.power_crust(pts, ok, None, 1.0, False, 0.0, -0.5, 0.25, False)
+    b = native_parallel.power_crust(pts, ok, None, 1.0, False, 0.0, -0.5, 0.25, True)
     for key in ("sample_poles", "pole_labels", "faces", "vertices", "shape_edges"):
         assert np.array_equal(a[key], b[key]), key
 

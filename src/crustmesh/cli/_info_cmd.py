@@ -25,7 +25,6 @@ def run(args) -> int:
         native_missing_reason,
         native_module,
         resolve_backend,
-        use_parallel,
     )
 
     native = native_module()
@@ -38,11 +37,8 @@ def run(args) -> int:
         ("backend (auto)", resolve_backend("auto")),
         ("native module", "built" if native else f"MISSING: {missing}"),
         ("CGAL", native.cgal_version if native else "n/a"),
-        ("TBB", ("built" if native.parallel else "not built") if native else "n/a"),
-        (
-            "parallel insertion",
-            "on" if use_parallel() else "off (CRUSTMESH_PARALLEL=1 turns it on)",
-        ),
+        ("TBB", ("built" if native.tbb else "not built") if native else "n/a"),
+        ("parallel insertion", _parallel_insertion(native)),
     ]
     for optional in ("matplotlib", "laspy"):
         try:
@@ -63,3 +59,14 @@ def run(args) -> int:
         )
         return 1
     return 0
+
+
+def _parallel_insertion(native) -> str:
+    """Say whether parallel insertion is on, off, or not in this build, and how to change it."""
+    from crustmesh.delaunay import use_parallel
+
+    if native is None:
+        return "n/a"
+    if not native.parallel:
+        return "not built (pip install -Ccmake.define.CRUSTMESH_PARALLEL_DELAUNAY=ON, needs TBB)"
+    return "on" if use_parallel() else "off (CRUSTMESH_PARALLEL=1 turns it on)"

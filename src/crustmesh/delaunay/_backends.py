@@ -24,7 +24,7 @@ BACKENDS = _choices.BACKENDS
 #: What a machine needs to build crustmesh's native module (scripts/setup.sh installs it).
 BUILD_REQUIREMENTS = (
     "a C++17 compiler, CMake and CGAL (Debian/Ubuntu: apt-get install g++ cmake libcgal-dev "
-    "libgmp-dev libmpfr-dev libboost-dev, and libtbb-dev for parallel insertion)"
+    "libgmp-dev libmpfr-dev libboost-dev, and libtbb-dev for the parallel loops)"
 )
 
 
@@ -81,9 +81,12 @@ def require_native(purpose: str):
 def use_parallel() -> bool:
     """Whether CGAL inserts points with TBB threads.
 
-    ``CRUSTMESH_PARALLEL=1`` or ``0`` decides when set. Otherwise parallel insertion is used
-    with TBB and at least 4 usable cores: measured on 2 cores it was 3-8 times slower than
-    sequential insertion (lock contention, worse when the cores are busy).
+    Only a native module built with ``CRUSTMESH_PARALLEL_DELAUNAY=ON`` (and TBB) can: CGAL's
+    concurrent triangulation data structure that parallel insertion needs made every
+    triangulation 10-25% slower when inserting sequentially, so the default build leaves it out
+    and this is False. In such a build, ``CRUSTMESH_PARALLEL=1`` or ``0`` decides when set;
+    otherwise parallel insertion is used with at least 4 usable cores (measured on 2 cores it
+    was slower than sequential insertion: lock contention, worse when the cores are busy).
     """
     native = native_module()
     if native is None or not native.parallel:
@@ -133,7 +136,7 @@ def delaunay_tetrahedra(points: ArrayLike, *, backend: Backend = "auto") -> Tria
 
     Notes
     -----
-    CGAL inserts in parallel when built with TBB; both release the GIL. Expected cost is
+    CGAL inserts in parallel when `use_parallel` says so; both release the GIL. Expected cost is
     O(N log N) for surface samples.
 
     Examples

@@ -243,9 +243,9 @@ def power_crust(
     2N weighted poles (usually far fewer after merging), O(N log N) expected for well-sampled
     smooth surfaces; labelling and extraction are linear in the triangulation's size. All of it
     runs in native code with the GIL released; only the result crosses into Python. Both
-    triangulations insert in parallel exactly when `crustmesh.delaunay` does (TBB, 4+ cores or
-    ``CRUSTMESH_PARALLEL=1``). The output does not depend on CGAL's memory layout: the same input
-    gives the same arrays on every run.
+    triangulations insert in parallel exactly when `crustmesh.delaunay` does (see
+    `crustmesh.delaunay.use_parallel`). The output does not depend on CGAL's memory layout: the
+    same input gives the same arrays on every run.
 
     The guarantees of the paper (the power crust is within O(r) of the surface and its normals
     converge) hold for an r-sample with small r; on undersampled or noisy input the crust stays
