@@ -52,4 +52,13 @@ else()
   message(STATUS "crustmesh: TBB not found, sequential loops and triangulation")
 endif()
 target_compile_definitions(_native PRIVATE CGAL_NO_GMP_NO_MPFR_DIAGNOSTIC)
+# CGAL's TDS keeps a thread_local hash map that every point insertion reads (_insert_in_small_hole).
+# In a shared library the default TLS model calls __tls_get_addr for each access (5% of the
+# insertion profile; a program like the plain CGAL peer reads it at a fixed offset instead).
+# TLS descriptors (gnu2) make the access a cheap indirect load and stay valid for dlopen.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-mtls-dialect=gnu2 CRUSTMESH_HAS_TLS_GNU2)
+if(CRUSTMESH_HAS_TLS_GNU2)
+  target_compile_options(_native PRIVATE -mtls-dialect=gnu2)
+endif()
 install(TARGETS _native LIBRARY DESTINATION crustmesh)
