@@ -23,6 +23,7 @@ from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
+from _common import HERE
 from bench_sharp_shapes import SHAPES, _distance
 
 import crustmesh
@@ -95,7 +96,8 @@ def main() -> None:
     parser.add_argument("--sizes", default="3000,10000")
     parser.add_argument("--seeds", type=int, default=2)
     parser.add_argument("--meshes", default="", help="shared mesh files, comma separated")
-    parser.add_argument("--data", default="/work/shared/data", help="folder of --meshes")
+    parser.add_argument("--data", type=Path, default=HERE.parent.parent / "shared" / "data",
+                        help="folder of --meshes (default: ../shared/data beside the repository)")
     args = parser.parse_args()
     ratios = defaultdict(list)
     for name in args.shapes.split(","):

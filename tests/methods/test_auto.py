@@ -283,3 +283,11 @@ def test_tiles_make_auto_pick_the_cocone(shared_file):
     assert choose(points).method == "crust"
     d = crustmesh.reconstruct(points, tiles=1, scheduler="threads").diagnostics
     assert d.method == "cocone" and "runs in tiles" in d.auto_reason
+
+
+def test_noisy_samples_in_tiles_are_refused_before_the_work():
+    """Tiles do not denoise; auto says what it measured and how to go on."""
+    points = datasets.torus(3000, noise=0.005, rng=0).points
+    with pytest.raises(ValueError, match=r"tiles do not denoise, and auto measured the samples "
+                                         r"look noisy .* pass denoise=0 \(--denoise 0\)"):
+        crustmesh.reconstruct(points, tiles=2)

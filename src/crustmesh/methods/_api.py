@@ -210,6 +210,10 @@ def reconstruct(
                                    or bad_pole_policy != "second"):
             method = "crust"  # the options below apply to the crust's poles only
             auto_reason += "; the crust instead, for the crust's pole options given"
+        if tiles is not None and choice.schedule and denoise is None:
+            raise InputError(f"tiles do not denoise, and auto measured {auto_reason}; "
+                             "reconstruct without tiles, or pass denoise=0 (--denoise 0) to "
+                             "tile the samples as they are")
         if method == "crust" and tiles is not None:
             method = "cocone"
             auto_reason += "; the cocone instead, the one method that runs in tiles"
