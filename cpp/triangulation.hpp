@@ -44,7 +44,8 @@ using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
 using IndexedPoints = std::vector<std::pair<Point, std::int64_t>>;
 
 // Delaunay triangulation of the points inserted with TBB threads (CGAL's range insertion with a
-// lock grid); built without CRUSTMESH_PARALLEL_DELAUNAY, sequentially. Exact duplicates keep the first vertex CGAL meets.
+// lock grid); built without CRUSTMESH_PARALLEL_DELAUNAY, sequentially. Exact duplicates keep the
+// first vertex CGAL meets.
 inline std::unique_ptr<Delaunay> build_delaunay_in_parallel(const IndexedPoints& pts) {
 #ifdef CRUSTMESH_PARALLEL_DELAUNAY
   CGAL::Bbox_3 box;

@@ -149,7 +149,9 @@ def _pinching(n: int, old: np.ndarray, new: np.ndarray, inserted: set[int]) -> s
     An insertion only sees the faces near it, so it can split a face at the rim of the sheet
     into one that meets another fan at a single vertex; such a sample stays out.
     """
-    pinched = mesh_topology(np.concatenate([old, new]), n).nonmanifold_vertices
+    touched = np.unique(new)  # every face at these vertices is in the patch below
+    patch = np.concatenate([old[np.isin(old, touched).any(axis=1)], new])
+    pinched = np.intersect1d(mesh_topology(patch, n).nonmanifold_vertices, touched)
     if not len(pinched):
         return set()
     at = new[np.isin(new, pinched).any(axis=1)]

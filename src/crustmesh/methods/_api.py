@@ -31,6 +31,8 @@ HOLES = _choices.HOLES
 #: clean shared data measure at most 0.08 except at sharp edges and on the sparse knot.pts.
 NOISY = 0.2
 FILTERS = ("umbrella", "none")
+#: `reconstruct`'s default bad-pole threshold (Power Crust's ``-R``).
+NOISE_THRESHOLD = 0.6
 
 
 def reconstruct(
@@ -39,7 +41,7 @@ def reconstruct(
     *,
     holes: Literal["fill", "keep"] | None = None,
     filter: Literal["umbrella", "none"] | None = "umbrella",
-    noise_threshold: float = 0.6,
+    noise_threshold: float = NOISE_THRESHOLD,
     bad_pole_policy: Literal["second", "both"] = "second",
     max_angle_deg: float = 60.0,
     merge_tolerance: float | None = None,
@@ -206,8 +208,9 @@ def reconstruct(
         with timer.stage("auto"):
             choice = choose(pts)
         method, auto_reason, auto_noise = choice.method, choice.reason, choice.noise_level
-        if method == "cocone" and (merge_tolerance is not None or noise_threshold != 0.6
-                                   or bad_pole_policy != "second"):
+        pole_options = (merge_tolerance is not None or noise_threshold != NOISE_THRESHOLD
+                        or bad_pole_policy != "second")
+        if method == "cocone" and pole_options:
             method = "crust"  # the options below apply to the crust's poles only
             auto_reason += "; the crust instead, for the crust's pole options given"
         if tiles is not None and choice.schedule and denoise is None:
