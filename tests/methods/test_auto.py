@@ -83,15 +83,28 @@ def test_noisy_shapes_come_back_closed_with_the_true_topology(name, noise):
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("noise", [0.001, 0.0025])
 @pytest.mark.parametrize("name", ["sphere", "torus"])
-def test_light_noise_is_moved_within_one_and_a_half_sigma(name):
-    """The issue's distance bound at light noise (0.25% of the diagonal, 1.6-1.9 sigma largest
-    when 16 neighbours were fitted first): every moved sample of every seed within 1.5 sigma."""
+def test_light_noise_is_moved_within_one_and_a_half_sigma(name, noise):
+    """The issue's distance bound at light noise (at 0.25% of the diagonal 1.6-1.9 sigma largest
+    when 16 neighbours were fitted first; at 0.1%, 3.6-4.1 sigma when the samples were taken
+    for clean): every moved sample of every seed within 1.5 sigma."""
     for seed in SEEDS:
-        sample = SHAPES[name](6000, noise=0.0025, rng=seed)
+        sample = SHAPES[name](6000, noise=noise, rng=seed)
         mesh = crustmesh.reconstruct(sample.points)
-        sigma = 0.0025 * sample.shape.bbox_diagonal()
+        sigma = noise * sample.shape.bbox_diagonal()
+        assert mesh.diagnostics.denoise_steps, seed
         assert sample.shape.distance(mesh.vertices).max() < 1.5 * sigma, seed
+
+
+def test_residuals_that_do_not_grow_with_the_neighbourhood_are_noise():
+    """Below the noise floor, noise of 0.1% of the diagonal on 6,000 torus samples (48-neighbour
+    fits miss them by 1.03-1.1 x what 16 do) is denoised; on 3,000 knot samples the residuals
+    grow (2.6-3 x: the fits wrap around the tube) and the samples are kept as they are."""
+    torus = choose(datasets.torus(6000, noise=0.001, rng=1).points)
+    assert torus.schedule and "noisy" in torus.reason, torus.reason
+    knot = choose(datasets.knot(3000, noise=0.001, rng=1).points)
+    assert knot.schedule == () and knot.method == "cocone", knot.reason
 
 
 @pytest.mark.slow

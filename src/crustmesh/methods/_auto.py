@@ -43,6 +43,16 @@ NOISE_QUERIES = 4000
 #: shapes, 0.3 with 0.25%, 0.65 with 1% (48/16 ratio 0.9-1.15).
 FLOOR = 0.12
 SCALE_RATIO = 1.25
+#: Below FLOOR, from LOW_FLOOR up, the samples are noisy too when the 48-neighbour fits' median
+#: residual is at most NOISE_GROWTH x the 16-neighbour one: noise does not grow with the
+#: neighbourhood, what a quadric misses of a clean surface grows with the cube of its radius.
+#: Measured with Gaussian noise of 0.1% of the diagonal: 1.03-1.30 on the built-in shapes,
+#: the ellipsoid and thin torus of `benchmarks/` at 3k-20k samples, 1.15 on the stereo scene
+#: table_scene_mug_stereo_textured.pcd (10th percentile 0.097); 1.88-2.95 on the coarse knot
+#: (3k-4k) and fertility.off (4.5k), where 16-neighbour projections wrap around thin parts;
+#: 2.37-25 on the clean shared data (1.39 on the range scan bun000.ply, 10th percentile 0.058).
+LOW_FLOOR = 0.08
+NOISE_GROWTH = 1.35
 #: Noise reaches every sample alike, so the 16-neighbour residuals' 10th percentile over their
 #: median is a constant of the noise, wherever the residuals grow with the neighbourhood (they
 #: do for noise past about twice the spacing, which a 16-neighbour ball follows). Measured:
@@ -142,10 +152,13 @@ def choose(points: np.ndarray) -> Choice:
         return Choice("crust", (), None, "most samples are duplicates: noise not measured")
     level = float(np.median(near.sigma)) / spacing
     floor = float(np.percentile(near.sigma, 10)) / spacing
-    wide = 0.0
-    if floor >= FLOOR:
-        wide = float(np.percentile(estimate_noise(points, k=48, at=at).sigma, 10)) / spacing
-    if floor < FLOOR or (wide > SCALE_RATIO * level and floor < UNIFORM * level):
+    wide, growth = 0.0, np.inf
+    if floor >= LOW_FLOOR:
+        wide_fit = estimate_noise(points, k=48, at=at).sigma
+        wide = float(np.percentile(wide_fit, 10)) / spacing
+        growth = float(np.median(wide_fit)) / (level * spacing)
+    if floor < FLOOR and growth > NOISE_GROWTH or (
+            floor >= FLOOR and wide > SCALE_RATIO * level and floor < UNIFORM * level):
         why = (f"noise {level:.2f} x spacing; a tenth of the samples fit a quadric "
                f"within {floor:.2g} x spacing"
                if floor < FLOOR else
