@@ -31,6 +31,10 @@ struct NativeTriangulation {
     if (!poles) throw std::logic_error("compute the poles first");
     return *poles;
   }
+  const VoronoiVertices& require_voronoi() const {
+    if (!voronoi) throw std::logic_error("compute the poles first, before release()");
+    return *voronoi;
+  }
 };
 
 // Scatters per-rank values to per-row arrays of n_rows rows (fill elsewhere).
@@ -141,7 +145,7 @@ void bind(nb::module_& m) {
             if (middle) options.middle = *middle;
             {
               nb::gil_scoped_release release;
-              t.voronoi = voronoi_vertices(*t.st, options, second);
+              t.voronoi = voronoi_vertices(*t.st, options);
               t.poles = compute_poles(*t.st, *t.voronoi, second);
             }
             return poles_dict(*t.st, *t.poles);
@@ -149,8 +153,8 @@ void bind(nb::module_& m) {
           nb::arg("far_limit") = std::numeric_limits<double>::infinity(),
           nb::arg("middle") = nb::none(), nb::arg("second") = true,
           "Poles of every sample, as per-row arrays in a dict (see crustmesh.poles.Poles);\n"
-          "second=False skips p- (the cocone reads only the pole vectors) and does not keep the\n"
-          "Voronoi vertices (the cocone computes them again).")
+          "second=False skips p- (the cocone reads only the pole vectors). The Voronoi vertices\n"
+          "are kept for lfs_bounds and cocone_candidates until release().")
       .def(
           "lfs_bounds",
           [](const NativeTriangulation& t, double r) {
@@ -160,7 +164,7 @@ void bind(nb::module_& m) {
             std::vector<double> bound;
             {
               nb::gil_scoped_release release;
-              bound = lfs_lower_bounds(*t.st, *t.voronoi, t.require_poles(), r);
+              bound = lfs_lower_bounds(*t.st, t.require_voronoi(), t.require_poles(), r);
             }
             return owned(per_row<double>(*t.st, 1, 0.0,
                                          [&](std::size_t k, std::size_t) { return bound[k]; }),
@@ -176,7 +180,7 @@ void bind(nb::module_& m) {
             std::vector<std::int64_t> out;
             {
               nb::gil_scoped_release release;
-              out = cocone_candidates(*t.st, *t.voronoi, t.require_poles(), theta);
+              out = cocone_candidates(*t.st, t.require_voronoi(), t.require_poles(), theta);
               const auto& row = t.st->row_of_rank();
               for (auto& v : out) v = row[v];
             }

@@ -4,6 +4,7 @@
 #include "cocone.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "parallel.hpp"
 
@@ -36,6 +37,7 @@ std::vector<std::uint8_t> side_codes(const SampleTriangulation& st, const Vorono
   std::vector<std::uint8_t> code(st.n_cells());
   for_each_chunk(st.n_cells(), 1u << 14, [&](std::size_t, std::size_t begin, std::size_t end) {
     for (std::size_t id = begin; id < end; ++id) {
+      if (id + 16 < end) prefetch_cell(voronoi.cell[id + 16]);
       if (id + 8 < end) prefetch_vertices(voronoi.cell[id + 8]);
       Vec3 centre;
       if (!voronoi.centre_of(id, centre)) {
@@ -57,23 +59,67 @@ std::vector<std::uint8_t> side_codes(const SampleTriangulation& st, const Vorono
   return code;
 }
 
+// Whether the dual Voronoi edge of facet i of finite cell c (side code `here`) meets the cocones
+// of the facet's three vertices. Reads only side codes, cell records and, for a hull facet, the
+// facet's points: a vertex that is not a sample has side 0 and never vetoes.
+bool dual_edge_meets_cocones(const Delaunay::Cell_handle& c, int i, std::uint8_t here,
+                             const std::vector<std::uint8_t>& code, const SamplePoles& poles,
+                             double sin_theta) {
+  if (here == kUnknown) return true;
+  const auto other = c->neighbor(i);
+  if (other->info() < 0) {
+    // The dual ray runs along the outer normal: away from the vertex opposite the facet.
+    int slot[3];
+    for (int j = 0, m = 0; j < 4; ++j) {
+      if (j != i) slot[m++] = j;
+    }
+    Vec3 p[3];
+    for (int m = 0; m < 3; ++m) p[m] = xyz_of(c->vertex(slot[m])->point());
+    Vec3 n = cross(sub(p[1], p[0]), sub(p[2], p[0]));
+    if (dot(n, sub(xyz_of(c->vertex(i)->point()), p[0])) > 0.0) n = scaled(n, -1.0);
+    if (!(norm(n) > 0.0)) return true;
+    for (int m = 0; m < 3; ++m) {
+      const int a = side_at(here, slot[m]);
+      if (a != 0 && a == cone_side(n, poles.vector[c->vertex(slot[m])->info()], sin_theta)) {
+        return false;
+      }
+    }
+    return true;
+  }
+  const std::uint8_t there = code[other->info()];
+  if (there == kUnknown) return true;
+  for (int j = 0; j < 4; ++j) {
+    if (j == i) continue;
+    const int a = side_at(here, j);
+    if (a != 0 && a == side_at(there, other->index(c->vertex(j)))) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 std::vector<std::int64_t> cocone_candidates(const SampleTriangulation& st,
                                             const VoronoiVertices& voronoi,
                                             const SamplePoles& poles, double theta) {
-  const Delaunay& dt = st.dt();
+  if (st.released() || voronoi.cell.size() != st.n_cells() ||
+      poles.vector.size() != st.n_samples()) {
+    throw std::invalid_argument("cocone_candidates needs the triangulation, its Voronoi vertices "
+                                "and its poles, all of the same triangulation");
+  }
   const auto ns = static_cast<std::int64_t>(st.n_samples());
   const double sin_theta = std::sin(theta);
   const std::vector<std::uint8_t> code = side_codes(st, voronoi, poles, sin_theta);
-  // Facets of the cells [begin, end), each facet once (from the cell of smaller id).
+  // Facets of the cells [begin, end), each facet once (from the cell of smaller id; infinite
+  // cells have id -1). The vertices are read only for the candidates.
   const auto facets_of = [&](std::size_t begin, std::size_t end, std::vector<std::int64_t>& out) {
     for (std::size_t id = begin; id < end; ++id) {
-      // Memory latency, not arithmetic, bounds this loop: ask for the neighbour cells 16 cells
-      // ahead and for their side codes 8 cells ahead (their ids are in cache by then).
+      // Memory latency, not arithmetic, bounds this loop: ask for the cell records 32 cells
+      // ahead, for their neighbours' 16 ahead and for those's side codes 8 ahead (by then each
+      // address is in cache).
+      if (id + 32 < end) prefetch_cell(voronoi.cell[id + 32]);
       if (id + 16 < end) {
         const auto& ahead = voronoi.cell[id + 16];
-        for (int i = 0; i < 4; ++i) __builtin_prefetch(&*ahead->neighbor(i));
+        for (int i = 0; i < 4; ++i) prefetch_cell(ahead->neighbor(i));
       }
       if (id + 8 < end) {
         const auto& ahead = voronoi.cell[id + 8];
@@ -82,43 +128,19 @@ std::vector<std::int64_t> cocone_candidates(const SampleTriangulation& st,
           if (other >= 0) __builtin_prefetch(&code[other]);
         }
       }
-      const std::uint8_t here = code[id];
       const auto& c = voronoi.cell[id];
       for (int i = 0; i < 4; ++i) {
-        const auto other = c->neighbor(i);
-        const bool hull = dt.is_infinite(other);
-        if (!hull && other->info() < static_cast<std::int64_t>(id)) continue;
+        const std::int64_t other = c->neighbor(i)->info();
+        if (other >= 0 && other < static_cast<std::int64_t>(id)) continue;
+        if (!dual_edge_meets_cocones(c, i, code[id], code, poles, sin_theta)) continue;
         std::int64_t ids[3];
-        int slot[3];
         bool samples = true;
         for (int j = 0, m = 0; j < 4; ++j) {
           if (j == i) continue;
-          slot[m] = j;
-          ids[m++] = c->vertex(j)->info();
-          samples = samples && c->vertex(j)->info() < ns;
+          ids[m] = c->vertex(j)->info();
+          samples = samples && ids[m++] < ns;
         }
-        if (!samples) continue;
-        bool candidate = true;
-        if (here != kUnknown && hull) {
-          // The dual ray runs along the outer normal: away from the vertex opposite the facet.
-          Vec3 p[3];
-          for (int m = 0; m < 3; ++m) p[m] = xyz_of(c->vertex(slot[m])->point());
-          Vec3 n = cross(sub(p[1], p[0]), sub(p[2], p[0]));
-          if (dot(n, sub(xyz_of(c->vertex(i)->point()), p[0])) > 0.0) n = scaled(n, -1.0);
-          if (norm(n) > 0.0) {
-            for (int m = 0; m < 3 && candidate; ++m) {
-              const int a = side_at(here, slot[m]);
-              candidate = !(a != 0 && a == cone_side(n, poles.vector[ids[m]], sin_theta));
-            }
-          }
-        } else if (here != kUnknown && code[other->info()] != kUnknown) {
-          const std::uint8_t there = code[other->info()];
-          for (int m = 0; m < 3 && candidate; ++m) {
-            const int a = side_at(here, slot[m]);
-            candidate = !(a != 0 && a == side_at(there, other->index(c->vertex(slot[m]))));
-          }
-        }
-        if (candidate) out.insert(out.end(), ids, ids + 3);
+        if (samples) out.insert(out.end(), ids, ids + 3);
       }
     }
   };

@@ -50,13 +50,18 @@ std::size_t for_each_incidence(const SampleTriangulation& st, const VoronoiVerti
                                const Body& body) {
   const auto ns = static_cast<std::int64_t>(st.n_samples());
   constexpr std::size_t kBlock = 1u << 13;
-  std::vector<Vec3> centre(kBlock);
-  std::vector<std::uint8_t> usable(kBlock);
+  const bool stored = !voronoi.stored_usable.empty();
+  std::vector<Vec3> block_centre(stored ? 0 : kBlock);
+  std::vector<std::uint8_t> block_usable(stored ? 0 : kBlock);
   std::size_t n_unusable = 0;
   for (std::size_t begin = 0; begin < st.n_cells(); begin += kBlock) {
     const std::size_t end = std::min(st.n_cells(), begin + kBlock);
-    voronoi.centres(begin, end, centre.data(), usable.data());
+    if (!stored) voronoi.centres(begin, end, block_centre.data(), block_usable.data());
+    const Vec3* centre = stored ? voronoi.stored_centre.data() + begin : block_centre.data();
+    const std::uint8_t* usable =
+        stored ? voronoi.stored_usable.data() + begin : block_usable.data();
     for (std::size_t id = begin; id < end; ++id) {
+      if (id + 16 < end) prefetch_cell(voronoi.cell[id + 16]);
       if (id + 8 < end) prefetch_vertices(voronoi.cell[id + 8]);
       if (!usable[id - begin]) {
         ++n_unusable;
@@ -114,7 +119,8 @@ void VoronoiVertices::centres(std::size_t begin, std::size_t end, Vec3* centre,
   }
   for_each_chunk(end - begin, 1u << 10, [&](std::size_t, std::size_t first, std::size_t last) {
     for (std::size_t k = first; k < last; ++k) {
-      if (begin + k + 8 < end) prefetch_vertices(cell[begin + k + 8]);
+      if (k + 16 < last) prefetch_cell(cell[begin + k + 16]);
+      if (k + 8 < last) prefetch_vertices(cell[begin + k + 8]);
       usable[k] = centre_of(begin + k, centre[k]) ? 1 : 0;
     }
   });

@@ -52,8 +52,18 @@ class SampleTriangulation {
 
 inline Vec3 xyz_of(const Point& p) { return {p.x(), p.y(), p.z()}; }
 
-// Asks the memory for the four vertices of a cell a pass will read soon: passes over the cells
-// in storage order wait on the vertices (and neighbours) more than they compute.
+// Asks the memory for a cell's record (its neighbour and vertex handles and its info, on two
+// cache lines) that a pass will read soon. Passes over the cells in storage order wait on
+// memory more than they compute: measured with perf on a 300k torus, the cocone's facet pass
+// spent a third of its samples on reading the handles of the cell it was about to prefetch for.
+inline void prefetch_cell(const Delaunay::Cell_handle& c) {
+  const char* at = reinterpret_cast<const char*>(&*c);
+  __builtin_prefetch(at);
+  __builtin_prefetch(at + sizeof(Delaunay::Cell) - 1);
+}
+
+// Asks the memory for the four vertices of a cell a pass will read soon (the cell's own record
+// should be in cache by then: prefetch_cell, further ahead).
 inline void prefetch_vertices(const Delaunay::Cell_handle& c) {
   for (int k = 0; k < 4; ++k) __builtin_prefetch(&*c->vertex(k));
 }

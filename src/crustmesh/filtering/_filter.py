@@ -439,7 +439,7 @@ def filter_crust(
     # Back to the input's numbering; candidates in input order, then the hole patches.
     source = np.asarray(source)
     last = np.where(source < 0, np.iinfo(np.int64).max, source)
-    order = np.lexsort((np.arange(len(source)), last))
+    order = np.argsort(last, kind="stable")  # ties (the patches) keep their order
     oriented, source = perm[oriented[order]], source[order]
     timings["total"] = time.perf_counter() - started
     logger.info("filter_crust: %d faces from %d candidates in %.2f s", len(oriented), len(tri),

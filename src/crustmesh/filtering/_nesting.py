@@ -48,12 +48,14 @@ def orient_components(points: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray
     label = _vertex_components(len(points), faces)
     face_label = label[faces[:, 0]]
     n_labels = int(face_label.max()) + 1
+    present = np.bincount(face_label, minlength=n_labels) > 0
+    if np.count_nonzero(present) < 2:
+        return faces, 0, 0  # one component: no shell to nest, no piece to turn (the usual case)
     edges = faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
     key, count = np.unique(edges.min(axis=1) * len(points) + edges.max(axis=1),
                            return_counts=True)
     is_open = np.zeros(n_labels, bool)
     is_open[label[key[count == 1] // len(points)]] = True
-    present = np.bincount(face_label, minlength=n_labels) > 0
     faces, n_inner = _orient_nested(points, faces, face_label, np.flatnonzero(present & ~is_open))
     faces, n_open = _orient_open(points, faces, label, face_label, is_open)
     return faces, n_inner, n_open

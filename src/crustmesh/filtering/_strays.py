@@ -10,6 +10,8 @@ that cannot be inserted without folding the surface stays out and is counted.
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -86,13 +88,15 @@ def merge_stray_pieces(points: np.ndarray, faces: np.ndarray) -> StrayResult:
     none = np.empty((0, 3), np.int64)
     if len(faces) == 0 or n < 4:
         return StrayResult(kept, ~kept, none, 0, 0, 0)
-    tree = cKDTree(points)
+    tree = functools.cache(lambda: cKDTree(points))  # built only if a step needs it
     kept, n_stray = _stray_components(points, faces, tree)
     used = np.zeros(n, bool)
     used[faces[kept].ravel()] = True
     candidates = np.flatnonzero(~used)
+    if len(candidates) == 0:
+        return StrayResult(kept, ~kept, none, n_stray, 0, 0)
     spacing = np.zeros(n)
-    spacing[candidates] = tree.query(points[candidates], k=2)[0][:, 1]
+    spacing[candidates] = tree().query(points[candidates], k=2)[0][:, 1]
     candidates = candidates[spacing[candidates] > 0]  # duplicates stay out, uncounted
     if len(candidates) == 0 or not used.any():
         return StrayResult(kept, ~kept, none, n_stray, 0, 0)
@@ -159,10 +163,11 @@ def _pinching(n: int, old: np.ndarray, new: np.ndarray, inserted: set[int]) -> s
 
 
 def _stray_components(points: np.ndarray, faces: np.ndarray,
-                      samples: cKDTree) -> tuple[np.ndarray, int]:
+                      samples: Callable[[], cKDTree]) -> tuple[np.ndarray, int]:
     """(K,) faces not in a stray component, and the stray components' count.
 
-    A component is stray when it has few faces and its vertices lie within reach of a bigger one.
+    A component is stray when it has few faces and its vertices lie within reach of a bigger one
+    (`samples` returns the k-d tree of all `points`, measuring their spacing).
     """
     n = len(points)
     graph = coo_matrix(
@@ -182,7 +187,7 @@ def _stray_components(points: np.ndarray, faces: np.ndarray,
     for component in small:
         vertices = np.unique(faces[face_label == component])
         reach = tree.query(points[vertices])[0]
-        spacing = samples.query(points[vertices], k=7)[0][:, 1:].mean(axis=1)
+        spacing = samples().query(points[vertices], k=7)[0][:, 1:].mean(axis=1)
         if np.all(reach <= STRAY_REACH * np.maximum(spacing, 1e-300)):
             stray.append(component)
     return ~np.isin(face_label, stray), len(stray)
