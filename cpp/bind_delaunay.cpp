@@ -145,7 +145,7 @@ void bind(nb::module_& m) {
             if (middle) options.middle = *middle;
             {
               nb::gil_scoped_release release;
-              t.voronoi = voronoi_vertices(*t.st, options);
+              t.voronoi = voronoi_vertices(*t.st, options, second);
               t.poles = compute_poles(*t.st, *t.voronoi, second);
             }
             return poles_dict(*t.st, *t.poles);
@@ -153,8 +153,8 @@ void bind(nb::module_& m) {
           nb::arg("far_limit") = std::numeric_limits<double>::infinity(),
           nb::arg("middle") = nb::none(), nb::arg("second") = true,
           "Poles of every sample, as per-row arrays in a dict (see crustmesh.poles.Poles);\n"
-          "second=False skips p- (the cocone reads only the pole vectors). The Voronoi vertices\n"
-          "are kept for lfs_bounds and cocone_candidates until release().")
+          "second=False skips p- (the cocone reads only the pole vectors) and does not keep the\n"
+          "Voronoi vertices (the cocone computes them again).")
       .def(
           "lfs_bounds",
           [](const NativeTriangulation& t, double r) {

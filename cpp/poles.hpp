@@ -21,10 +21,11 @@ struct PoleOptions {
 };
 
 // The Voronoi vertices: the circumcentre of every finite cell, indexed by cell id, computed from
-// the cell's canonical vertex order (so always alike). Stored, they take 25 bytes a cell (0.17 GB
-// for a million torus samples, 6.6M cells); not stored, each pass that reads them computes them
-// again (the poles read them once or twice, the cocone once more, the crust and the power crust
-// up to four times).
+// the cell's canonical vertex order (so always alike). Stored, they take 25 bytes a cell (0.4 GB
+// for a million torus samples, about 16 cells a sample); not stored, each pass that reads them
+// computes them again (the cocone, which reads them twice, does that; the crust and the power
+// crust read them four times). Measured on a 300k torus, storing them for the cocone made the
+// poles pass as much slower (it writes them to fresh memory) as the cocone pass got faster.
 struct VoronoiVertices {
   std::vector<Delaunay::Cell_handle> cell;  // (n_cells) the finite cells by id
   PoleOptions options;
