@@ -31,6 +31,10 @@ struct NativeTriangulation {
     if (!poles) throw std::logic_error("compute the poles first");
     return *poles;
   }
+  const VoronoiVertices& require_voronoi() const {
+    if (!voronoi) throw std::logic_error("compute the poles first, before release()");
+    return *voronoi;
+  }
 };
 
 // Scatters per-rank values to per-row arrays of n_rows rows (fill elsewhere).
@@ -160,7 +164,7 @@ void bind(nb::module_& m) {
             std::vector<double> bound;
             {
               nb::gil_scoped_release release;
-              bound = lfs_lower_bounds(*t.st, *t.voronoi, t.require_poles(), r);
+              bound = lfs_lower_bounds(*t.st, t.require_voronoi(), t.require_poles(), r);
             }
             return owned(per_row<double>(*t.st, 1, 0.0,
                                          [&](std::size_t k, std::size_t) { return bound[k]; }),
@@ -176,7 +180,7 @@ void bind(nb::module_& m) {
             std::vector<std::int64_t> out;
             {
               nb::gil_scoped_release release;
-              out = cocone_candidates(*t.st, *t.voronoi, t.require_poles(), theta);
+              out = cocone_candidates(*t.st, t.require_voronoi(), t.require_poles(), theta);
               const auto& row = t.st->row_of_rank();
               for (auto& v : out) v = row[v];
             }
