@@ -133,3 +133,13 @@ def test_output_rules_on_noisy_samples(native, make):
     mesh = crustmesh.reconstruct(points, "cocone")
     assert_output_rules(mesh.vertices, mesh.faces)
     assert len(mesh.faces) > len(points)
+
+
+def test_the_native_cocone_refuses_a_released_triangulation(native):
+    """After `release()` the Voronoi vertices are gone: a clear error, not a read of freed
+    memory."""
+    tri = delaunay_tetrahedra(datasets.sphere(500, rng=0).points, backend="cgal")
+    poles = compute_poles(tri, second=False)
+    tri.release()
+    with pytest.raises(RuntimeError, match="before release"):
+        cocone_triangles(tri, poles)
