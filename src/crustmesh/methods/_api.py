@@ -211,7 +211,7 @@ def reconstruct(
         pole_options = (merge_tolerance is not None or noise_threshold != NOISE_THRESHOLD
                         or bad_pole_policy != "second")
         if method == "cocone" and pole_options:
-            method = "crust"  # the options below apply to the crust's poles only
+            method = "crust"  # merge_tolerance and the bad-pole options act on the crust only
             auto_reason += "; the crust instead, for the crust's pole options given"
         if tiles is not None and choice.schedule and denoise is None:
             raise InputError(f"tiles do not denoise, and auto measured {auto_reason}; "
