@@ -112,11 +112,6 @@ bool VoronoiVertices::centre_of(std::size_t id, Vec3& out) const {
 
 void VoronoiVertices::centres(std::size_t begin, std::size_t end, Vec3* centre,
                               std::uint8_t* usable) const {
-  if (!stored_usable.empty()) {
-    std::copy(stored_centre.begin() + begin, stored_centre.begin() + end, centre);
-    std::copy(stored_usable.begin() + begin, stored_usable.begin() + end, usable);
-    return;
-  }
   for_each_chunk(end - begin, 1u << 10, [&](std::size_t, std::size_t first, std::size_t last) {
     for (std::size_t k = first; k < last; ++k) {
       if (k + 16 < last) prefetch_cell(cell[begin + k + 16]);

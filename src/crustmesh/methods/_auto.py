@@ -157,7 +157,7 @@ def choose(points: np.ndarray) -> Choice:
         wide_fit = estimate_noise(points, k=48, at=at).sigma
         wide = float(np.percentile(wide_fit, 10)) / spacing
         growth = float(np.median(wide_fit)) / (level * spacing)
-    if floor < FLOOR and growth > NOISE_GROWTH or (
+    if (floor < FLOOR and growth > NOISE_GROWTH) or (
             floor >= FLOOR and wide > SCALE_RATIO * level and floor < UNIFORM * level):
         why = (f"noise {level:.2f} x spacing; a tenth of the samples fit a quadric "
                f"within {floor:.2g} x spacing"
