@@ -17,9 +17,10 @@ from .._stages import StageTimer
 from .._validation import as_points, check_choice, check_range
 from ..analysis import denoise_points, estimate_noise
 from ..delaunay import delaunay_tetrahedra
-from ..errors import InputError
+from ..errors import InputError, MemoryLimitError
 from ..poles import POLICIES, compute_poles, flag_bad_poles
 from ._auto import choose
+from ._closed_fallback import is_closed, judge, without_bubbles
 
 logger = logging.getLogger(__name__)
 
@@ -67,8 +68,10 @@ def reconstruct(
     method : {"auto", "crust", "cocone", "powercrust"}
         "auto" measures the noise of the samples against their spacing and chooses the method
         and its options (`crustmesh.methods.choose`: the cocone for clean smooth samples, the
-        crust for creased, sparse or noisy ones; the choice and the reason are in
-        ``diagnostics.method`` and ``diagnostics.auto_reason``). "crust": Delaunay triangles
+        crust for creased, sparse or noisy ones; with ``holes="fill"``, the power crust of the
+        samples where the noisy samples' crust stays open or in pieces and the power crust
+        bounds a solid; the choice and the reason are in ``diagnostics.method`` and
+        ``diagnostics.auto_reason``). "crust": Delaunay triangles
         of samples and poles between samples (Amenta, Bern & Kamvysselis); the mesh's vertices
         are the input points. "cocone": the Delaunay triangles whose dual Voronoi edge meets
         the cocones of their vertices (Amenta, Choi, Dey & Leekha): one triangulation instead
@@ -262,8 +265,8 @@ def reconstruct(
         raise InputError(f"scheduler needs tiles; got scheduler={scheduler!r} and tiles=None")
     check_memory(len(pts), method)  # refuse before the work rather than be OOM-killed in it
 
+    original = pts
     if schedule:
-        original = pts
         with timer.stage("denoise"):
             for k, steps in schedule:
                 pts = denoise_points(pts, steps, k=k)
@@ -329,6 +332,12 @@ def reconstruct(
         denoise=n_steps, creases=bool(creases),
         extra={"auto_reason": auto_reason, "noise_level": auto_noise},
     )
+    if (auto_reason is not None and choice.schedule and denoise is None and holes == "fill"
+            and filter_name == "umbrella" and not is_closed(mesh)):
+        power = _power_crust_second_try(mesh, original, choice.sigma, threshold,
+                                        bad_pole_policy, merge_tolerance, small_pole_ratio)
+        if power is not None:
+            return require_faces(frame.mesh_back(power))
     return require_faces(frame.mesh_back(mesh, None if n_steps else samples))
 
 
@@ -465,6 +474,7 @@ def _power_crust_mesh(
     merge_tolerance: float | None,
     small_pole_ratio: float,
     decimate: bool | int = False,
+    cleanup: bool = True,
 ) -> Mesh:
     """Return the power crust as a Mesh (with its power shape), leaving out bad and small poles."""
     from ._power_crust import power_crust
@@ -478,7 +488,7 @@ def _power_crust_mesh(
     options = {} if merge_tolerance is None else {"merge_tolerance": merge_tolerance}
     result = power_crust(
         pts, noise_threshold=threshold, bad_pole_policy=policy, min_pole_radius=min_radius,
-        decimate=decimate, **options,
+        decimate=decimate, cleanup=cleanup, **options,
     )
     surface = result.surface
     surface.medial_axis = result.medial_axis
@@ -486,6 +496,48 @@ def _power_crust_mesh(
         noise_level=noise_level, timings={**timer.timings, **surface.diagnostics.timings}
     )
     return surface
+
+
+def _power_crust_second_try(
+    crust: Mesh,
+    samples: np.ndarray,
+    sigma: float,
+    threshold: float,
+    policy: str,
+    merge_tolerance: float | None,
+    small_pole_ratio: float,
+) -> Mesh | None:
+    """Return the power crust of noisy `samples` where it should replace their open `crust`.
+
+    None keeps the crust. Updates ``crust.diagnostics.auto_reason`` either way (see
+    `_closed_fallback`).
+    """
+    d = crust.diagnostics
+    try:
+        check_memory(len(samples), "powercrust")
+    except MemoryLimitError as exc:
+        logger.info("auto: no power crust to close the crust: %s", exc)
+        return None
+    timer = StageTimer()
+    with timer.stage("powercrust"):  # decided on the raw power crust: its clean-up can be slow
+        raw = _power_crust_mesh(samples, threshold, policy, merge_tolerance, small_pole_ratio,
+                                cleanup=False)
+        replace, why = judge(crust, raw, samples, sigma)
+        del raw
+        if replace:
+            power = without_bubbles(_power_crust_mesh(
+                samples, threshold, policy, merge_tolerance, small_pole_ratio), sigma)
+    seconds = timer.timings["powercrust"]
+    reason = f"{d.auto_reason}; {why}"
+    logger.info("auto: %s", why)
+    if not replace:
+        crust.diagnostics = d.replace(auto_reason=reason,
+                                      timings={**d.timings, "powercrust": seconds})
+        return None
+    power.diagnostics = power.diagnostics.replace(
+        auto_reason=reason, noise_level=d.noise_level,
+        timings={**d.timings, **power.diagnostics.timings, "powercrust": seconds})
+    return power
 
 
 def _topology_fields(faces: np.ndarray, n_vertices: int, n_duplicates: int) -> dict:

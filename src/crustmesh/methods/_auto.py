@@ -6,8 +6,9 @@ on the surface, and Gaussian noise of a tenth of the spacing already tears it in
 pieces. Moving the samples onto local quadric fits first (`denoise_points`) brings them back
 within reach of the crust, and keeps what the data says: the vertices are the (moved) samples,
 openings stay open, and the triangles are the crust's well-shaped ones. The power crust closes
-every opening and has several times as many vertices as samples, so it is chosen only on
-request.
+every opening and has up to several times as many vertices as samples, so it is only the second
+try: where the denoised crust stays open or in pieces and the power crust of the samples bounds
+a solid (`crustmesh.methods._closed_fallback`).
 
 Clean samples of a smooth surface get the cocone: one Delaunay triangulation instead of the
 crust's two, the same vertices and filter. Creased samples, samples whose fit residuals grow
@@ -119,6 +120,8 @@ class Choice:
     creases : bool
         Whether the samples look creased (see `EXACT_FIT`): the filtered crust's edges are then
         flipped onto the creases.
+    sigma : float or None
+        For noisy samples, the measured noise in the samples' units; else None.
     """
 
     method: str
@@ -126,6 +129,7 @@ class Choice:
     noise_level: float | None
     reason: str
     creases: bool = False
+    sigma: float | None = None
 
 
 def choose(points: np.ndarray) -> Choice:
@@ -183,12 +187,13 @@ def choose(points: np.ndarray) -> Choice:
     # not, and says how many neighbours reach 4 sigma: the first projections take at least as
     # many (noise of 5 x the spacing needs 256), so that they fit the surface, not the noise.
     schedule = SCHEDULES[kind]
+    sigma = level * spacing
     if len(points) > 64:  # measure_noise's smallest neighbourhood
         measured = measure_noise(points, queries=SIGMA_QUERIES)
-        level = measured.relative
+        level, sigma = measured.relative, measured.sigma
         if kind == "very wide" and measured.neighbours > schedule[0][0]:
             schedule = ((measured.neighbours, schedule[0][1]),) + schedule[1:]
     steps = ", then ".join(f"{n} with {k} neighbours" for k, n in schedule)
     return Choice("crust", schedule, level,
                   f"the samples look noisy (noise {level:.2f} x spacing on every sample): "
-                  f"denoising steps first, {steps}")
+                  f"denoising steps first, {steps}", sigma=sigma)

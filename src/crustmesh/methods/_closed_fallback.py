@@ -1,0 +1,180 @@
+"""`method="auto"`'s second try on noisy samples: the power crust, where it bounds a solid.
+
+Denoised samples of a closed object can still leave the crust open or in pieces (thin parts,
+noise near the spacing). The power crust of the samples as they are is closed by construction;
+it is the right answer when the samples bound a solid, and a wrong one on an open scan or a
+scene, where it closes the openings with sheets far from every sample. So it replaces the crust
+only when (a) it is watertight and in one piece once its noise bubbles are gone, and (b) at most
+`FAR_SHARE` of its area lies farther than `FAR_SPACINGS` sample spacings from every sample.
+
+Measured (noise of 0.5% and 1% of the diagonal, two seeds; the same figure for ``area > 5
+spacings``): on the shared spot, fertility, fandisk and armadillo, 0 to 0.008 of the power
+crust's area; on the open range scan bun000.ply, clean and with noise of 0.25% and 0.5%, 0.19 to
+0.50. The denoised crust came back closed in one piece, of the true genus, in 2 of those 16
+noisy runs; with this second try, in 8 (spot 4, fandisk 4; fertility and armadillo keep a wrong
+genus or pieces either way).
+"""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+from scipy.spatial import cKDTree
+
+from .._diagnostics import topology_fields
+from .._mesh import Mesh
+
+logger = logging.getLogger("crustmesh")
+
+#: A face lies far from the samples when its centroid is farther than this many sample spacings
+#: (median nearest-neighbour distances) from every sample.
+FAR_SPACINGS = 5.0
+#: The largest share of the power crust's area that may lie far from the samples.
+FAR_SHARE = 0.01
+#: A closed piece of the power crust whose bounding box has a diagonal of at most this many noise
+#: sigmas, beside a bigger piece, is a noise bubble (measured: 3-10.5 sigma on armadillo.obj's
+#: vertices with noise of 0.5-1% of the diagonal, beside a main sheet of 57-130 sigma).
+BUBBLE_SIGMAS = 16.0
+
+
+def is_closed(mesh: Mesh) -> bool:
+    """Whether `mesh` (with diagnostics) is watertight and in one piece."""
+    d = mesh.diagnostics
+    return bool(d.is_watertight) and d.n_components == 1
+
+
+def drop_bubbles(mesh: Mesh, sigma: float) -> tuple[Mesh, int]:
+    """Remove the closed pieces no bigger than `BUBBLE_SIGMAS` x `sigma` beside a bigger piece.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        A power crust surface; its ``face_data`` is kept for the faces that stay.
+    sigma : float
+        The samples' noise, in the mesh's units.
+
+    Returns
+    -------
+    mesh : Mesh
+        The surface without the bubbles, its unused vertices removed (the same object when
+        there is none).
+    n_bubbles : int
+    """
+    faces, vertices = mesh.faces, mesh.vertices
+    if not len(faces):
+        return mesh, 0
+    n = len(vertices)
+    graph = coo_matrix((np.ones(2 * len(faces)), (faces[:, [0, 1]].ravel(),
+                                                 faces[:, [1, 2]].ravel())), shape=(n, n))
+    _, label = connected_components(graph, directed=False)
+    face_label = label[faces[:, 0]]
+    pieces = np.unique(face_label)
+    if len(pieces) == 1:
+        return mesh, 0
+    used = np.zeros(n, dtype=bool)
+    used[faces.ravel()] = True
+    low = np.full((label.max() + 1, 3), np.inf)
+    high = np.full((label.max() + 1, 3), -np.inf)
+    np.minimum.at(low, label[used], vertices[used])
+    np.maximum.at(high, label[used], vertices[used])
+    size = np.linalg.norm(high - low, axis=1)
+    biggest = pieces[np.argmax(size[pieces])]
+    bubble = size <= BUBBLE_SIGMAS * sigma
+    bubble[biggest] = False
+    keep = ~bubble[face_label]
+    n_bubbles = int(np.count_nonzero(bubble[pieces]))
+    if not n_bubbles:
+        return mesh, 0
+    kept = faces[keep]
+    remap = np.full(n, -1, dtype=np.int64)
+    stay = np.unique(kept)
+    remap[stay] = np.arange(len(stay))
+    out = Mesh(vertices[stay], remap[kept],
+               face_data={k: v[keep] for k, v in mesh.face_data.items()},
+               medial_axis=mesh.medial_axis)
+    return out, n_bubbles
+
+
+def far_share(mesh: Mesh, samples: np.ndarray) -> float:
+    """Return the share of `mesh`'s area over `FAR_SPACINGS` sample spacings from the samples.
+
+    Parameters
+    ----------
+    mesh : Mesh
+    samples : (N, 3) ndarray of float64
+        In the mesh's units.
+
+    Returns
+    -------
+    float
+        In [0, 1]; 1 for a mesh of zero area.
+    """
+    tree = cKDTree(samples)
+    spacing = float(np.median(tree.query(samples, k=2)[0][:, 1]))
+    corners = mesh.vertices[mesh.faces]
+    area = 0.5 * np.linalg.norm(np.cross(corners[:, 1] - corners[:, 0],
+                                         corners[:, 2] - corners[:, 0]), axis=1)
+    total = float(area.sum())
+    if total <= 0:
+        return 1.0
+    far = tree.query(corners.mean(axis=1), distance_upper_bound=FAR_SPACINGS * spacing)[0]
+    return float(area[np.isinf(far)].sum()) / total
+
+
+def judge(crust: Mesh, power: Mesh, samples: np.ndarray, sigma: float) -> tuple[bool, str]:
+    """Decide whether `power` should replace the open `crust`, and say why.
+
+    Parameters
+    ----------
+    crust : Mesh
+        The denoised samples' crust, not closed (see `is_closed`), with diagnostics.
+    power : Mesh
+        The power crust of the samples as they are, cleaned or not (the clean-up keeps its
+        topology and moves it by a fraction of the spacing).
+    samples : (N, 3) ndarray of float64
+        The samples, in both meshes' units.
+    sigma : float
+        The samples' measured noise, in the same units.
+
+    Returns
+    -------
+    replace : bool
+    reason : str
+        One clause for ``diagnostics.auto_reason``.
+    """
+    d = crust.diagnostics
+    pieces = "one piece" if d.n_components == 1 else f"{d.n_components} pieces"
+    left = f"the denoised crust left {d.n_boundary_edges} boundary edges in {pieces}"
+    closed, n_bubbles = drop_bubbles(power, sigma)
+    if not len(closed.faces):
+        return False, f"{left}; the power crust is empty: kept the crust"
+    share = far_share(closed, samples)
+    if share > FAR_SHARE:
+        return False, (f"{left}; the power crust puts {share:.0%} of its area over "
+                       f"{FAR_SPACINGS:g} spacings from every sample (the samples bound no "
+                       "solid): kept the crust")
+    from ..quality import mesh_topology
+
+    topology = mesh_topology(closed.faces, closed.n_vertices)
+    if not (topology.is_watertight and topology.n_components == 1):
+        return False, (f"{left}; the power crust is no better ({topology.n_components} "
+                       f"pieces, watertight {topology.is_watertight}): kept the crust")
+    bubbles = f" ({n_bubbles} noise bubbles dropped)" if n_bubbles else ""
+    return True, (f"{left}; the power crust of the samples{bubbles} is closed and follows "
+                  "them: the power crust instead")
+
+
+def without_bubbles(power: Mesh, sigma: float) -> Mesh:
+    """Return `power` (with diagnostics) without its noise bubbles, its diagnostics updated."""
+    closed, n_bubbles = drop_bubbles(power, sigma)
+    if not n_bubbles:
+        return power
+    from ..quality import mesh_topology
+
+    topology = mesh_topology(closed.faces, closed.n_vertices)
+    closed.diagnostics = power.diagnostics.replace(
+        n_faces=closed.n_faces, n_stray_components=n_bubbles, **topology_fields(topology))
+    return closed

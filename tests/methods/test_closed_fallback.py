@@ -1,0 +1,99 @@
+"""`method="auto"`'s second try on noisy samples: the power crust of the samples, where the
+denoised crust stays open and the samples bound a solid."""
+
+import re
+
+import numpy as np
+import pytest
+
+import crustmesh
+from crustmesh._mesh import Mesh
+from crustmesh.methods._closed_fallback import BUBBLE_SIGMAS, drop_bubbles, far_share
+from crustmesh.quality import mesh_topology, point_mesh_distance
+
+OCTAHEDRON = np.array([[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4],
+                       [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]])
+
+
+def _octahedron(centre, radius):
+    corners = np.vstack([np.eye(3), -np.eye(3)])[[0, 3, 1, 4, 2, 5]]
+    return np.asarray(centre, dtype=float) + radius * corners
+
+
+def _noisy(shared_file, name, noise, seed):
+    """The used vertices of a shared mesh with Gaussian noise of `noise` x its diagonal."""
+    from crustmesh.io import read_mesh
+
+    truth = read_mesh(shared_file(name))
+    points = truth.vertices[np.unique(truth.faces)]
+    sigma = noise * float(np.linalg.norm(np.ptp(points, axis=0)))
+    rng = np.random.default_rng(seed)
+    return truth, points + rng.normal(scale=sigma, size=points.shape), sigma
+
+
+def test_a_bubble_of_a_few_sigma_beside_a_bigger_piece_is_dropped():
+    vertices = np.vstack([_octahedron([0, 0, 0], 1.0), _octahedron([3, 0, 0], 0.05)])
+    faces = np.vstack([OCTAHEDRON, OCTAHEDRON + 6])
+    mesh = Mesh(vertices, faces, face_data={"power_face": np.arange(16)})
+    small = 0.1 * np.sqrt(3)  # the bubble's bounding-box diagonal
+    kept, n = drop_bubbles(mesh, sigma=1.01 * small / BUBBLE_SIGMAS)
+    assert n == 1 and len(kept.vertices) == 6
+    np.testing.assert_array_equal(kept.faces, OCTAHEDRON)
+    np.testing.assert_array_equal(kept.face_data["power_face"], np.arange(8))
+    same, n = drop_bubbles(mesh, sigma=0.99 * small / BUBBLE_SIGMAS)
+    assert same is mesh and n == 0
+    alone = Mesh(vertices[6:], OCTAHEDRON)
+    same, n = drop_bubbles(alone, sigma=1.0)
+    assert same is alone and n == 0  # the biggest piece always stays
+
+
+def test_far_share_is_the_area_no_sample_is_near():
+    mesh = Mesh(_octahedron([0, 0, 0], 1.0), OCTAHEDRON)
+    corners = mesh.vertices[OCTAHEDRON]
+    rng = np.random.default_rng(0)
+    w = rng.dirichlet(np.ones(3), size=400)
+    on_all = np.einsum("nk,fkd->fnd", w[:50], corners).reshape(-1, 3)
+    assert far_share(mesh, on_all) == 0.0
+    on_one = w @ corners[0]  # every face has the same area; seven have no sample near
+    assert far_share(mesh, on_one) == pytest.approx(7 / 8)
+
+
+def test_a_noisy_closed_model_the_crust_leaves_open_gets_the_power_crust(
+        shared_file, no_self_intersections):
+    """spot.obj's vertices with noise of 1% of the diagonal: the denoised crust keeps a hole
+    and a second piece; the power crust of the samples is one closed genus-0 surface, within
+    3 sigma of the model (measured 2.48 sigma)."""
+    truth, points, sigma = _noisy(shared_file, "spot.obj", 0.01, 0)
+    mesh = crustmesh.reconstruct(points)
+    d = mesh.diagnostics
+    assert d.method == "powercrust" and d.auto_reason.endswith("the power crust instead")
+    left = re.search(r"the denoised crust left (\d+) boundary edges in (one piece|\d+ pieces)",
+                     d.auto_reason)
+    assert left and (int(left.group(1)) > 0 or left.group(2) != "one piece"), d.auto_reason
+    topo = mesh_topology(mesh.faces, len(mesh.vertices))
+    assert topo.is_watertight and topo.n_components == 1 and topo.genus == 0
+    assert (d.is_watertight, d.n_components, d.genus) == (True, 1, 0)
+    no_self_intersections(mesh.vertices, mesh.faces)
+    distance = point_mesh_distance(mesh.vertices, truth.vertices, truth.faces)[0]
+    assert distance.max() <= 3 * sigma, distance.max() / sigma
+
+
+def test_a_noisy_open_scan_keeps_its_opening(shared_file):
+    """bun000.ply is one range scan: the power crust would close its rim with sheets far from
+    every sample, so the crust stays, open."""
+    from crustmesh.io import read_points
+
+    points = read_points(shared_file("bun000.ply")).points
+    sigma = 0.0025 * float(np.linalg.norm(np.ptp(points, axis=0)))
+    points = points + np.random.default_rng(0).normal(scale=sigma, size=points.shape)
+    d = crustmesh.reconstruct(points).diagnostics
+    assert d.method == "crust" and d.n_boundary_edges > 0
+    assert "the samples bound no solid): kept the crust" in d.auto_reason, d.auto_reason
+
+
+def test_options_that_ask_for_the_crust_keep_it(shared_file):
+    """holes='keep' and an explicit denoise say the user wants the crust's own answer."""
+    _, points, _ = _noisy(shared_file, "spot.obj", 0.01, 0)
+    for options in ({"holes": "keep"}, {"denoise": 4}):
+        d = crustmesh.reconstruct(points, **options).diagnostics
+        assert d.method == "crust" and "power crust" not in d.auto_reason, options
