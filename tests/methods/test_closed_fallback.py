@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 
 import crustmesh
+from crustmesh import datasets
 from crustmesh._mesh import Mesh
-from crustmesh.methods._closed_fallback import BUBBLE_SIGMAS, drop_bubbles, far_share
+from crustmesh.methods._closed_fallback import BUBBLE_SIGMAS, drop_bubbles, far_share, judge
 from crustmesh.quality import mesh_topology, point_mesh_distance
 
 OCTAHEDRON = np.array([[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4],
@@ -56,6 +57,22 @@ def test_far_share_is_the_area_no_sample_is_near():
     assert far_share(mesh, on_all) == 0.0
     on_one = w @ corners[0]  # every face has the same area; seven have no sample near
     assert far_share(mesh, on_one) == pytest.approx(7 / 8)
+
+
+def test_a_power_crust_with_more_handles_than_the_crust_is_refused():
+    """Tearing removes handles: a closed power crust of higher genus than the torn crust has
+    tunnels through thin parts. A closed torus on its own samples stands in for the power
+    crust."""
+    samples = datasets.torus(3000, rng=0).points
+    power = crustmesh.reconstruct(samples, "cocone")
+    assert power.diagnostics.genus == 1
+    crust = crustmesh.reconstruct(datasets.sphere(500, rng=0).points, "cocone")
+    crust.diagnostics = crust.diagnostics.replace(n_boundary_edges=12, genus=0)
+    replace, why = judge(crust, power, samples, sigma=1e-3)
+    assert not replace and "genus 1 where the crust has 0" in why, why
+    crust.diagnostics = crust.diagnostics.replace(genus=1)
+    replace, why = judge(crust, power, samples, sigma=1e-3)
+    assert replace and why.endswith("the power crust instead"), why
 
 
 def test_a_noisy_closed_model_the_crust_leaves_open_gets_the_power_crust(

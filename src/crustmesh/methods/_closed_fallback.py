@@ -4,8 +4,11 @@ Denoised samples of a closed object can still leave the crust open or in pieces 
 noise near the spacing). The power crust of the samples as they are is closed by construction;
 it is the right answer when the samples bound a solid, and a wrong one on an open scan or a
 scene, where it closes the openings with sheets far from every sample. So it replaces the crust
-only when (a) it is watertight and in one piece once its noise bubbles are gone, and (b) at most
-`FAR_SHARE` of its area lies farther than `FAR_SPACINGS` sample spacings from every sample.
+only when (a) it is watertight and in one piece once its noise bubbles are gone, (b) at most
+`FAR_SHARE` of its area lies farther than `FAR_SPACINGS` sample spacings from every sample, and
+(c) its genus is no higher than the crust's: tearing a surface removes handles, and a power
+crust with more handles than the torn crust has tunnels through thin parts (a thin disk and a
+thin box of the sharp-shape bench with noise of 0.25-0.5% of the diagonal: genus 12 and 22).
 
 Measured (noise of 0.5% and 1% of the diagonal, two seeds; the same figure for ``area > 5
 spacings``): on the shared spot, fertility, fandisk and armadillo, 0 to 0.008 of the power
@@ -162,6 +165,9 @@ def judge(crust: Mesh, power: Mesh, samples: np.ndarray, sigma: float) -> tuple[
     if not (topology.is_watertight and topology.n_components == 1):
         return False, (f"{left}; the power crust is no better ({topology.n_components} "
                        f"pieces, watertight {topology.is_watertight}): kept the crust")
+    if d.genus is not None and topology.genus is not None and topology.genus > d.genus:
+        return False, (f"{left}; the power crust has genus {topology.genus} where the crust "
+                       f"has {d.genus} (tunnels through thin parts): kept the crust")
     bubbles = f" ({n_bubbles} noise bubbles dropped)" if n_bubbles else ""
     return True, (f"{left}; the power crust of the samples{bubbles} is closed and follows "
                   "them: the power crust instead")
