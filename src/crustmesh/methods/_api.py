@@ -17,7 +17,7 @@ from .._stages import StageTimer
 from .._validation import as_points, check_choice, check_range
 from ..analysis import denoise_points, estimate_noise
 from ..delaunay import delaunay_tetrahedra
-from ..errors import InputError, MemoryLimitError
+from ..errors import DegenerateInputError, InputError, MemoryLimitError
 from ..poles import POLICIES, compute_poles, flag_bad_poles
 from ._auto import choose
 from ._closed_fallback import is_closed, judge, without_bubbles
@@ -337,6 +337,9 @@ def reconstruct(
         power = _power_crust_second_try(mesh, original, choice.sigma, threshold,
                                         bad_pole_policy, merge_tolerance, small_pole_ratio)
         if power is not None:
+            if point_data:
+                logger.info("auto: point_data %s dropped: the power crust's vertices are not "
+                            "the samples", sorted(point_data))
             return require_faces(frame.mesh_back(power))
     return require_faces(frame.mesh_back(mesh, None if n_steps else samples))
 
@@ -517,13 +520,19 @@ def _power_crust_second_try(
         check_memory(len(samples), "powercrust")
     except MemoryLimitError as exc:
         logger.info("auto: no power crust to close the crust: %s", exc)
+        crust.diagnostics = d.replace(auto_reason=f"{d.auto_reason}; no power crust tried ({exc})")
         return None
     timer = StageTimer()
     with timer.stage("powercrust"):  # decided on the raw power crust: its clean-up can be slow
-        raw = _power_crust_mesh(samples, threshold, policy, merge_tolerance, small_pole_ratio,
-                                cleanup=False)
-        replace, why = judge(crust, raw, samples, sigma)
-        del raw
+        try:
+            raw = _power_crust_mesh(samples, threshold, policy, merge_tolerance,
+                                    small_pole_ratio, cleanup=False)
+        except DegenerateInputError as exc:
+            raw = None
+            replace, why = False, f"no power crust ({exc}): kept the crust"
+        if raw is not None:
+            replace, why = judge(crust, raw, samples, sigma)
+            del raw
         if replace:
             power = without_bubbles(_power_crust_mesh(
                 samples, threshold, policy, merge_tolerance, small_pole_ratio), sigma)
