@@ -478,6 +478,7 @@ def _power_crust_mesh(
     small_pole_ratio: float,
     decimate: bool | int = False,
     cleanup: bool = True,
+    log_warnings: bool = True,
 ) -> Mesh:
     """Return the power crust as a Mesh (with its power shape), leaving out bad and small poles."""
     from ._power_crust import power_crust
@@ -491,7 +492,7 @@ def _power_crust_mesh(
     options = {} if merge_tolerance is None else {"merge_tolerance": merge_tolerance}
     result = power_crust(
         pts, noise_threshold=threshold, bad_pole_policy=policy, min_pole_radius=min_radius,
-        decimate=decimate, cleanup=cleanup, **options,
+        decimate=decimate, cleanup=cleanup, log_warnings=log_warnings, **options,
     )
     surface = result.surface
     surface.medial_axis = result.medial_axis
@@ -526,7 +527,7 @@ def _power_crust_second_try(
     with timer.stage("powercrust"):  # decided on the raw power crust: its clean-up can be slow
         try:
             raw = _power_crust_mesh(samples, threshold, policy, merge_tolerance,
-                                    small_pole_ratio, cleanup=False)
+                                    small_pole_ratio, cleanup=False, log_warnings=False)
         except DegenerateInputError as exc:
             raw = None
             replace, why = False, f"no power crust ({exc}): kept the crust"

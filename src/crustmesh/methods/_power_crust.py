@@ -129,6 +129,7 @@ def power_crust(
     cleanup: bool = True,
     decimate: bool | int = False,
     backend: Literal["auto", "cgal"] = "auto",
+    log_warnings: bool = True,
 ) -> PowerCrustResult:
     """Reconstruct a watertight surface and a medial-axis approximation with the Power Crust.
 
@@ -216,6 +217,9 @@ def power_crust(
     backend : {"auto", "cgal"}
         The regular triangulation needs CGAL (the native module); "auto" uses it and raises
         `BackendUnavailableError` when it is missing. Default: "auto".
+    log_warnings : bool
+        Log the warnings (unlabelled poles, faces at a bounding site, ...); they are in
+        ``surface.diagnostics.warnings`` either way. Default: True.
 
     Returns
     -------
@@ -349,7 +353,7 @@ def power_crust(
         len(pts), n_duplicates, len(inner), raw["n_raw_poles"], int(inner.sum()),
         surface.n_faces, topology.is_watertight, topology.genus,
     )
-    for message in warnings:
+    for message in warnings if log_warnings else ():
         logger.warning("power crust: %s", message)
     return PowerCrustResult(
         surface=surface,
