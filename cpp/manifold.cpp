@@ -56,6 +56,11 @@ struct EdgeFrame {
     const Vec r = sub(pt(points, c), origin);
     return std::atan2(dot(r, w), dot(r, u));
   }
+  // Whether angle(points, c) is a number (atan2 is, unless an argument is NaN).
+  bool measures(const double* points, Index c) const {
+    const Vec r = sub(pt(points, c), origin);
+    return !std::isnan(dot(r, w)) && !std::isnan(dot(r, u));
+  }
 };
 
 // The local edge index k of face f joining {x, y}, or -1.
@@ -73,6 +78,42 @@ inline bool traverses(const Index* faces, Index f, Index x, Index y) {
     if (faces[3 * f + k] == x && faces[3 * f + (k + 1) % 3] == y) return true;
   }
   return false;
+}
+
+// The alive face next to f about edge e = (a, b), a < b, turning from f's third vertex z
+// toward increasing angle when `forward` (else decreasing); f when there is none.
+Index next_around_edge(const double* points, const Adjacency& adj, const std::uint8_t* alive,
+                       Index f, Index e, Index a, Index b, Index z, bool forward) {
+  Index only = -1;
+  int n_other = 0;
+  for (Index i = adj.ef_offset[e]; i < adj.ef_offset[e + 1]; ++i) {
+    const Index g = adj.ef[i];
+    if (g == f || !alive[g]) continue;
+    only = g;
+    ++n_other;
+  }
+  if (n_other == 0) return f;
+  const EdgeFrame frame(points, a, b);
+  if (!frame.ok) return f;
+  if (n_other == 1) {  // the one turn is the smallest unless it is NaN
+    return frame.measures(points, z) && frame.measures(points, third_vertex(adj.faces, only, a, b))
+               ? only
+               : f;
+  }
+  const double theta = frame.angle(points, z);
+  double best = std::numeric_limits<double>::infinity();
+  Index next = f;
+  for (Index i = adj.ef_offset[e]; i < adj.ef_offset[e + 1]; ++i) {
+    const Index g = adj.ef[i];
+    if (g == f || !alive[g]) continue;
+    const double phi = frame.angle(points, third_vertex(adj.faces, g, a, b));
+    const double turn = forward ? wrap_positive(phi - theta) : wrap_positive(theta - phi);
+    if (turn < best) {
+      best = turn;
+      next = g;
+    }
+  }
+  return next;
 }
 
 
@@ -151,24 +192,9 @@ std::vector<std::uint8_t> outer_walk(const double* points, const Adjacency& adj,
     for (int k = 0; k < 3; ++k) {
       const Index x = oriented[k], y = oriented[(k + 1) % 3], z = oriented[(k + 2) % 3];
       const Index e = adj.face_edge[3 * f + edge_slot(adj.faces, f, x, y)];
-      const Index a = adj.edge_a[e], b = adj.edge_b[e];
-      const EdgeFrame frame(points, a, b);
-      Index next = f;
-      if (frame.ok) {
-        const double theta = frame.angle(points, z);
-        const bool forward = (x == a);  // outside lies toward increasing angle
-        double best = std::numeric_limits<double>::infinity();
-        for (Index i = adj.ef_offset[e]; i < adj.ef_offset[e + 1]; ++i) {
-          const Index g = adj.ef[i];
-          if (g == f || !alive[g]) continue;
-          const double phi = frame.angle(points, third_vertex(adj.faces, g, a, b));
-          const double turn = forward ? wrap_positive(phi - theta) : wrap_positive(theta - phi);
-          if (turn < best) {
-            best = turn;
-            next = g;
-          }
-        }
-      }
+      const Index a = std::min(x, y), b = std::max(x, y);  // edge_a[e], edge_b[e]
+      // The outside lies toward increasing angle when f runs a -> b.
+      const Index next = next_around_edge(points, adj, alive, f, e, a, b, z, x == a);
       // The next face traverses y -> x.
       const int next_side = traverses(adj.faces, next, y, x) ? 0 : 1;
       const Index next_state = 2 * next + next_side;
@@ -380,7 +406,8 @@ std::array<std::size_t, 3> cleanup_and_orient(const double* points, const Adjace
   std::array<std::size_t, 3> removed{0, 0, 0};
   flip.assign(nf, 0);
   std::vector<Index> faces;
-  std::vector<std::pair<Index, Index>> link;  // (other vertex pair) per face at a vertex
+  std::vector<Index> nodes;  // the other vertices of the faces at a vertex
+  UnionFind fans(0);         // their link components
   std::vector<std::uint8_t> seen(nf, 0);
   for (int round = 0;; ++round) {
     std::size_t removed_round = 0;
@@ -402,7 +429,6 @@ std::array<std::size_t, 3> cleanup_and_orient(const double* points, const Adjace
       }
     }
     // 2. Vertices whose faces form several fans keep the fan with most faces.
-    std::vector<Index> nodes;
     for (std::size_t v = 0; v < adj.n_vertices; ++v) {
       faces.clear();
       nodes.clear();
@@ -420,25 +446,25 @@ std::array<std::size_t, 3> cleanup_and_orient(const double* points, const Adjace
       const auto id = [&](Index x) {
         return static_cast<Index>(std::lower_bound(nodes.begin(), nodes.end(), x) - nodes.begin());
       };
-      UnionFind uf(nodes.size());
+      fans.reset(nodes.size());
       for (Index g : faces) {
         Index o[2];
         int j = 0;
         for (int k = 0; k < 3; ++k) {
           if (adj.faces[3 * g + k] != static_cast<Index>(v)) o[j++] = adj.faces[3 * g + k];
         }
-        uf.unite(id(o[0]), id(o[1]));
+        fans.unite(id(o[0]), id(o[1]));
       }
+      std::size_t n_comp = 0;
+      for (std::size_t i = 0; i < nodes.size(); ++i) n_comp += fans.find(static_cast<Index>(i)) == static_cast<Index>(i);
+      if (n_comp <= 1) continue;
       std::vector<Index> comp_faces(nodes.size(), 0);
       std::vector<double> comp_cost(nodes.size(), 0);
       std::vector<Index> face_comp(faces.size());
-      std::size_t n_comp = 0;
-      for (std::size_t i = 0; i < nodes.size(); ++i) n_comp += uf.find(static_cast<Index>(i)) == static_cast<Index>(i);
-      if (n_comp <= 1) continue;
       for (std::size_t i = 0; i < faces.size(); ++i) {
         const Index g = faces[i];
         const Index o = adj.faces[3 * g] != static_cast<Index>(v) ? adj.faces[3 * g] : adj.faces[3 * g + 1];
-        face_comp[i] = uf.find(id(o));
+        face_comp[i] = fans.find(id(o));
         ++comp_faces[face_comp[i]];
         comp_cost[face_comp[i]] += cost[g];
       }

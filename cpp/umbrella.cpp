@@ -98,58 +98,97 @@ Adjacency build_adjacency(const Index* faces, std::size_t n_faces, std::size_t n
   return adj;
 }
 
+namespace {
+
+// The tangent plane of a sample: an orthonormal (u1, u2) perpendicular to its normal.
+struct TangentFrame {
+  double u1[3], u2[3];
+  bool ok;
+  explicit TangentFrame(const double* normal) {
+    double n[3] = {normal[0], normal[1], normal[2]};
+    const double nn = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    ok = nn > 0 && std::isfinite(nn);
+    if (!ok) return;
+    for (double& x : n) x /= nn;
+    // u1 = normalised n x (axis least aligned with n); u2 = n x u1.
+    int axis = 0;
+    if (std::fabs(n[1]) < std::fabs(n[axis])) axis = 1;
+    if (std::fabs(n[2]) < std::fabs(n[axis])) axis = 2;
+    double e[3] = {0, 0, 0};
+    e[axis] = 1;
+    u1[0] = n[1] * e[2] - n[2] * e[1];
+    u1[1] = n[2] * e[0] - n[0] * e[2];
+    u1[2] = n[0] * e[1] - n[1] * e[0];
+    const double l1 = std::sqrt(u1[0] * u1[0] + u1[1] * u1[1] + u1[2] * u1[2]);
+    for (double& x : u1) x /= l1;
+    u2[0] = n[1] * u1[2] - n[2] * u1[1];
+    u2[1] = n[2] * u1[0] - n[0] * u1[2];
+    u2[2] = n[0] * u1[1] - n[1] * u1[0];
+  }
+};
+
+// The direction of a neighbour o of sample v in v's tangent plane.
+struct Bearing {
+  Index o;
+  double phi;  // angle from u1 toward u2
+  bool ok;     // false when o projects (almost) onto v
+};
+
+Bearing bearing(const double* points, Index v, Index o, const TangentFrame& frame) {
+  const double d[3] = {points[3 * o] - points[3 * v], points[3 * o + 1] - points[3 * v + 1],
+                       points[3 * o + 2] - points[3 * v + 2]};
+  const double x = d[0] * frame.u1[0] + d[1] * frame.u1[1] + d[2] * frame.u1[2];
+  const double y = d[0] * frame.u2[0] + d[1] * frame.u2[1] + d[2] * frame.u2[2];
+  const double len2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  return {o, std::atan2(y, x), x * x + y * y > 1e-6 * len2};
+}
+
+// The wedge of corner c (at v, from a to b) from the bearings of a and b.
+void set_wedge(Wedges& w, std::size_t c, const Bearing& a, const Bearing& b) {
+  if (!a.ok || !b.ok) return;
+  double delta = b.phi - a.phi;
+  if (delta > kPi) delta -= kTwoPi;
+  if (delta <= -kPi) delta += kTwoPi;
+  if (std::fabs(delta) < 1e-9 || std::fabs(delta) > kPi - 1e-9) return;
+  if (delta > 0) {
+    w.start[c] = wrap_positive(a.phi);
+    w.span[c] = delta;
+  } else {
+    w.start[c] = wrap_positive(b.phi);
+    w.span[c] = -delta;
+    w.flipped[c] = 1;
+  }
+}
+
+}  // namespace
+
 Wedges corner_wedges(const double* points, const double* normals, const Adjacency& adj) {
   const std::size_t nf = adj.n_faces;
   Wedges w;
   w.start.assign(3 * nf, std::numeric_limits<double>::quiet_NaN());
   w.span.assign(3 * nf, std::numeric_limits<double>::quiet_NaN());
   w.flipped.assign(3 * nf, 0);
-  for_each_index(nf, [&](std::size_t f) {
-    for (int k = 0; k < 3; ++k) {
-      const Index v = adj.faces[3 * f + k];
-      const Index a = adj.faces[3 * f + (k + 1) % 3];
-      const Index b = adj.faces[3 * f + (k + 2) % 3];
-      double n[3] = {normals[3 * v], normals[3 * v + 1], normals[3 * v + 2]};
-      const double nn = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-      if (!(nn > 0) || !std::isfinite(nn)) continue;
-      for (double& x : n) x /= nn;
-      // u1 = normalised n x (axis least aligned with n); u2 = n x u1.
-      int axis = 0;
-      if (std::fabs(n[1]) < std::fabs(n[axis])) axis = 1;
-      if (std::fabs(n[2]) < std::fabs(n[axis])) axis = 2;
-      double e[3] = {0, 0, 0};
-      e[axis] = 1;
-      double u1[3] = {n[1] * e[2] - n[2] * e[1], n[2] * e[0] - n[0] * e[2], n[0] * e[1] - n[1] * e[0]};
-      const double l1 = std::sqrt(u1[0] * u1[0] + u1[1] * u1[1] + u1[2] * u1[2]);
-      for (double& x : u1) x /= l1;
-      const double u2[3] = {n[1] * u1[2] - n[2] * u1[1], n[2] * u1[0] - n[0] * u1[2],
-                            n[0] * u1[1] - n[1] * u1[0]};
-      double phi[2];
-      bool ok = true;
-      const Index others[2] = {a, b};
-      for (int j = 0; j < 2; ++j) {
-        const Index o = others[j];
-        const double d[3] = {points[3 * o] - points[3 * v], points[3 * o + 1] - points[3 * v + 1],
-                             points[3 * o + 2] - points[3 * v + 2]};
-        const double x = d[0] * u1[0] + d[1] * u1[1] + d[2] * u1[2];
-        const double y = d[0] * u2[0] + d[1] * u2[1] + d[2] * u2[2];
-        const double len2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        if (!(x * x + y * y > 1e-6 * len2)) ok = false;
-        phi[j] = std::atan2(y, x);
+  // Per sample: one tangent frame, one bearing per neighbour, shared by the corners there.
+  for_each_index(adj.n_vertices, [&](std::size_t vertex) {
+    const auto v = static_cast<Index>(vertex);
+    const TangentFrame frame(normals + 3 * v);
+    if (!frame.ok) return;
+    thread_local std::vector<Bearing> seen;
+    seen.clear();
+    const auto bearing_of = [&](Index o) -> const Bearing& {
+      for (const Bearing& b : seen) {
+        if (b.o == o) return b;
       }
-      if (!ok) continue;
-      double delta = phi[1] - phi[0];
-      if (delta > kPi) delta -= kTwoPi;
-      if (delta <= -kPi) delta += kTwoPi;
-      if (std::fabs(delta) < 1e-9 || std::fabs(delta) > kPi - 1e-9) continue;
-      if (delta > 0) {
-        w.start[3 * f + k] = wrap_positive(phi[0]);
-        w.span[3 * f + k] = delta;
-      } else {
-        w.start[3 * f + k] = wrap_positive(phi[1]);
-        w.span[3 * f + k] = -delta;
-        w.flipped[3 * f + k] = 1;
-      }
+      seen.push_back(bearing(points, v, o, frame));
+      return seen.back();
+    };
+    for (Index i = adj.vf_offset[v]; i < adj.vf_offset[v + 1]; ++i) {
+      const Index f = adj.vf[i];
+      int k = 0;
+      while (adj.faces[3 * f + k] != v) ++k;
+      const Bearing a = bearing_of(adj.faces[3 * f + (k + 1) % 3]);
+      const Bearing b = bearing_of(adj.faces[3 * f + (k + 2) % 3]);
+      set_wedge(w, 3 * f + k, a, b);
     }
   });
   return w;
@@ -170,8 +209,11 @@ bool vertex_umbrella(std::vector<Corner>& corners, const std::vector<double>& no
                      std::vector<int>& best_cycle) {
   const int n_nodes = static_cast<int>(node_angle.size());
   if (n_nodes < 3 || corners.size() < 3) return false;
+  // The buffers are thread_local: reused from vertex to vertex instead of allocated each time.
+  thread_local std::vector<double> sorted, rho, dist;
+  thread_local std::vector<int> crossing, out_offset, out, fill, pred, order;
   // Reference ray: the middle of the widest angular gap between neighbours.
-  std::vector<double> sorted(node_angle);
+  sorted.assign(node_angle.begin(), node_angle.end());
   std::sort(sorted.begin(), sorted.end());
   double gap = -1, psi = 0;
   for (int i = 0; i < n_nodes; ++i) {
@@ -183,7 +225,7 @@ bool vertex_umbrella(std::vector<Corner>& corners, const std::vector<double>& no
     }
   }
   if (gap >= kPi) return false;  // an empty half-plane: no disk around this vertex
-  std::vector<int> crossing;
+  crossing.clear();
   for (std::size_t c = 0; c < corners.size(); ++c) {
     const double from = node_angle[corners[c].s];
     double span = wrap_positive(node_angle[corners[c].t] - from);
@@ -197,21 +239,21 @@ bool vertex_umbrella(std::vector<Corner>& corners, const std::vector<double>& no
     crossing.resize(16);
   }
   // Out-lists by start node.
-  std::vector<int> out_offset(n_nodes + 1, 0), out;
+  out_offset.assign(n_nodes + 1, 0);
   for (const auto& c : corners) {
     if (!c.crossing) ++out_offset[c.s + 1];
   }
   for (int i = 0; i < n_nodes; ++i) out_offset[i + 1] += out_offset[i];
   out.resize(out_offset[n_nodes]);
-  {
-    std::vector<int> fill(out_offset.begin(), out_offset.end() - 1);
-    for (std::size_t c = 0; c < corners.size(); ++c) {
-      if (!corners[c].crossing) out[fill[corners[c].s]++] = static_cast<int>(c);
-    }
+  fill.assign(out_offset.begin(), out_offset.end() - 1);
+  for (std::size_t c = 0; c < corners.size(); ++c) {
+    if (!corners[c].crossing) out[fill[corners[c].s]++] = static_cast<int>(c);
   }
   double best = std::numeric_limits<double>::infinity();
-  std::vector<double> rho(n_nodes), dist(n_nodes);
-  std::vector<int> pred(n_nodes), order(n_nodes);
+  rho.resize(n_nodes);
+  dist.resize(n_nodes);
+  pred.resize(n_nodes);
+  order.resize(n_nodes);
   for (int c0 : crossing) {
     const int start = corners[c0].t, target = corners[c0].s;
     for (int i = 0; i < n_nodes; ++i) rho[i] = wrap_positive(node_angle[i] - node_angle[start]);

@@ -9,7 +9,12 @@ namespace crustmesh {
 
 struct UnionFind {
   std::vector<std::int64_t> parent;
-  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  explicit UnionFind(std::size_t n) { reset(n); }
+  // Back to n singletons, keeping the storage.
+  void reset(std::size_t n) {
+    parent.resize(n);
+    std::iota(parent.begin(), parent.end(), 0);
+  }
   std::int64_t find(std::int64_t x) {
     while (parent[x] != x) {
       parent[x] = parent[parent[x]];

@@ -29,7 +29,7 @@ def spatial_order(points: np.ndarray) -> np.ndarray:
     if len(points) == 0:
         return np.empty(0, dtype=np.int64)
     lo = points.min(axis=0)
-    span = float(np.ptp(points, axis=0).max()) or 1.0
+    span = float((points.max(axis=0) - lo).max()) or 1.0
     scale = ((1 << _BITS) - 1) / span
     cells = np.clip((points - lo) * scale, 0, (1 << _BITS) - 1).astype(np.uint64)
     key = _spread(cells[:, 0]) | (_spread(cells[:, 1]) << np.uint64(1)) | (

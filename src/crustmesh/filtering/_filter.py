@@ -305,6 +305,7 @@ def filter_crust(
     pts = as_points(points)
     n = len(pts)
     tri = as_faces(faces, n)
+    n_rows = len(tri)
     normals = np.asarray(pole_vectors, dtype=np.float64)
     if normals.shape != (n, 3):
         raise InputError(f"pole_vectors must have shape ({n}, 3) like points; got {normals.shape}")
@@ -329,9 +330,10 @@ def filter_crust(
     perm = spatial_order(pts)
     inv = np.empty_like(perm)
     inv[perm] = np.arange(n)
-    pts, normals, tri = pts[perm], normals[perm], inv[tri]
-    rows = np.argsort(tri.min(axis=1), kind="stable")
-    tri = tri[rows]
+    pts, normals = np.take(pts, perm, axis=0), np.take(normals, perm, axis=0)
+    tri = np.take(inv, tri)
+    rows = np.argsort(np.minimum(np.minimum(tri[:, 0], tri[:, 1]), tri[:, 2]), kind="stable")
+    tri = np.take(tri, rows, axis=0)
 
     # 1-2. Per-triangle geometry (native): degenerate faces, normal test, cost.
     geometry = native.face_geometry(pts, np.ascontiguousarray(tri), normals,
@@ -438,8 +440,7 @@ def filter_crust(
     no_umbrella = ~np.asarray(out["has_umbrella"]).astype(bool)[inv]
     # Back to the input's numbering; candidates in input order, then the hole patches.
     source = np.asarray(source)
-    last = np.where(source < 0, np.iinfo(np.int64).max, source)
-    order = np.argsort(last, kind="stable")  # ties (the patches) keep their order
+    order = _input_order(source, n_rows)
     oriented, source = perm[oriented[order]], source[order]
     timings["total"] = time.perf_counter() - started
     logger.info("filter_crust: %d faces from %d candidates in %.2f s", len(oriented), len(tri),
@@ -471,6 +472,18 @@ def _swap_faces(faces: np.ndarray, source: np.ndarray, keep: np.ndarray,
     dropped = int(np.count_nonzero(~keep & (source >= 0)))
     return (np.concatenate([faces[keep], new]),
             np.concatenate([source[keep], np.full(len(new), -1)]), dropped)
+
+
+def _input_order(source: np.ndarray, n_rows: int) -> np.ndarray:
+    """Order of the output faces: by input row (`source`, (F,) in [0, n_rows)), then the patches.
+
+    The patches (source -1) keep their order. The rows are distinct, so placing each face at its
+    row does what a stable sort would.
+    """
+    own = np.flatnonzero(source >= 0)
+    at_row = np.full(n_rows, -1, dtype=np.int64)
+    at_row[source[own]] = own
+    return np.concatenate([at_row[at_row >= 0], np.flatnonzero(source < 0)])
 
 
 def _apply_flip(faces: np.ndarray, flip: np.ndarray) -> np.ndarray:

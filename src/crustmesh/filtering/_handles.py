@@ -142,14 +142,15 @@ def _fold_vertices(points: np.ndarray, faces: np.ndarray) -> np.ndarray:
     A vertex's normal is the area-weighted mean of its faces' normals; a face turned by more
     than 90 degrees from it at one of its corners is folded back over its neighbours.
     """
-    corners = points[faces]
+    corners = np.take(points, faces, axis=0)
     normal = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
     n = len(points)
-    vertex_normal = np.stack([sum(np.bincount(faces[:, k], normal[:, j], minlength=n)
+    columns, components = faces.T.copy(), normal.T.copy()  # contiguous for bincount
+    vertex_normal = np.stack([sum(np.bincount(columns[k], components[j], minlength=n)
                                   for k in range(3)) for j in range(3)], axis=1)
     away = np.zeros(len(faces), dtype=bool)
     for k in range(3):
-        away |= np.einsum("ij,ij->i", normal, vertex_normal[faces[:, k]]) < 0
+        away |= np.einsum("ij,ij->i", normal, np.take(vertex_normal, columns[k], axis=0)) < 0
     return np.unique(faces[away])
 
 
