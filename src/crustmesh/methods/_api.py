@@ -546,7 +546,7 @@ def _power_crust_second_try(
         return None
     power.diagnostics = power.diagnostics.replace(
         auto_reason=reason, noise_level=d.noise_level,
-        timings={**d.timings, **power.diagnostics.timings, "powercrust": seconds})
+        timings={**d.timings, "powercrust": seconds})  # the crust's stages, then both power crusts
     return power
 
 
