@@ -12,8 +12,8 @@ of the sheet nearest to it.
 from __future__ import annotations
 
 import numpy as np
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
+
+from .._components import vertex_components
 
 #: Vertices per shell at which the other shells' winding numbers are evaluated (majority vote).
 _QUERIES = 5
@@ -45,7 +45,7 @@ def orient_components(points: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray
     if len(faces) == 0:
         return faces, 0, 0
     # Reversing a component changes neither the components nor which of them are open.
-    label = _vertex_components(len(points), faces)
+    label = vertex_components(len(points), faces)
     face_label = label[faces[:, 0]]
     n_labels = int(face_label.max()) + 1
     present = np.bincount(face_label, minlength=n_labels) > 0
@@ -120,14 +120,6 @@ def _orient_open(points: np.ndarray, faces: np.ndarray, label: np.ndarray,
     rows = flip[face_label]
     out[rows] = out[rows][:, ::-1]
     return out, int(flip.sum())
-
-
-def _vertex_components(n: int, faces: np.ndarray) -> np.ndarray:
-    """(N,) connected-component label of each vertex, vertices sharing a face connected."""
-    graph = coo_matrix(
-        (np.ones(2 * len(faces)), (np.repeat(faces[:, 0], 2), faces[:, 1:].ravel())), shape=(n, n)
-    )
-    return connected_components(graph, directed=False)[1]
 
 
 def _vertex_normals(points: np.ndarray, faces: np.ndarray) -> np.ndarray:

@@ -15,10 +15,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
+from .._components import vertex_components
 from ..delaunay import require_native
 from ..quality import mesh_topology, self_intersections
 
@@ -170,10 +169,7 @@ def _stray_components(points: np.ndarray, faces: np.ndarray,
     (`samples` returns the k-d tree of all `points`, measuring their spacing).
     """
     n = len(points)
-    graph = coo_matrix(
-        (np.ones(2 * len(faces)), (np.repeat(faces[:, 0], 2), faces[:, 1:].ravel())), shape=(n, n)
-    )
-    _, label = connected_components(graph, directed=False)
+    label = vertex_components(n, faces)
     face_label = label[faces[:, 0]]
     size = np.bincount(face_label)
     small = np.flatnonzero((size > 0) & (size <= MAX_STRAY_FACES))

@@ -23,10 +23,9 @@ from __future__ import annotations
 import logging
 
 import numpy as np
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
+from .._components import vertex_components
 from .._diagnostics import topology_fields
 from .._mesh import Mesh
 
@@ -70,9 +69,7 @@ def drop_bubbles(mesh: Mesh, sigma: float) -> tuple[Mesh, int]:
     if not len(faces):
         return mesh, 0
     n = len(vertices)
-    graph = coo_matrix((np.ones(2 * len(faces)), (faces[:, [0, 1]].ravel(),
-                                                 faces[:, [1, 2]].ravel())), shape=(n, n))
-    _, label = connected_components(graph, directed=False)
+    label = vertex_components(n, faces)
     face_label = label[faces[:, 0]]
     pieces = np.unique(face_label)
     if len(pieces) == 1:
