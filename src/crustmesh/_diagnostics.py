@@ -13,10 +13,13 @@ class Diagnostics:
 
     Counts are plain integers; `timings` maps stage names to seconds (wall clock);
     `removed` maps a filtering rule to the number of triangles it removed. Fields that do not
-    apply to a method are None. `n_poles` counts the distinct finite poles kept after the
-    bad-pole test; `n_merged_poles` those of them that merging left out; `n_small_poles` the
-    poles the power crust left out as smaller than the noise. `noise_level` is the estimated
-    noise over the sample spacing (`crustmesh.analysis.estimate_noise`), when it was computed;
+    apply to a method are None. `n_duplicates` counts the input rows merged into an earlier
+    one: exact copies and, with ``method="auto"``, the `n_near_duplicates` within 1e-4 of the
+    spacing (`crustmesh._near_duplicates`). `n_poles` counts the distinct finite poles kept
+    after the bad-pole test; `n_merged_poles` those of them that merging left out;
+    `n_small_poles` the poles the power crust left out as smaller than the noise.
+    `noise_level` is the estimated noise over the sample spacing
+    (`crustmesh.analysis.estimate_noise`), when it was computed;
     `denoise_steps` the projection steps applied to the samples first, when asked for;
     `n_candidates` the candidate triangles before filtering (the raw crust, or the cocone's);
     `n_holes_filled` the holes the filter patched, `n_holes_delaunay` those of them closed with
@@ -38,6 +41,7 @@ class Diagnostics:
     backend: str
     n_points: int
     n_duplicates: int = 0
+    n_near_duplicates: int = 0
     n_tetrahedra: int | None = None
     n_poles: int | None = None
     n_merged_poles: int | None = None

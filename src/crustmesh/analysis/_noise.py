@@ -34,10 +34,13 @@ class NoiseEstimate:
         so a smooth, well-sampled surface gives about 0.
     spacing : (N,) ndarray of float64
         Distance to the nearest other sample (0 for a duplicate).
+    reach : (N,) ndarray of float64
+        Distance to the farthest of the `k` neighbours fitted: the fit's radius.
     """
 
     sigma: np.ndarray
     spacing: np.ndarray
+    reach: np.ndarray
 
     @property
     def relative(self) -> float:
@@ -215,8 +218,8 @@ def estimate_noise(points: ArrayLike, k: int = 16, *, at: ArrayLike | None = Non
         if rows.ndim != 1 or not np.issubdtype(rows.dtype, np.integer) or (
                 len(rows) and (rows.min() < 0 or rows.max() >= len(pts))):
             raise InputError(f"at must be a 1-D array of row indices into the {len(pts)} points")
-    sigma, _, spacing = _local_fits(pts, _check_k(k, len(pts)), rows)
-    return NoiseEstimate(sigma=sigma, spacing=spacing)
+    sigma, _, spacing, reach = _local_fits(pts, _check_k(k, len(pts)), rows)
+    return NoiseEstimate(sigma=sigma, spacing=spacing, reach=reach)
 
 
 def denoise_points(points: ArrayLike, iterations: int = 1, k: int = 16) -> np.ndarray:
@@ -249,7 +252,7 @@ def denoise_points(points: ArrayLike, iterations: int = 1, k: int = 16) -> np.nd
     unique, inverse = np.unique(pts, axis=0, return_inverse=True)
     k = _check_k(k, len(unique))
     for _ in range(int(iterations)):
-        _, offset, _ = _local_fits(unique, k)
+        _, offset, _, _ = _local_fits(unique, k)
         unique = unique + offset
     return np.ascontiguousarray(unique[inverse.reshape(-1)])
 
@@ -265,8 +268,8 @@ def _check_k(k: int, n: int) -> int:
 
 def _local_fits(
     pts: np.ndarray, k: int, rows: np.ndarray | None = None
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Fit residual (M,), offset onto the fit (M, 3), nearest-neighbour distance (M,).
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Fit residual (M,), offset onto the fit (M, 3), nearest and k-th neighbour distance (M,).
 
     One row per sample, or per one of `rows`.
     """
@@ -275,13 +278,13 @@ def _local_fits(
     tree = cKDTree(pts)
     queries = pts if rows is None else pts[rows]
     m = len(queries)
-    sigma, offset, spacing = np.empty(m), np.empty((m, 3)), np.empty(m)
+    sigma, offset, spacing, reach = np.empty(m), np.empty((m, 3)), np.empty(m), np.empty(m)
     for start in range(0, m, _CHUNK):
         stop = min(start + _CHUNK, m)
         dist, index = tree.query(queries[start:stop], k=k, workers=-1)
         sigma[start:stop], offset[start:stop] = _quadric_fits(pts, index, dist[:, -1])
-        spacing[start:stop] = dist[:, 1]
-    return sigma, offset, spacing
+        spacing[start:stop], reach[start:stop] = dist[:, 1], dist[:, -1]
+    return sigma, offset, spacing, reach
 
 
 def _quadric_fits(

@@ -220,7 +220,9 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
         lines = [
             f"input      {source}: {d.n_points} points"
             + (f" ({n_dropped} non-finite dropped)" if n_dropped else ""),
-            f"duplicates {d.n_duplicates} merged",
+            f"duplicates {d.n_duplicates} merged"
+            + (f" ({d.n_near_duplicates} of them near copies, not exact)" if d.n_near_duplicates
+               else ""),
             f"method     {d.method} on {d.backend}"
             + (f" (auto: {d.auto_reason})" if d.auto_reason else ""),
             f"triangles  {d.n_faces}"

@@ -12,6 +12,7 @@ from .. import _choices, interop
 from .._diagnostics import Diagnostics, topology_fields
 from .._memory import check_memory
 from .._mesh import Mesh
+from .._near_duplicates import NearDuplicates
 from .._normalise import Frame, require_faces
 from .._stages import StageTimer
 from .._validation import as_points, check_choice, check_range
@@ -205,12 +206,16 @@ def reconstruct(
                                 or denoise < 0):
         raise InputError(f"denoise must be an integer >= 0; got {denoise!r}")
     schedule = ((16, int(denoise)),) if denoise else ()  # (neighbours, steps) pairs
-    auto_reason, auto_noise = None, None
+    auto_reason, auto_noise, merged, inputs = None, None, None, samples
     timer = StageTimer()
     if method == "auto":
         with timer.stage("auto"):
             choice = choose(pts)
         method, auto_reason, auto_noise = choice.method, choice.reason, choice.noise_level
+        merged = choice.merged
+        if merged is not None:
+            samples, pts = samples[merged.kept], pts[merged.kept]
+            point_data = {key: values[merged.kept] for key, values in point_data.items()}
         pole_options = (merge_tolerance is not None or noise_threshold != NOISE_THRESHOLD
                         or bad_pole_policy != "second")
         if method == "cocone" and pole_options:
@@ -260,7 +265,7 @@ def reconstruct(
         if auto_reason is not None:
             mesh.diagnostics = mesh.diagnostics.replace(auto_reason=auto_reason,
                                                         noise_level=auto_noise)
-        return mesh
+        return _unmerge(mesh, merged, inputs, moved=False)
     if scheduler is not None:
         raise InputError(f"scheduler needs tiles; got scheduler={scheduler!r} and tiles=None")
     check_memory(len(pts), method)  # refuse before the work rather than be OOM-killed in it
@@ -283,7 +288,7 @@ def reconstruct(
             auto_reason=auto_reason,
             timings={**timer.timings, **mesh.diagnostics.timings},
         )
-        return require_faces(frame.mesh_back(mesh))
+        return _unmerge(require_faces(frame.mesh_back(mesh)), merged, inputs, moved=True)
 
     with timer.stage("delaunay"):
         tri = delaunay_tetrahedra(pts, backend=backend)
@@ -340,8 +345,41 @@ def reconstruct(
             if point_data:
                 logger.info("auto: point_data %s dropped: the power crust's vertices are not "
                             "the samples", sorted(point_data))
-            return require_faces(frame.mesh_back(power))
-    return require_faces(frame.mesh_back(mesh, None if n_steps else samples))
+            return _unmerge(require_faces(frame.mesh_back(power)), merged, inputs, moved=True)
+    return _unmerge(require_faces(frame.mesh_back(mesh, None if n_steps else samples)), merged,
+                    inputs, moved=bool(n_steps))
+
+
+def _unmerge(mesh: Mesh, merged: NearDuplicates | None, inputs: np.ndarray,
+             moved: bool) -> Mesh:
+    """Give back the rows `merged` left out: the samples' mesh gets one vertex per input row.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The result for the kept rows, in input coordinates.
+    merged : NearDuplicates or None
+        What `choose` merged; None returns `mesh` as it is.
+    inputs : (N, 3) ndarray of float64
+        Every input row.
+    moved : bool
+        Whether the mesh's vertices moved off the samples (denoised): a merged row's vertex is
+        then its representative's, else the row itself. Ignored for the power crust, whose
+        vertices are not the samples.
+    """
+    if merged is None:
+        return mesh
+    d = mesh.diagnostics
+    mesh.diagnostics = d.replace(n_points=len(inputs),
+                                 n_duplicates=d.n_duplicates + merged.n_merged,
+                                 n_near_duplicates=merged.n_merged - merged.n_exact)
+    if d.method == "powercrust":
+        return mesh
+    slot = merged.slot
+    mesh.vertices = mesh.vertices[slot] if moved else inputs
+    mesh.faces = merged.kept[mesh.faces]
+    mesh.vertex_data = {key: values[slot] for key, values in mesh.vertex_data.items()}
+    return mesh
 
 
 def finish_surface(

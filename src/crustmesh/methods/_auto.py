@@ -26,10 +26,12 @@ across its flat faces, 4.9% off; block.mat: 130 boundary edges) and sparse ones 
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 
+from .._near_duplicates import NEAR_DUPLICATE_RATIO, NearDuplicates, near_duplicates
 from ..analysis import estimate_noise, measure_noise
 
 #: Samples the noise is estimated at (their neighbours come from all samples).
@@ -122,6 +124,9 @@ class Choice:
         flipped onto the creases.
     sigma : float or None
         For noisy samples, the measured noise in the samples' units; else None.
+    merged : NearDuplicates or None
+        The samples that nearly coincide, merged before the rest was measured and to be merged
+        before the reconstruction; None when no sample measured had such a neighbour.
     """
 
     method: str
@@ -130,10 +135,14 @@ class Choice:
     reason: str
     creases: bool = False
     sigma: float | None = None
+    merged: NearDuplicates | None = None
 
 
 def choose(points: np.ndarray) -> Choice:
     """Choose the method and its options from the samples' measured noise.
+
+    Samples that nearly coincide (`crustmesh._near_duplicates`), found among those measured,
+    are merged first and the rest is measured again without them.
 
     Parameters
     ----------
@@ -146,11 +155,33 @@ def choose(points: np.ndarray) -> Choice:
     """
     if len(points) <= 48:
         return Choice("crust", (), None, f"{len(points)} samples: too few to measure noise")
-    at = None
-    if len(points) > NOISE_QUERIES:
-        rng = np.random.default_rng(0)
-        at = np.sort(rng.choice(len(points), NOISE_QUERIES, replace=False))
+    at = _noise_queries(len(points))
     near = estimate_noise(points, at=at)
+    tolerance = NEAR_DUPLICATE_RATIO * float(np.median(near.reach))
+    if not np.any((near.spacing > 0) & (near.spacing <= tolerance)):
+        return _choose_measured(points, near, at)
+    merged = near_duplicates(points, tolerance)
+    kept = points[merged.kept]
+    if len(kept) <= 48:
+        inner = choose(kept)
+    else:
+        at = _noise_queries(len(kept))
+        inner = _choose_measured(kept, estimate_noise(kept, at=at), at)
+    return dataclasses.replace(
+        inner, merged=merged,
+        reason=f"{merged.n_merged} samples within {NEAR_DUPLICATE_RATIO:g} x the 16th "
+               f"neighbour's distance of another merged first; {inner.reason}")
+
+
+def _noise_queries(n: int) -> np.ndarray | None:
+    """Return the rows to measure noise at: NOISE_QUERIES random ones, or None for all `n`."""
+    if n <= NOISE_QUERIES:
+        return None
+    return np.sort(np.random.default_rng(0).choice(n, NOISE_QUERIES, replace=False))
+
+
+def _choose_measured(points: np.ndarray, near, at: np.ndarray | None) -> Choice:
+    """`choose`, given the 16-neighbour noise estimate `near` at rows `at` of `points`."""
     spacing = float(np.median(near.spacing))
     if spacing == 0:
         return Choice("crust", (), None, "most samples are duplicates: noise not measured")
