@@ -146,8 +146,9 @@ def main() -> None:
                     if method == "auto":  # against the chosen method and schedule, run directly
                         start = time.perf_counter()
                         moved = sample.points
-                        for k, steps in choose(sample.points).schedule:
-                            moved = denoise_points(moved, steps, k=k)
+                        if d.method != "powercrust":  # auto's second try takes the samples as
+                            for k, steps in choose(sample.points).schedule:  # they are
+                                moved = denoise_points(moved, steps, k=k)
                         crustmesh.reconstruct(moved, d.method, denoise=0)
                         ratio = seconds / (time.perf_counter() - start)
                     distance = sample.shape.distance(mesh.vertices)
