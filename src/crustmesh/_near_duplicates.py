@@ -15,11 +15,29 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-__all__ = ["NEAR_DUPLICATE_RATIO", "NearDuplicates", "near_duplicates"]
+__all__ = ["NEAR_DUPLICATE_RATIO", "NearDuplicates", "near_copies", "near_duplicates",
+           "near_tolerance"]
 
 #: Samples closer than this times the median distance to the 16th neighbour are merged. Of
 #: uniform random samples of a surface about 1 in 10^7 has a neighbour that close.
 NEAR_DUPLICATE_RATIO = 1e-4
+
+
+def near_tolerance(reach: np.ndarray) -> float:
+    """Return the merge distance, `NEAR_DUPLICATE_RATIO` x the median of `reach`.
+
+    `reach` (M,) holds the samples' distances to their 16th neighbour (`NoiseEstimate.reach`).
+    """
+    return NEAR_DUPLICATE_RATIO * float(np.median(reach))
+
+
+def near_copies(spacing: np.ndarray, reach: np.ndarray) -> np.ndarray:
+    """(M,) bool: which samples have another sample within `near_tolerance`, not an exact copy.
+
+    `spacing` (M,) and `reach` (M,) are a `NoiseEstimate`'s nearest and 16th neighbour
+    distances.
+    """
+    return (spacing > 0) & (spacing <= near_tolerance(reach))
 
 
 class NearDuplicates:

@@ -70,3 +70,14 @@ def test_explicit_methods_keep_every_sample():
     mesh = crustmesh.reconstruct(points, "cocone")
     assert mesh.diagnostics.n_near_duplicates == 0
     assert len(np.unique(mesh.faces)) > 2000  # the copies are vertices of faces
+
+
+def test_an_explicit_method_torn_by_near_copies_says_so_instead_of_noise():
+    """The crust of the repeated pass tears; the copies, not noise, are named as the cause
+    (the noise over a spacing the copies shrink read 1e4-1e10 before)."""
+    points, _ = _with_near_copies(datasets.sphere(3000, rng=1).points, 0.5, 1e-9)
+    d = crustmesh.reconstruct(points, "crust").diagnostics
+    assert not d.is_watertight
+    assert d.noise_level is None
+    (warning,) = d.warnings
+    assert warning.startswith("3000 samples lie within") and "merges them first" in warning

@@ -12,7 +12,7 @@ from .. import _choices, interop
 from .._diagnostics import Diagnostics, topology_fields
 from .._memory import check_memory
 from .._mesh import Mesh
-from .._near_duplicates import NearDuplicates
+from .._near_duplicates import NEAR_DUPLICATE_RATIO, NearDuplicates, near_copies
 from .._normalise import Frame, require_faces
 from .._stages import StageTimer
 from .._validation import as_points, check_choice, check_range
@@ -474,11 +474,22 @@ def finish_surface(
     with timer.stage("topology"):
         topology_fields = _topology_fields(faces, len(pts), n_duplicates)
     warnings, noise_level = [], extra.pop("noise_level", None)
+    n_near = 0
     if (filter == "umbrella" and not topology_fields["is_watertight"] and len(pts) > 16
             and noise_level is None):
         with timer.stage("noise"):
-            noise_level = estimate_noise(pts).relative
-    if noise_level is not None and noise_level > NOISY and not denoise and (
+            near = estimate_noise(pts)
+        n_near = int(near_copies(near.spacing, near.reach).sum())
+        noise_level = None if n_near else near.relative  # over a spacing the copies shrink
+    if n_near:
+        warnings.append(
+            f"{n_near} samples lie within {NEAR_DUPLICATE_RATIO:g} x the 16th neighbour's "
+            f"distance of another (near copies: a scan pass repeated?) and the {method} has "
+            f"{topology_fields['n_boundary_edges']} boundary edges: such pairs make triangles "
+            "across the surface; method='auto' merges them first"
+        )
+        logger.warning("%s: %s", method, warnings[-1])
+    elif noise_level is not None and noise_level > NOISY and not denoise and (
             filter == "umbrella" and not topology_fields["is_watertight"]):
         warnings.append(
             f"the samples look noisy (local fits miss them by about {noise_level:.2f} x the "

@@ -31,7 +31,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._near_duplicates import NEAR_DUPLICATE_RATIO, NearDuplicates, near_duplicates
+from .._near_duplicates import (
+    NEAR_DUPLICATE_RATIO,
+    NearDuplicates,
+    near_copies,
+    near_duplicates,
+    near_tolerance,
+)
 from ..analysis import estimate_noise, measure_noise
 
 #: Samples the noise is estimated at (their neighbours come from all samples).
@@ -157,10 +163,9 @@ def choose(points: np.ndarray) -> Choice:
         return Choice("crust", (), None, f"{len(points)} samples: too few to measure noise")
     at = _noise_queries(len(points))
     near = estimate_noise(points, at=at)
-    tolerance = NEAR_DUPLICATE_RATIO * float(np.median(near.reach))
-    if not np.any((near.spacing > 0) & (near.spacing <= tolerance)):
+    if not near_copies(near.spacing, near.reach).any():
         return _choose_measured(points, near, at)
-    merged = near_duplicates(points, tolerance)
+    merged = near_duplicates(points, near_tolerance(near.reach))
     kept = points[merged.kept]
     if len(kept) <= 48:
         inner = choose(kept)
