@@ -94,8 +94,12 @@ def test_version_is_the_installed_distribution(capsys):
 def test_exit_codes(tmp_path, capsys):
     assert main([]) == 2  # no subcommand: usage error
     assert main(["reconstruct"]) == 2  # missing arguments
-    assert main(["reconstruct", str(tmp_path / "missing.xyz"), "-o", str(tmp_path / "o.ply")]) == 2
-    assert "missing.xyz" in capsys.readouterr().err
+    capsys.readouterr()
+    missing = tmp_path / "missing.xyz"
+    assert main(["reconstruct", str(missing), "-o", str(tmp_path / "o.ply")]) == 2
+    assert capsys.readouterr().err.endswith(f"error: {missing}: no such file\n")
+    assert main(["reconstruct", str(tmp_path), "-o", str(tmp_path / "o.ply")]) == 2
+    assert f"{tmp_path}: is a directory" in capsys.readouterr().err
     bad = tmp_path / "bad.xyz"
     bad.write_text("0 0 0\n1 0 0\n0 1 oops\n0 0 1\n")
     assert main(["reconstruct", str(bad), "-o", str(tmp_path / "o.ply")]) == 2

@@ -61,3 +61,16 @@ def test_tile_progress_on_a_terminal():
     text = stream.getvalue()
     assert "\r\033[K  tiles 1/2: tile 0" in text and "tiles 1/2: tile 0\n" not in text
     assert text.endswith("tile 1 of 2 failed; retrying\n")
+
+
+def test_an_unreachable_scheduler_is_bad_input(tmp_path, capsys):
+    import dask
+
+    path = tmp_path / "sphere.npy"
+    np.save(path, datasets.sphere(500, rng=0).points)
+    with dask.config.set({"distributed.comm.timeouts.connect": "1s"}):
+        code = main(["reconstruct", str(path), "-o", str(tmp_path / "o.ply"), "--method",
+                     "cocone", "--tiles", "2", "--scheduler", "tcp://127.0.0.1:9"])
+    assert code == 2
+    assert "cannot reach the Dask scheduler at tcp://127.0.0.1:9" in capsys.readouterr().err
+    assert not (tmp_path / "o.ply").exists()

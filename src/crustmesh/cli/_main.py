@@ -121,7 +121,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except OSError as exc:
         if exc.filename is None:  # not about a path the user named: the program's own failure
             return _internal_error(args.command, exc)
-        print(f"crustmesh {args.command}: error: {exc}", file=sys.stderr)
+        print(f"crustmesh {args.command}: error: {exc.filename}: {exc.strerror or exc}",
+              file=sys.stderr)
         return EXIT_USAGE
     except CrustmeshError as exc:  # on purpose, not the input's fault: no backend, no memory
         print(f"crustmesh {args.command}: error: {exc}", file=sys.stderr)

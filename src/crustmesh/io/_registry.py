@@ -167,6 +167,8 @@ def lookup(path: Path, kind: str) -> tuple[FormatEntry, Callable[..., Any]]:
     ReadError or WriteError
         If there is none (for a read or a write); the message lists the supported extensions.
     """
+    if kind.startswith("read") and path.is_dir():
+        raise ReadError(f"{path}: is a directory, not a file")
     ext = path.suffix.lower()
     entry = _FORMATS.get(ext)
     if entry is None or getattr(entry, kind) is None:
@@ -237,7 +239,7 @@ def _dispatch(path: PathLike, kind: str) -> tuple[Path, FormatEntry, Callable]:
     file = _path(path)
     entry, function = lookup(file, kind)
     if kind.startswith("read") and not file.exists():
-        raise FileNotFoundError(2, f"no such file: {file}", str(file))
+        raise FileNotFoundError(2, "no such file", str(file))
     return file, entry, function
 
 

@@ -207,7 +207,11 @@ def _connect(scheduler):
         cluster = distributed.LocalCluster(n_workers=1, threads_per_worker=cores,
                                            processes=False, dashboard_address=":0")
     elif isinstance(scheduler, str) and "://" in scheduler:
-        with distributed.Client(scheduler) as client:
+        try:
+            client = distributed.Client(scheduler)
+        except OSError as exc:  # refused, or timed out
+            raise InputError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
+        with client:
             yield client
         return
     else:
