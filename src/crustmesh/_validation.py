@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from collections.abc import Iterable
 
 import numpy as np
@@ -43,8 +44,10 @@ def as_points(points: ArrayLike, name: str = "points", min_rows: int = 1) -> np.
     try:
         arr = np.asarray(points, dtype=np.float64)
     except (TypeError, ValueError) as exc:
+        hint = ("; to read a file, pass crustmesh.read_points(path)"
+                if isinstance(points, (str, os.PathLike)) else "")
         raise InputTypeError(
-            f"{name} must be an (N, 3) array of numbers; got {type(points).__name__}"
+            f"{name} must be an (N, 3) array of numbers; got {type(points).__name__}{hint}"
         ) from exc
     if arr.ndim != 2 or arr.shape[1] != 3 or arr.shape[0] < min_rows:
         raise InputError(f"{name} must have shape (N, 3) with N >= {min_rows}; got {arr.shape}")
@@ -119,3 +122,11 @@ def check_range(
         interval = f"{opening}{lo}, {hi}{closing}"
         raise InputError(f"{name} must lie in {interval}; got {value!r}")
     return number
+
+
+def check_count(value: int, name: str, high: int) -> int:
+    """Return `value` as an int if it is a whole number in [0, `high`], else raise a ValueError."""
+    whole = isinstance(value, (int, np.integer)) and not isinstance(value, bool)
+    if not whole or not 0 <= value <= high:
+        raise InputError(f"{name} must be an integer from 0 to {high}; got {value!r}")
+    return int(value)

@@ -68,7 +68,7 @@ def test_denoising_keeps_duplicates_and_rows():
     assert out.shape == doubled.shape
     np.testing.assert_array_equal(out[2000:], out[:50])
     np.testing.assert_array_equal(denoise_points(points, iterations=0), points)
-    with pytest.raises(ValueError, match="iterations must be an integer >= 0; got -1"):
+    with pytest.raises(ValueError, match="iterations must be an integer from 0 to 100; got -1"):
         denoise_points(points, iterations=-1)
 
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -75,3 +77,10 @@ def test_valid_mesh_or_clear_error(native, method, case):
     if method != "powercrust":  # the umbrella filter's output rules hold for any input
         assert topology.is_manifold and topology.is_oriented
     assert mesh.diagnostics.is_manifold == topology.is_manifold
+
+
+@pytest.mark.parametrize("path", ["cloud.xyz", Path("cloud.ply")])
+def test_a_path_given_as_the_points_says_how_to_read_it(path):
+    with pytest.raises(InputError, match=r"got (str|PosixPath|WindowsPath); to read a file, "
+                                         r"pass crustmesh.read_points\(path\)"):
+        crustmesh.reconstruct(path)

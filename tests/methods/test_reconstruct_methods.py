@@ -1,5 +1,7 @@
 """`reconstruct` dispatches to each method and returns a Mesh that says what it is."""
 
+import re
+
 import numpy as np
 import pytest
 
@@ -110,5 +112,7 @@ def test_denoised_crust_of_a_noisy_torus_is_closed_with_the_true_genus(native):
     # maps the samples back: the same steps, rounded differently (measured: up to 4.4e-16).
     np.testing.assert_allclose(mesh.vertices, denoise_points(points, iterations=2),
                                rtol=0, atol=1e-14)
-    with pytest.raises(ValueError, match="denoise must be an integer >= 0; got 1.5"):
-        crustmesh.reconstruct(points, denoise=1.5)
+    for bad in (1.5, True, -1, 101, 10**9, float("nan"), "2"):  # 10**9 steps would run for days
+        with pytest.raises(ValueError, match=f"denoise must be an integer from 0 to 100; got "
+                                             f"{re.escape(repr(bad))}"):
+            crustmesh.reconstruct(points, denoise=bad)

@@ -15,9 +15,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import as_points
+from .._validation import as_points, check_count
 from ..errors import InputError
 
+#: The most projection steps `denoise_points` takes: two leave about s / 2.4 of noise s, and
+#: more only round the shape further.
+MAX_DENOISE_STEPS = 100
 _CHUNK = 1 << 16  # samples per chunk: bounds the (chunk, k, 6) temporaries
 
 
@@ -237,7 +240,7 @@ def denoise_points(points: ArrayLike, iterations: int = 1, k: int = 16) -> np.nd
     points : (N, 3) array_like of float
         Surface samples, N > k. Exact duplicates stay duplicates.
     iterations : int
-        Projection steps, >= 0. Default: 1.
+        Projection steps, 0 to `MAX_DENOISE_STEPS`. Default: 1.
     k : int
         Neighbours per fit, including the sample itself; at least 10. Default: 16.
 
@@ -247,8 +250,7 @@ def denoise_points(points: ArrayLike, iterations: int = 1, k: int = 16) -> np.nd
         The moved samples, row for row.
     """
     pts = as_points(points)
-    if int(iterations) != iterations or iterations < 0:
-        raise InputError(f"iterations must be an integer >= 0; got {iterations!r}")
+    iterations = check_count(iterations, "iterations", MAX_DENOISE_STEPS)
     unique, inverse = np.unique(pts, axis=0, return_inverse=True)
     k = _check_k(k, len(unique))
     for _ in range(int(iterations)):

@@ -15,8 +15,8 @@ from .._mesh import Mesh
 from .._near_duplicates import NEAR_DUPLICATE_RATIO, NearDuplicates, near_copies
 from .._normalise import Frame, require_faces
 from .._stages import StageTimer
-from .._validation import as_points, check_choice, check_range
-from ..analysis import denoise_points, estimate_noise
+from .._validation import as_points, check_choice, check_count, check_range
+from ..analysis import MAX_DENOISE_STEPS, denoise_points, estimate_noise
 from ..delaunay import delaunay_tetrahedra
 from ..errors import DegenerateInputError, InputError, MemoryLimitError
 from ..poles import POLICIES, compute_poles, flag_bad_poles
@@ -202,10 +202,9 @@ def reconstruct(
     samples, pts = pts, frame.forward(pts)
     check_choice(method, "method", METHODS)
     holes = check_choice("fill" if holes is None else holes, "holes", HOLES)
-    if denoise is not None and (isinstance(denoise, bool) or int(denoise) != denoise
-                                or denoise < 0):
-        raise InputError(f"denoise must be an integer >= 0; got {denoise!r}")
-    schedule = ((16, int(denoise)),) if denoise else ()  # (neighbours, steps) pairs
+    if denoise is not None:
+        denoise = check_count(denoise, "denoise", MAX_DENOISE_STEPS)
+    schedule = ((16, denoise),) if denoise else ()  # (neighbours, steps) pairs
     auto_reason, auto_noise, merged, inputs = None, None, None, samples
     timer = StageTimer()
     if method == "auto":
