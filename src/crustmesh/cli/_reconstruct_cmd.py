@@ -82,8 +82,7 @@ def add_reconstruction_options(parser) -> None:
         default=None,
         metavar="N",
         help="move the samples onto local quadric fits N times first, N from 0 to 100 (noisy "
-        "scans; rounds sharp "
-        "edges; default: chosen by --method auto from the noise, else 0)",
+        "scans; rounds sharp edges; default: chosen by --method auto from the noise, else 0)",
     )
     parser.add_argument(
         "--creases",
