@@ -52,6 +52,8 @@ nb::dict run(const PointsArray& vertices, const IndexVector& offsets, const Inde
   counts["flips"] = r.n_flips;
   counts["decimated"] = r.n_decimated;
   counts["bad_left"] = r.n_bad_left;
+  counts["untangled"] = r.n_untangled;
+  counts["crossings_left"] = r.n_crossings_left;
   out["counts"] = counts;
   nb::dict timings;
   for (const auto& [name, seconds] : r.timings) timings[name.c_str()] = seconds;

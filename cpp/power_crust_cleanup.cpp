@@ -10,14 +10,20 @@
 //    keeps the link condition (topology), makes no face worse than the threshold or than it was,
 //    turns no good face's normal by more than 30 degrees, and makes no new face cross a face of
 //    its neighbourhood (exact predicates, the tests CGAL's self_intersections uses).
+// 4. Untangle: the pairs of crossing faces the steps above leave (CGAL's self_intersections over
+//    the whole mesh; a merge can fold polygons onto each other, and a polygon whose power vertex
+//    was placed by hand is not planar, so its triangles can cross its neighbours') are resolved
+//    by flips and collapses of their edges whose new faces cross no face anywhere in the mesh.
 #include "power_crust_cleanup.hpp"
 
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/boost/graph/Euler_operations.h>
 #include <CGAL/intersections.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -432,6 +438,47 @@ class Repair {
     return bad.size();
   }
 
+  // Step 4: resolves the pairs of crossing faces, each by a move on an edge of one of its two
+  // faces whose new faces cross no face of the mesh. Every move so removes a pair and adds none,
+  // and a pair another move resolved is skipped. Returns the pairs left.
+  std::size_t untangle(CleanupResult& out) {
+    std::vector<std::pair<FaceIndex, FaceIndex>> pairs;
+    CGAL::Polygon_mesh_processing::self_intersections(mesh_, std::back_inserter(pairs));
+    if (pairs.empty()) return 0;
+    boxes_ = mesh_.add_property_map<FaceIndex, CGAL::Bbox_3>("f:box").first;
+    for (FaceIndex f : mesh_.faces()) boxes_[f] = box_of(triangle(f));
+    untangling_ = true;
+    for (int round = 0; round < 16 && !pairs.empty(); ++round) {
+      std::vector<std::pair<FaceIndex, FaceIndex>> left;
+      std::size_t changed = 0;
+      for (const auto& [f, g] : pairs) {
+        if (!crossing(f, g)) continue;
+        if (resolve(f, g)) {
+          ++changed;
+        } else {
+          left.emplace_back(f, g);
+        }
+      }
+      out.n_untangled += changed;
+      pairs.clear();
+      for (const auto& [f, g] : left) {
+        if (crossing(f, g)) pairs.emplace_back(f, g);
+      }
+      if (changed == 0) break;
+    }
+    untangling_ = false;
+    flipped_.clear();
+    mesh_.remove_property_map(boxes_);
+    return pairs.size();
+  }
+
+  // Faces below the angle threshold.
+  std::size_t count_bad() const {
+    std::size_t n = 0;
+    for (FaceIndex f : mesh_.faces()) n += face_angle(f) < threshold_;
+    return n;
+  }
+
  private:
   Triangle triangle(FaceIndex f) const {
     Triangle t;
@@ -442,6 +489,36 @@ class Repair {
       ++k;
     }
     return t;
+  }
+
+  // Whether the pair still crosses as self_intersections decides it: (f, f) is a face with
+  // collinear corners. Moves make no face degenerate, so (f, g) faces stay testable.
+  bool crossing(FaceIndex f, FaceIndex g) const {
+    if (mesh_.is_removed(f) || mesh_.is_removed(g)) return false;
+    const Triangle a = triangle(f);
+    if (f == g) return degenerate(a);
+    const Triangle b = triangle(g);
+    return !degenerate(a) && !degenerate(b) && faces_intersect(a, b);
+  }
+
+  // A flip or a collapse (of an edge up to max_move long) on an edge of f or g, or a move of
+  // one of their corners toward its neighbours; first keeping the faces' angles as the repair
+  // does, then only keeping every face from turning over.
+  bool resolve(FaceIndex f, FaceIndex g) {
+    for (const bool relaxed : {false, true}) {
+      relaxed_ = relaxed;
+      for (FaceIndex x : {f, g}) {
+        for (HalfedgeIndex h : CGAL::halfedges_around_face(mesh_.halfedge(x), mesh_)) {
+          if (try_flip(h) || (length2(h) <= max_move2_ && try_collapse(h)) ||
+              try_smooth(mesh_.target(h))) {
+            relaxed_ = false;
+            return true;
+          }
+        }
+      }
+    }
+    relaxed_ = false;
+    return false;
   }
 
   double length2(HalfedgeIndex h) const {
@@ -500,6 +577,36 @@ class Repair {
     return kept;
   }
 
+  // The faces a move around `centre` must not cross, without `skip`: its neighbourhood while
+  // repairing; while untangling, every face whose box meets the box of `centre` and its
+  // neighbours (a crossing face can be far away in the mesh).
+  std::vector<std::pair<Triangle, CGAL::Bbox_3>> around(const std::vector<VertexIndex>& centre,
+                                                        const std::vector<FaceIndex>& skip) const {
+    if (!untangling_) return testable(neighbourhood(centre, skip));
+    CGAL::Bbox_3 reach;
+    for (VertexIndex c : centre) {
+      reach += mesh_.point(c).bbox();
+      for (VertexIndex w : CGAL::vertices_around_target(mesh_.halfedge(c), mesh_)) {
+        reach += mesh_.point(w).bbox();
+      }
+    }
+    std::vector<FaceIndex> near;
+    for (FaceIndex g : mesh_.faces()) {
+      if (CGAL::do_overlap(reach, boxes_[g]) && !std::binary_search(skip.begin(), skip.end(), g)) {
+        near.push_back(g);
+      }
+    }
+    return testable(near);
+  }
+
+  // While untangling, the boxes of the faces around v after a move.
+  void moved(VertexIndex v) {
+    if (!untangling_) return;
+    for (FaceIndex g : CGAL::faces_around_target(mesh_.halfedge(v), mesh_)) {
+      if (g != TriangleMesh::null_face()) boxes_[g] = box_of(triangle(g));
+    }
+  }
+
   // The faces of `faces` as triangles with their boxes; degenerate ones cannot be tested for
   // crossings and are left out.
   std::vector<std::pair<Triangle, CGAL::Bbox_3>> testable(const std::vector<FaceIndex>& faces) const {
@@ -542,6 +649,10 @@ class Repair {
     if (degenerate(after)) return false;
     const double old_angle = min_angle(before.p[0], before.p[1], before.p[2]);
     const double new_angle = min_angle(after.p[0], after.p[1], after.p[2]);
+    if (relaxed_) {  // untangling, second try: any shape that does not turn over
+      worst = std::min(worst, new_angle);
+      return normal(before) * normal(after) > 0.0;
+    }
     if (new_angle < std::min(threshold_, old_angle)) return false;
     const auto n1 = normal(after);
     if (old_angle >= threshold_) {
@@ -581,7 +692,7 @@ class Repair {
     skip.push_back(f0);
     skip.push_back(f1);
     std::sort(skip.begin(), skip.end());
-    const auto around = testable(neighbourhood({u, v}, skip));
+    const auto near = around({u, v}, skip);
     double best = -1.0;
     int chosen = -1;
     std::vector<Triangle> after(before.size());
@@ -598,7 +709,7 @@ class Repair {
         }
         ok = acceptable(before[i], after[i], reference, worst);
       }
-      if (ok && worst > best && !crosses(after, around)) {
+      if (ok && worst > best && !crosses(after, near)) {
         best = worst;
         chosen = c;
       }
@@ -606,7 +717,51 @@ class Repair {
     if (chosen < 0) return false;
     const VertexIndex kept = CGAL::Euler::collapse_edge(e, mesh_);
     mesh_.point(kept) = candidates[chosen];
+    moved(kept);
     return true;
+  }
+
+  // Moves v a quarter, half or all of the way to the centroid of its neighbours, by at most
+  // max_move.
+  bool try_smooth(VertexIndex v) {
+    MeshKernel::Vector_3 sum = CGAL::NULL_VECTOR;
+    int n = 0;
+    for (VertexIndex w : CGAL::vertices_around_target(mesh_.halfedge(v), mesh_)) {
+      sum = sum + (mesh_.point(w) - CGAL::ORIGIN);
+      ++n;
+    }
+    const Point pv = mesh_.point(v), centroid = CGAL::ORIGIN + sum / n;
+    std::vector<FaceIndex> star;
+    std::vector<Triangle> before;
+    MeshKernel::Vector_3 reference = CGAL::NULL_VECTOR;
+    for (FaceIndex g : CGAL::faces_around_target(mesh_.halfedge(v), mesh_)) {
+      star.push_back(g);
+      before.push_back(triangle(g));
+      const Triangle& t = before.back();
+      if (min_angle(t.p[0], t.p[1], t.p[2]) >= threshold_) reference = reference + normal(t);
+    }
+    std::sort(star.begin(), star.end());
+    const auto near = around({v}, star);
+    std::vector<Triangle> after(before.size());
+    for (const double t : {0.25, 0.5, 1.0}) {
+      const Point p = pv + t * (centroid - pv);
+      if (CGAL::squared_distance(p, pv) > max_move2_) break;
+      double worst = 4.0;
+      bool ok = true;
+      for (std::size_t i = 0; i < before.size() && ok; ++i) {
+        after[i] = before[i];
+        for (int k = 0; k < 3; ++k) {
+          if (after[i].v[k] == v) after[i].p[k] = p;
+        }
+        ok = acceptable(before[i], after[i], reference, worst);
+      }
+      if (ok && !crosses(after, near)) {
+        mesh_.point(v) = p;
+        moved(v);
+        return true;
+      }
+    }
+    return false;
   }
 
   bool try_flip(HalfedgeIndex h) {
@@ -621,7 +776,11 @@ class Repair {
     const Triangle t0{{a, d, c}, {pa, pd, pc}}, t1{{d, b, c}, {pd, pb, pc}};
     if (degenerate(t0) || degenerate(t1)) return false;
     const double new_worst = std::min(min_angle(pa, pd, pc), min_angle(pd, pb, pc));
-    if (!(new_worst > old_worst)) return false;
+    // Repairing, a flip must raise the worst angle; untangling, keep it above the threshold or
+    // no lower than it was.
+    if (untangling_ ? new_worst < std::min(threshold_, old_worst) : !(new_worst > old_worst)) {
+      return false;
+    }
     // The surface moves by the height of the tetrahedron abcd over its largest face.
     const auto n_old = CGAL::cross_product(pb - pa, pc - pa) + CGAL::cross_product(pa - pb, pd - pb);
     const auto n0 = CGAL::cross_product(pd - pa, pc - pa), n1 = CGAL::cross_product(pb - pd, pc - pd);
@@ -633,16 +792,20 @@ class Repair {
     if (!(volume6 <= max_move_ * area2)) return false;
     std::vector<FaceIndex> skip{mesh_.face(h), mesh_.face(o)};
     std::sort(skip.begin(), skip.end());
-    if (crosses({t0, t1}, testable(neighbourhood({a, b, c, d}, skip)))) return false;
+    if (crosses({t0, t1}, around({a, b, c, d}, skip))) return false;
     flipped_.push_back(mesh_.face(h));
     flipped_.push_back(mesh_.face(o));
     CGAL::Euler::flip_edge(h, mesh_);
+    moved(c);  // both new faces have c
     return true;
   }
 
   TriangleMesh& mesh_;
   double threshold_, max_move2_, max_move_;
   std::vector<FaceIndex> flipped_;  // faces rebuilt by flips in this pass
+  bool untangling_ = false;         // step 4: moves are checked against the whole mesh
+  bool relaxed_ = false;            // step 4's second try: face shapes are not checked
+  TriangleMesh::Property_map<FaceIndex, CGAL::Bbox_3> boxes_;  // while untangling
 };
 
 }  // namespace
@@ -697,6 +860,9 @@ CleanupResult clean_power_crust(const double* xyz, std::size_t nv, const std::in
     out.n_bad_left = repair.run(out);
     watch.lap("decimate");
   }
+  out.n_crossings_left = repair.untangle(out);
+  if (out.n_untangled > 0) out.n_bad_left = repair.count_bad();
+  watch.lap("cleanup_untangle");
   mesh.collect_garbage();
   out.vertices.reserve(3 * mesh.number_of_vertices());
   for (VertexIndex v : mesh.vertices()) {

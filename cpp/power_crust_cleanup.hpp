@@ -1,7 +1,8 @@
 // Clean-up of the power crust's polygon mesh into triangles that other tools accept: nearly
 // coincident power vertices merged, each power face triangulated for its smallest angle, needles
 // and caps removed by edge collapses and flips that keep the topology and never fold or cross the
-// surface locally; optionally decimated to a vertex count. Bound in bind_power_crust_cleanup.cpp.
+// surface locally; optionally decimated to a vertex count; crossing faces left resolved by moves
+// checked against the whole mesh. Bound in bind_power_crust_cleanup.cpp.
 #pragma once
 
 #include <cstdint>
@@ -36,6 +37,8 @@ struct CleanupResult {
   std::size_t n_flips = 0;            // repair edge flips
   std::size_t n_decimated = 0;        // vertices removed by decimation
   std::size_t n_bad_left = 0;         // faces still below min_angle_deg
+  std::size_t n_untangled = 0;        // flips and collapses that resolved crossing faces
+  std::size_t n_crossings_left = 0;   // pairs of crossing faces left (self_intersections)
   Timings timings;
 };
 

@@ -1,5 +1,5 @@
-"""The power crust's clean-up: the raw crust's topology, no zero-area face, no needle, no new
-crossing, and a surface within a small fraction of the spacing of the raw one."""
+"""The power crust's clean-up: the raw crust's topology, no zero-area face, no needle, no
+crossing faces, and a surface within a small fraction of the spacing of the raw one."""
 
 import numpy as np
 import pytest
@@ -18,7 +18,6 @@ from crustmesh.quality import (
     mesh_topology,
     point_mesh_distance,
     sample_surface,
-    self_intersections,
 )
 
 N = 10000
@@ -54,8 +53,7 @@ def assert_clean(raw, clean, spacing):
     quality = face_quality(clean.vertices, clean.faces)
     assert not quality["zero_area"].any()
     assert np.percentile(quality["min_angle_deg"], 1) >= 1.0
-    assert len(self_intersections(clean.vertices, clean.faces)) <= len(
-        self_intersections(raw.vertices, raw.faces))
+    assert_no_self_intersections(clean.vertices, clean.faces)
     assert hausdorff(raw, clean, rng=0) <= MOVE_FRACTION * spacing
     assert clean.n_vertices < raw.n_vertices
     d = clean.diagnostics
@@ -68,7 +66,6 @@ def test_clean_built_in_shapes_keep_the_raw_topology_and_lose_the_needles(native
     raw, clean = both_crusts(sample.points)
     assert_clean(raw, clean, sample_spacing(sample.points))
     assert mesh_topology(clean.faces, clean.n_vertices).genus == sample.shape.genus
-    assert_no_self_intersections(clean.vertices, clean.faces)
 
 
 @pytest.mark.parametrize("noise", NOISE)
@@ -88,6 +85,27 @@ def test_clean_bunny_has_no_zero_area_face_and_no_needle(native, shared_file):
     raw, clean = both_crusts(points)
     assert face_quality(raw.vertices, raw.faces)["zero_area"].sum() > 10000
     assert_clean(raw, clean, sample_spacing(points))
+
+
+@pytest.mark.parametrize(("name", "genus"), [("bunny.ply", 0), ("fertility.off", 4)])
+def test_clean_shared_models_have_no_crossing_faces(native, shared_file, name, genus):
+    # Without the clean-up's last step, bunny.ply's crust kept 4 crossing pairs: a power face
+    # with a vertex placed by hand (not planar) triangulated across its neighbour.
+    points = read_points(shared_file(name)).points
+    mesh = reconstruct(points, "powercrust")
+    assert_no_self_intersections(mesh.vertices, mesh.faces)
+    topology = mesh_topology(mesh.faces, mesh.n_vertices)
+    assert topology.is_watertight and topology.is_manifold and topology.is_oriented
+    assert (topology.genus, topology.n_components) == (genus, 1)
+
+
+def test_clean_noisy_sphere_has_no_crossing_faces(native):
+    # Noise of 0.25% of the diagonal, seed 2: 3 crossing pairs without the last step.
+    points = datasets.sphere(N, noise=0.0025, rng=2).points
+    mesh = reconstruct(points, "powercrust")
+    assert_no_self_intersections(mesh.vertices, mesh.faces)
+    topology = mesh_topology(mesh.faces, mesh.n_vertices)
+    assert topology.is_watertight and (topology.genus, topology.n_components) == (0, 1)
 
 
 def test_decimate_gives_about_the_sample_count_with_the_same_topology(native):

@@ -7,7 +7,10 @@ contracts the polygon edges shorter than a small fraction of the sample spacing,
 each polygon for its largest smallest angle, then repairs the faces that keep an angle below
 ``min_angle_deg`` by edge collapses and flips that keep the link condition (the topology), turn no
 face over and make no face cross another in its neighbourhood. It can also decimate the result
-to a vertex count (CGAL's Surface_mesh_simplification, Lindstrom-Turk).
+to a vertex count (CGAL's Surface_mesh_simplification, Lindstrom-Turk). Last, the pairs of
+crossing faces left (CGAL's self_intersections over the whole mesh: a merge can fold two polygons
+onto each other, and a polygon with a power vertex placed by hand is not planar, so its triangles
+can cross its neighbours') are resolved by flips and collapses checked against the whole mesh.
 """
 
 from __future__ import annotations
@@ -43,8 +46,9 @@ class CleanedCrust:
         ``merged`` vertices, ``dropped_polygons`` (merged into an edge or a point),
         ``kept_apart`` (short-edge vertices left unmerged because merging would change the
         topology), ``centre_fans`` (polygons fanned from an added centre vertex), repair
-        ``collapses`` and ``flips``, ``decimated`` vertices and ``bad_left`` (faces still below
-        the angle threshold).
+        ``collapses`` and ``flips``, ``decimated`` vertices, ``bad_left`` (faces still below
+        the angle threshold), ``untangled`` (the flips and collapses that resolved crossing
+        faces) and ``crossings_left`` (pairs of crossing faces none could resolve).
     timings : dict of str to float
         Seconds per native stage.
     """
@@ -112,7 +116,8 @@ def clean_power_crust(
     Returns
     -------
     CleanedCrust
-        A closed oriented 2-manifold with the input's Euler characteristic.
+        A closed oriented 2-manifold with the input's Euler characteristic and, unless
+        ``counts["crossings_left"]`` says otherwise, no pair of crossing faces.
 
     Raises
     ------
