@@ -13,7 +13,8 @@
 // 4. Untangle: the pairs of crossing faces the steps above leave (CGAL's self_intersections over
 //    the whole mesh; a merge can fold polygons onto each other, and a polygon whose power vertex
 //    was placed by hand is not planar, so its triangles can cross its neighbours') are resolved
-//    by flips and collapses of their edges whose new faces cross no face anywhere in the mesh.
+//    by flips and collapses of their edges, or moves of their corners, whose new faces cross no
+//    face anywhere in the mesh.
 #include "power_crust_cleanup.hpp"
 
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
@@ -503,7 +504,7 @@ class Repair {
 
   // A flip or a collapse (of an edge up to max_move long) on an edge of f or g, or a move of
   // one of their corners toward its neighbours; first keeping the faces' angles as the repair
-  // does, then only keeping every face from turning over.
+  // does, then (collapses and corner moves) only keeping every face from turning over.
   bool resolve(FaceIndex f, FaceIndex g) {
     for (const bool relaxed : {false, true}) {
       relaxed_ = relaxed;

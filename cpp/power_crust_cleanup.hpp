@@ -37,7 +37,7 @@ struct CleanupResult {
   std::size_t n_flips = 0;            // repair edge flips
   std::size_t n_decimated = 0;        // vertices removed by decimation
   std::size_t n_bad_left = 0;         // faces still below min_angle_deg
-  std::size_t n_untangled = 0;        // flips and collapses that resolved crossing faces
+  std::size_t n_untangled = 0;        // flips, collapses, vertex moves that resolved crossings
   std::size_t n_crossings_left = 0;   // pairs of crossing faces left (self_intersections)
   Timings timings;
 };

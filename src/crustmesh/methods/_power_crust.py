@@ -162,8 +162,8 @@ def power_crust(
        triangulated for its largest smallest angle, and faces with an angle below 1 degree are
        repaired by edge collapses and flips that keep the topology, fold no face and cross no
        face nearby, moving the surface by at most 0.25 times the spacing. Last, the pairs of
-       faces that still cross (CGAL's self_intersections) are resolved by such moves checked
-       against the whole mesh.
+       faces that still cross (CGAL's self_intersections) are resolved by flips, collapses and
+       vertex moves checked against the whole mesh.
 
     Parameters
     ----------

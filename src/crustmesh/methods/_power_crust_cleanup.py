@@ -10,7 +10,8 @@ face over and make no face cross another in its neighbourhood. It can also decim
 to a vertex count (CGAL's Surface_mesh_simplification, Lindstrom-Turk). Last, the pairs of
 crossing faces left (CGAL's self_intersections over the whole mesh: a merge can fold two polygons
 onto each other, and a polygon with a power vertex placed by hand is not planar, so its triangles
-can cross its neighbours') are resolved by flips and collapses checked against the whole mesh.
+can cross its neighbours') are resolved by flips, collapses and vertex moves checked against the
+whole mesh.
 """
 
 from __future__ import annotations
@@ -47,8 +48,9 @@ class CleanedCrust:
         ``kept_apart`` (short-edge vertices left unmerged because merging would change the
         topology), ``centre_fans`` (polygons fanned from an added centre vertex), repair
         ``collapses`` and ``flips``, ``decimated`` vertices, ``bad_left`` (faces still below
-        the angle threshold), ``untangled`` (the flips and collapses that resolved crossing
-        faces) and ``crossings_left`` (pairs of crossing faces none could resolve).
+        the angle threshold), ``untangled`` (the flips, collapses and vertex moves that
+        resolved crossing faces) and ``crossings_left`` (pairs of crossing faces none could
+        resolve).
     timings : dict of str to float
         Seconds per native stage.
     """
