@@ -18,6 +18,7 @@ from crustmesh.quality import (
     mesh_topology,
     point_mesh_distance,
     sample_surface,
+    self_intersections,
 )
 
 N = 10000
@@ -97,6 +98,18 @@ def test_clean_shared_models_have_no_crossing_faces(native, shared_file, name, g
     topology = mesh_topology(mesh.faces, mesh.n_vertices)
     assert topology.is_watertight and topology.is_manifold and topology.is_oriented
     assert (topology.genus, topology.n_components) == (genus, 1)
+
+
+def test_crossings_the_clean_up_cannot_resolve_are_reported(native, shared_file):
+    # hippo.mat: clusters of near-coincident power vertices; 32 of 57 pairs stay (measured).
+    mesh = reconstruct(read_points(shared_file("hippo.mat")).points, "powercrust")
+    n_pairs = len(self_intersections(mesh.vertices, mesh.faces))
+    warnings = [w for w in mesh.diagnostics.warnings if "still cross" in w]
+    if n_pairs:
+        assert warnings == [f"{n_pairs} pairs of faces still cross after the clean-up (a solid "
+                            "modeller or tetrahedral mesher will refuse them)"]
+    else:
+        assert warnings == []
 
 
 def test_clean_noisy_sphere_has_no_crossing_faces(native):

@@ -333,6 +333,9 @@ def power_crust(
         )
     elif not topology.is_watertight:
         warnings.append("the power crust is not watertight (degenerate power faces)")
+    if cleaned is not None and cleaned.counts.get("crossings_left"):
+        warnings.append(f"{cleaned.counts['crossings_left']} pairs of faces still cross after "
+                        "the clean-up (a solid modeller or tetrahedral mesher will refuse them)")
     n_duplicates = len(pts) - len(unique_rows)
     surface.diagnostics = Diagnostics(
         method="powercrust",
