@@ -454,7 +454,7 @@ class Repair {
       std::size_t changed = 0;
       for (const auto& [f, g] : pairs) {
         if (!crossing(f, g)) continue;
-        if (resolve(f, g)) {
+        if (faces_scanned_ <= kUntangleScans && resolve(f, g)) {
           ++changed;
         } else {
           left.emplace_back(f, g);
@@ -584,6 +584,7 @@ class Repair {
   std::vector<std::pair<Triangle, CGAL::Bbox_3>> around(const std::vector<VertexIndex>& centre,
                                                         const std::vector<FaceIndex>& skip) const {
     if (!untangling_) return testable(neighbourhood(centre, skip));
+    faces_scanned_ += mesh_.number_of_faces();
     CGAL::Bbox_3 reach;
     for (VertexIndex c : centre) {
       reach += mesh_.point(c).bbox();
@@ -805,6 +806,10 @@ class Repair {
   double threshold_, max_move2_, max_move_;
   std::vector<FaceIndex> flipped_;  // faces rebuilt by flips in this pass
   bool untangling_ = false;         // step 4: moves are checked against the whole mesh
+  // Step 4 scans every face per move tried; past this many face boxes in all it gives up on
+  // the pairs left (a few seconds: on an open scan's power crust thousands of pairs cross).
+  static constexpr std::size_t kUntangleScans = 400'000'000;
+  mutable std::size_t faces_scanned_ = 0;  // counted by the const around()
   bool relaxed_ = false;            // step 4's second try: face shapes are not checked
   TriangleMesh::Property_map<FaceIndex, CGAL::Bbox_3> boxes_;  // while untangling
 };
