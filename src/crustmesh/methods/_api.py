@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
 import logging
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -22,6 +23,9 @@ from ..errors import DegenerateInputError, InputError, MemoryLimitError
 from ..poles import POLICIES, compute_poles, flag_bad_poles
 from ._auto import choose
 from ._closed_fallback import is_closed, judge, without_bubbles
+
+if TYPE_CHECKING:
+    from ._power_crust import RawPowerCrust
 
 logger = logging.getLogger(__name__)
 
@@ -277,8 +281,9 @@ def reconstruct(
         logger.info("denoise: %d steps moved the samples by up to %.3g", n_steps,
                     float(np.linalg.norm(pts - original, axis=1).max()))
     if method == "powercrust":
-        mesh = _power_crust_mesh(pts, threshold, bad_pole_policy, merge_tolerance,
-                                 small_pole_ratio, decimate)
+        mesh = _power_crust_surface(*_raw_power_crust(pts, threshold, bad_pole_policy,
+                                                      merge_tolerance, small_pole_ratio),
+                                    decimate)
         if point_data:
             logger.info("powercrust: point_data %s dropped: its vertices are not the input "
                         "points", sorted(point_data))
@@ -518,35 +523,43 @@ def finish_surface(
     return Mesh(pts, faces, vertex_data=vertex_data, diagnostics=diagnostics)
 
 
-def _power_crust_mesh(
+def _raw_power_crust(
     pts: np.ndarray,
     threshold: float,
     policy: str,
     merge_tolerance: float | None,
     small_pole_ratio: float,
-    decimate: bool | int = False,
-    cleanup: bool = True,
-    log_warnings: bool = True,
-) -> Mesh:
-    """Return the power crust as a Mesh (with its power shape), leaving out bad and small poles."""
-    from ._power_crust import power_crust
+) -> tuple[RawPowerCrust, float | None]:
+    """Return the raw power crust of `pts`, leaving out bad and small poles.
 
+    The second value is the noise level the small-pole test measured (None when it is off).
+    """
     timer = StageTimer()
     min_radius, noise_level = None, None
     if small_pole_ratio > 0 and len(pts) > 16:
         with timer.stage("noise"):
             noise = estimate_noise(pts)
         min_radius, noise_level = small_pole_ratio * noise.sigma, noise.relative
+    from ._power_crust import compute_power_crust
+
     options = {} if merge_tolerance is None else {"merge_tolerance": merge_tolerance}
-    result = power_crust(
-        pts, noise_threshold=threshold, bad_pole_policy=policy, min_pole_radius=min_radius,
-        decimate=decimate, cleanup=cleanup, log_warnings=log_warnings, **options,
-    )
+    raw = compute_power_crust(pts, noise_threshold=threshold, bad_pole_policy=policy,
+                              min_pole_radius=min_radius, **options)
+    return dataclasses.replace(raw, timings={**timer.timings, **raw.timings}), noise_level
+
+
+def _power_crust_surface(
+    raw: RawPowerCrust,
+    noise_level: float | None,
+    decimate: bool | int = False,
+    cleanup: bool = True,
+    log_warnings: bool = True,
+) -> Mesh:
+    """Return the power crust of `raw` as a Mesh (with its power shape)."""
+    result = raw.result(cleanup=cleanup, decimate=decimate, log_warnings=log_warnings)
     surface = result.surface
     surface.medial_axis = result.medial_axis
-    surface.diagnostics = surface.diagnostics.replace(
-        noise_level=noise_level, timings={**timer.timings, **surface.diagnostics.timings}
-    )
+    surface.diagnostics = surface.diagnostics.replace(noise_level=noise_level)
     return surface
 
 
@@ -562,7 +575,8 @@ def _power_crust_second_try(
     """Return the power crust of noisy `samples` where it should replace their open `crust`.
 
     None keeps the crust. Updates ``crust.diagnostics.auto_reason`` either way (see
-    `_closed_fallback`).
+    `_closed_fallback`). The decision reads the power crust before its clean-up, which can be
+    slow; only the one kept is cleaned.
     """
     d = crust.diagnostics
     try:
@@ -572,19 +586,19 @@ def _power_crust_second_try(
         crust.diagnostics = d.replace(auto_reason=f"{d.auto_reason}; no power crust tried ({exc})")
         return None
     timer = StageTimer()
-    with timer.stage("powercrust"):  # decided on the raw power crust: its clean-up can be slow
+    with timer.stage("powercrust"):
         try:
-            raw = _power_crust_mesh(samples, threshold, policy, merge_tolerance,
-                                    small_pole_ratio, cleanup=False, log_warnings=False)
+            raw, noise_level = _raw_power_crust(samples, threshold, policy, merge_tolerance,
+                                                small_pole_ratio)
         except DegenerateInputError as exc:
             raw = None
             replace, why = False, f"no power crust ({exc}): kept the crust"
         if raw is not None:
-            replace, why = judge(crust, raw, samples, sigma)
-            del raw
+            replace, why = judge(crust, _power_crust_surface(raw, noise_level, cleanup=False,
+                                                             log_warnings=False), samples, sigma)
         if replace:
-            power = without_bubbles(_power_crust_mesh(
-                samples, threshold, policy, merge_tolerance, small_pole_ratio), sigma)
+            power = without_bubbles(_power_crust_surface(raw, noise_level), sigma)
+        del raw
     seconds = timer.timings["powercrust"]
     reason = f"{d.auto_reason}; {why}"
     logger.info("auto: %s", why)
@@ -594,7 +608,7 @@ def _power_crust_second_try(
         return None
     power.diagnostics = power.diagnostics.replace(
         auto_reason=reason, noise_level=d.noise_level,
-        timings={**d.timings, "powercrust": seconds})  # the crust's stages, then both power crusts
+        timings={**d.timings, "powercrust": seconds})  # the crust's stages, then the power crust
     return power
 
 

@@ -21,7 +21,7 @@ from ._power_crust_cleanup import CleanedCrust, clean_power_crust, sample_spacin
 
 logger = logging.getLogger(__name__)
 
-__all__ = ["PowerCrustResult", "power_crust"]
+__all__ = ["PowerCrustResult", "RawPowerCrust", "compute_power_crust", "power_crust"]
 
 BACKENDS = ("auto", "cgal")
 
@@ -272,11 +272,133 @@ def power_crust(
     >>> result.surface.diagnostics.is_watertight, result.surface.diagnostics.genus
     (True, 0)
     """
+    _as_target(decimate, cleanup)  # refused before the work, not after
+    return compute_power_crust(
+        points, exclude_poles=exclude_poles, noise_threshold=noise_threshold,
+        bad_pole_policy=bad_pole_policy, min_pole_radius=min_pole_radius,
+        merge_tolerance=merge_tolerance, deep_cos=deep_cos,
+        second_pass_deep_cos=second_pass_deep_cos, backend=backend,
+    ).result(cleanup=cleanup, decimate=decimate, log_warnings=log_warnings)
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class RawPowerCrust:
+    """The power diagram's faces between inner and outer poles, before the triangles are made.
+
+    `result` turns it into a `PowerCrustResult`, cleaned or not; it can be called more than once
+    (``method="auto"`` judges the raw power crust and cleans only the one it keeps).
+
+    Attributes
+    ----------
+    native : dict
+        What the native ``power_crust`` returned (arrays by name).
+    n_points : int
+        Input rows.
+    unique_points : (U, 3) ndarray of float64
+        The distinct samples, in input order.
+    row_to_unique : (N,) ndarray of int64
+        For every input row, its row of `unique_points`.
+    timings : dict of str to float
+        Seconds per stage so far.
+    """
+
+    native: dict
+    n_points: int
+    unique_points: np.ndarray
+    row_to_unique: np.ndarray
+    timings: dict[str, float]
+
+    def result(self, *, cleanup: bool = True, decimate: bool | int = False,
+               log_warnings: bool = True) -> PowerCrustResult:
+        """Return the power crust and power shape (see `power_crust`'s step 5 and options)."""
+        raw = self.native
+        target_vertices = _as_target(decimate, cleanup)
+        timings = dict(self.timings)
+        timer = StageTimer()
+        cleaned = None
+        if cleanup and len(raw["faces"]):
+            with timer.stage("cleanup"):
+                cleaned = clean_power_crust(
+                    raw["vertices"], raw["polygon_offsets"], raw["polygon_vertices"],
+                    sample_spacing(self.unique_points),
+                    target_vertices=(len(self.unique_points) if target_vertices is True
+                                     else target_vertices),
+                )
+        with timer.stage("topology"):
+            surface, medial_axis, medial_edges, inner, warnings = _assemble(raw, cleaned)
+            topology = mesh_topology(surface.faces, surface.n_vertices)
+        timings.update(timer.timings)
+        if cleaned is not None:
+            timings.update(cleaned.timings)
+
+        if not len(surface.faces):
+            warnings.append(
+                "the power crust is empty: no pole was labelled inner (the samples enclose no "
+                "volume the poles resolve: flat, too sparse, or every inner pole left out)"
+            )
+        elif not topology.is_watertight:
+            warnings.append("the power crust is not watertight (degenerate power faces)")
+        if cleaned is not None and cleaned.counts.get("crossings_left"):
+            warnings.append(f"{cleaned.counts['crossings_left']} pairs of faces still cross "
+                            "after the clean-up (a solid modeller or tetrahedral mesher will "
+                            "refuse them)")
+        n_duplicates = self.n_points - len(self.unique_points)
+        surface.diagnostics = Diagnostics(
+            method="powercrust",
+            backend="cgal",
+            n_points=self.n_points,
+            n_duplicates=n_duplicates,
+            n_tetrahedra=int(raw["n_delaunay_cells"]),
+            n_poles=int(raw["n_raw_poles"]),
+            n_merged_poles=int(raw["n_raw_poles"]) - len(inner),
+            n_bad_poles=int(raw["n_excluded"]) + int(raw["n_bad_poles"]),
+            n_small_poles=int(raw["n_small_poles"]),
+            n_faces=surface.n_faces,
+            **topology_fields(topology),
+            timings=timings,
+            warnings=tuple(warnings),
+        )
+        logger.info(
+            "power crust: %d points (%d duplicates), %d poles (%d before merging, %d inner), "
+            "%d faces, watertight %s, genus %s",
+            self.n_points, n_duplicates, len(inner), raw["n_raw_poles"], int(inner.sum()),
+            surface.n_faces, topology.is_watertight, topology.genus,
+        )
+        for message in warnings if log_warnings else ():
+            logger.warning("power crust: %s", message)
+        return PowerCrustResult(
+            surface=surface,
+            medial_axis=medial_axis,
+            medial_edges=medial_edges,
+            poles=raw["pole_points"],
+            pole_radii=raw["pole_radii"],
+            pole_inner=inner,
+            pole_stage=raw["pole_stage"],
+            pole_hidden=raw["pole_hidden"].astype(bool),
+            sample_poles=raw["sample_poles"][self.row_to_unique],
+            bad_samples=raw["bad_samples"][self.row_to_unique].astype(bool),
+            timings=timings,
+            cleanup={} if cleaned is None else cleaned.counts,
+        )
+
+
+def compute_power_crust(
+    points: ArrayLike,
+    *,
+    exclude_poles: ArrayLike | None = None,
+    noise_threshold: float = 1.0,
+    bad_pole_policy: Literal["second", "both"] = "second",
+    min_pole_radius: ArrayLike | None = None,
+    merge_tolerance: float = 0.25,
+    deep_cos: float = 0.0,
+    second_pass_deep_cos: float = -0.5,
+    backend: Literal["auto", "cgal"] = "auto",
+) -> RawPowerCrust:
+    """Return the raw power crust: steps 1-4 of `power_crust` (same parameters and errors)."""
     timer = StageTimer()
     with timer.stage("prepare"):
         pts = as_points(points)
         check_choice(backend, "backend", BACKENDS)
-        target_vertices = _as_target(decimate, cleanup)
         merge_tolerance = check_range(merge_tolerance, "merge_tolerance", 0.0, 1.0)
         deep_cos = check_range(deep_cos, "deep_cos", 0.0, 1.0)
         second_pass_deep_cos = check_range(second_pass_deep_cos, "second_pass_deep_cos", -1.0, 1.0)
@@ -309,71 +431,8 @@ def power_crust(
         raise DegenerateInputError(f"points cannot be triangulated in 3D: {exc}") from None
     timings = dict(timer.timings)
     timings.update(raw["timings"])
-
-    timer = StageTimer()
-    cleaned = None
-    if cleanup and len(raw["faces"]):
-        with timer.stage("cleanup"):
-            cleaned = clean_power_crust(
-                raw["vertices"], raw["polygon_offsets"], raw["polygon_vertices"],
-                sample_spacing(unique_pts),
-                target_vertices=len(unique_pts) if target_vertices is True else target_vertices,
-            )
-    with timer.stage("topology"):
-        surface, medial_axis, medial_edges, inner, warnings = _assemble(raw, cleaned)
-        topology = mesh_topology(surface.faces, surface.n_vertices)
-    timings.update(timer.timings)
-    if cleaned is not None:
-        timings.update(cleaned.timings)
-
-    if not len(surface.faces):
-        warnings.append(
-            "the power crust is empty: no pole was labelled inner (the samples enclose no "
-            "volume the poles resolve: flat, too sparse, or every inner pole left out)"
-        )
-    elif not topology.is_watertight:
-        warnings.append("the power crust is not watertight (degenerate power faces)")
-    if cleaned is not None and cleaned.counts.get("crossings_left"):
-        warnings.append(f"{cleaned.counts['crossings_left']} pairs of faces still cross after "
-                        "the clean-up (a solid modeller or tetrahedral mesher will refuse them)")
-    n_duplicates = len(pts) - len(unique_rows)
-    surface.diagnostics = Diagnostics(
-        method="powercrust",
-        backend="cgal",
-        n_points=len(pts),
-        n_duplicates=n_duplicates,
-        n_tetrahedra=int(raw["n_delaunay_cells"]),
-        n_poles=int(raw["n_raw_poles"]),
-        n_merged_poles=int(raw["n_raw_poles"]) - len(inner),
-        n_bad_poles=int(raw["n_excluded"]) + int(raw["n_bad_poles"]),
-        n_small_poles=int(raw["n_small_poles"]),
-        n_faces=surface.n_faces,
-        **topology_fields(topology),
-        timings=timings,
-        warnings=tuple(warnings),
-    )
-    logger.info(
-        "power crust: %d points (%d duplicates), %d poles (%d before merging, %d inner), "
-        "%d faces, watertight %s, genus %s",
-        len(pts), n_duplicates, len(inner), raw["n_raw_poles"], int(inner.sum()),
-        surface.n_faces, topology.is_watertight, topology.genus,
-    )
-    for message in warnings if log_warnings else ():
-        logger.warning("power crust: %s", message)
-    return PowerCrustResult(
-        surface=surface,
-        medial_axis=medial_axis,
-        medial_edges=medial_edges,
-        poles=raw["pole_points"],
-        pole_radii=raw["pole_radii"],
-        pole_inner=inner,
-        pole_stage=raw["pole_stage"],
-        pole_hidden=raw["pole_hidden"].astype(bool),
-        sample_poles=raw["sample_poles"][row_to_unique],
-        bad_samples=raw["bad_samples"][row_to_unique].astype(bool),
-        timings=timings,
-        cleanup={} if cleaned is None else cleaned.counts,
-    )
+    return RawPowerCrust(native=raw, n_points=len(pts), unique_points=unique_pts,
+                         row_to_unique=row_to_unique, timings=timings)
 
 
 def _as_target(decimate: bool | int, cleanup: bool) -> bool | int:
