@@ -95,6 +95,23 @@ def test_a_noisy_closed_model_the_crust_leaves_open_gets_the_power_crust(
     assert distance.max() <= 3 * sigma, distance.max() / sigma
 
 
+def test_the_second_try_computes_the_power_crust_once(shared_file, monkeypatch):
+    """auto judges the raw power crust and cleans that same one: one power diagram, and the
+    mesh the explicit method gives."""
+    from crustmesh.methods import _power_crust
+
+    _, points, _ = _noisy(shared_file, "spot.obj", 0.01, 0)
+    calls = []
+    real = _power_crust.compute_power_crust
+    monkeypatch.setattr(_power_crust, "compute_power_crust",
+                        lambda *args, **kwargs: calls.append(1) or real(*args, **kwargs))
+    auto = crustmesh.reconstruct(points)
+    assert auto.diagnostics.method == "powercrust" and len(calls) == 1
+    explicit = crustmesh.reconstruct(points, "powercrust")
+    np.testing.assert_array_equal(auto.faces, explicit.faces)
+    np.testing.assert_array_equal(auto.vertices, explicit.vertices)
+
+
 def test_a_noisy_open_scan_keeps_its_opening(shared_file):
     """bun000.ply is one range scan: the power crust would close its rim with sheets far from
     every sample, so the crust stays, open."""
