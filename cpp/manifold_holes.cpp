@@ -35,6 +35,20 @@ double triangle_area(const double* p, Index a, Index b, Index c) {
   return 0.5 * std::sqrt(x * x + y * y + z * z);
 }
 
+// A triangle whose area is at most this times its longest edge squared has zero area, as
+// crustmesh.quality.face_quality counts it (ZERO_AREA_RTOL): nearly collinear loop vertices
+// (samples along a straight line) would otherwise give the cheapest patch.
+constexpr double kZeroAreaRtol = 1e-12;
+
+double longest_edge2(const double* p, Index a, Index b, Index c) {
+  const auto d2 = [p](Index u, Index v) {
+    double s = 0.0;
+    for (int k = 0; k < 3; ++k) s += (p[3 * u + k] - p[3 * v + k]) * (p[3 * u + k] - p[3 * v + k]);
+    return s;
+  };
+  return std::max({d2(a, b), d2(b, c), d2(c, a)});
+}
+
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = Kernel::Point_3;
 using Triangle = Kernel::Triangle_3;
@@ -141,9 +155,9 @@ class CrossingTest {
 };
 
 // The minimum-area triangulation of the polygon `loop` into `patch` (triangles oriented against
-// the loop) that adds no edge in `undirected` and uses no triangle with collinear corners nor,
-// given `crossing`, one that crosses the mesh or an earlier patch. False when there is none. best and split are
-// scratch space.
+// the loop) that adds no edge in `undirected` and uses no triangle of zero area (collinear
+// corners, or nearly: kZeroAreaRtol) nor, given `crossing`, one that crosses the mesh or an
+// earlier patch. False when there is none. best and split are scratch space.
 bool triangulate_loop(const double* points, const std::vector<Index>& loop,
                       const std::unordered_set<std::uint64_t>& undirected,
                       CrossingTest* crossing, std::vector<double>& best, std::vector<int>& split,
@@ -163,7 +177,10 @@ bool triangulate_loop(const double* points, const std::vector<Index>& loop,
         const double sub = best[i * L + k] + best[k * L + j];
         if (!(sub < inf)) continue;
         const double area = triangle_area(points, loop[i], loop[k], loop[j]);
-        if (!(area > 0) || !(sub + area < best[i * L + j])) continue;
+        if (!(sub + area < best[i * L + j]) ||
+            !(area > kZeroAreaRtol * longest_edge2(points, loop[i], loop[k], loop[j]))) {
+          continue;
+        }
         // Each (i, k, j) comes up once and is tested only where it would win.
         const std::array<Index, 3> t{loop[j], loop[k], loop[i]};
         if (CGAL::collinear(point(points, t[0]), point(points, t[1]), point(points, t[2])) ||

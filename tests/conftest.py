@@ -6,7 +6,7 @@ import os
 from pathlib import Path
 
 import pytest
-from _mesh_checks import assert_no_self_intersections
+from _mesh_checks import assert_no_self_intersections, default_path_problems
 
 # The real test files live beside the repository (``<repo>/../shared/data``) and are never copied
 # into it. ``CRUSTMESH_DATA`` points somewhere else when set.
@@ -92,3 +92,35 @@ def _skip_unless_required(reason: str) -> None:
     if os.environ.get("CRUSTMESH_REQUIRE_NATIVE") == "1":
         pytest.fail(f"CRUSTMESH_REQUIRE_NATIVE=1 but {reason}")
     pytest.skip(reason)
+
+
+@pytest.fixture(autouse=True)
+def _default_path_meshes_are_fit_for_the_next_tool(monkeypatch):
+    """Check every mesh ``reconstruct``'s default path (``method="auto"``) returns in any test:
+    no crossing faces, no zero-area face, no needles (see `default_path_problems`)."""
+    import functools
+    import sys
+
+    from crustmesh.methods import _api
+
+    real = _api.reconstruct
+    made = []
+
+    @functools.wraps(real)
+    def checked(points, method="auto", *args, **kwargs):
+        mesh = real(points, method, *args, **kwargs)
+        if method == "auto" and kwargs.get("filter", "umbrella") not in (None, "none") and len(
+                mesh.faces):
+            made.append(mesh)  # filter=None asks for the raw candidates, not a surface
+        return mesh
+
+    tests = str(Path(__file__).parent)
+    for name, module in list(sys.modules.items()):
+        ours = name == "crustmesh" or name.startswith("crustmesh.")
+        ours = ours or str(getattr(module, "__file__", None) or "").startswith(tests)
+        if ours and getattr(module, "reconstruct", None) is real:
+            monkeypatch.setattr(module, "reconstruct", checked)
+    yield
+    for mesh in made:
+        problems = default_path_problems(mesh.vertices, mesh.faces)
+        assert not problems, f"the default path returned a mesh with {'; '.join(problems)}"

@@ -11,7 +11,7 @@ import crustmesh
 from crustmesh import datasets
 from crustmesh.errors import InputError
 from crustmesh.methods import METHODS
-from crustmesh.quality import mesh_topology
+from crustmesh.quality import face_quality, mesh_topology
 
 
 def _grid(n=9):
@@ -74,6 +74,8 @@ def test_valid_mesh_or_clear_error(native, method, case):
     assert np.isfinite(mesh.vertices[np.unique(faces)]).all()
     topology = mesh_topology(faces, len(mesh.vertices))
     assert topology.n_degenerate_faces == 0 and topology.n_duplicate_faces == 0
+    # Samples along straight lines gave hole patches of nearly collinear corners.
+    assert not face_quality(mesh.vertices, faces)["zero_area"].any()
     if method != "powercrust":  # the umbrella filter's output rules hold for any input
         assert topology.is_manifold and topology.is_oriented
     assert mesh.diagnostics.is_manifold == topology.is_manifold
