@@ -16,12 +16,13 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .._validation import as_points, check_count
+from ..delaunay import require_native
 from ..errors import InputError
 
 #: The most projection steps `denoise_points` takes: two leave about s / 2.4 of noise s, and
 #: more only round the shape further.
 MAX_DENOISE_STEPS = 100
-_CHUNK = 1 << 16  # samples per chunk: bounds the (chunk, k, 6) temporaries
+_CHUNK = 1 << 16  # samples per chunk: bounds the (chunk, k) neighbour queries
 
 
 @dataclass(frozen=True, eq=False)
@@ -128,6 +129,11 @@ def measure_noise(
     -------
     NoiseLevel
 
+    Raises
+    ------
+    BackendUnavailableError
+        If the native module (which fits the quadrics) was not built.
+
     Notes
     -----
     Why it holds: the quadric absorbs the curvature (what it misses grows with the cube of the
@@ -148,6 +154,7 @@ def measure_noise(
         raise InputError(f"queries must be an integer >= 1; got {queries!r}")
     from scipy.spatial import cKDTree
 
+    native = require_native("measure_noise")
     tree = cKDTree(pts)
     rows = np.arange(len(pts))
     if len(pts) > queries:
@@ -155,7 +162,7 @@ def measure_noise(
     best, best_ratio, k = None, -1.0, _FIRST_SCALE
     while True:
         k = min(k, len(pts))
-        level, reach = _measure_at(tree, pts, rows, k)
+        level, reach = _measure_at(native, tree, pts, rows, k)
         ratio = reach / level.sigma if level.sigma > 0 else np.inf
         if ratio <= best_ratio:  # the fit now misses the surface faster than it widens
             return best
@@ -165,16 +172,25 @@ def measure_noise(
         k *= 2
 
 
-def _measure_at(tree, pts: np.ndarray, rows: np.ndarray, k: int) -> tuple[NoiseLevel, float]:
-    """Measure the noise with `k` neighbours of each of `rows`; also the median k-th distance."""
+def _measure_at(
+    native, tree, pts: np.ndarray, rows: np.ndarray, k: int
+) -> tuple[NoiseLevel, float]:
+    """Measure the noise with `k` neighbours of each of `rows`; also the median k-th distance.
+
+    Each query's fit is restricted to its neighbours within `_CYLINDER` x the k-th distance
+    laterally (`crustmesh._native.cylinder_fits`): the residual variance over the median of its
+    chi-square distribution (NaN with fewer than 4 degrees of freedom), and the samples per unit
+    area of that disc.
+    """
     variance, density, reach = [], [], []
     step = _CHUNK // k + 1
     for start in range(0, len(rows), step):
         dist, index = tree.query(pts[rows[start:start + step]], k=k, workers=-1)
-        v, d = _cylinder_fits(pts, index, dist[:, -1])
+        kth = np.ascontiguousarray(dist[:, -1])
+        v, d = native.cylinder_fits(pts, index, kth, _CYLINDER)
         variance.append(v)
         density.append(d)
-        reach.append(dist[:, -1])
+        reach.append(kth)
     v, d = np.concatenate(variance), np.concatenate(density)
     ok = np.isfinite(v)
     if not ok.any():
@@ -203,6 +219,11 @@ def estimate_noise(points: ArrayLike, k: int = 16, *, at: ArrayLike | None = Non
     -------
     NoiseEstimate
         With one row per sample estimated at.
+
+    Raises
+    ------
+    BackendUnavailableError
+        If the native module (which fits the quadrics) was not built.
 
     Notes
     -----
@@ -248,6 +269,11 @@ def denoise_points(points: ArrayLike, iterations: int = 1, k: int = 16) -> np.nd
     -------
     (N, 3) ndarray of float64
         The moved samples, row for row.
+
+    Raises
+    ------
+    BackendUnavailableError
+        If the native module (which fits the quadrics) was not built.
     """
     pts = as_points(points)
     iterations = check_count(iterations, "iterations", MAX_DENOISE_STEPS)
@@ -273,10 +299,14 @@ def _local_fits(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Fit residual (M,), offset onto the fit (M, 3), nearest and k-th neighbour distance (M,).
 
-    One row per sample, or per one of `rows`.
+    One row per sample, or per one of `rows`. The fit (`crustmesh._native.quadric_fits`) is a
+    quadric height field over the principal plane of the k nearest neighbours, scaled to a unit
+    reach; the residual is its RMS over k - 6 degrees of freedom, the offset the fit's height
+    at the sample along the plane's normal (both 0 where the k-th distance is 0).
     """
     from scipy.spatial import cKDTree
 
+    native = require_native("fitting quadrics to the nearest neighbours")
     tree = cKDTree(pts)
     queries = pts if rows is None else pts[rows]
     m = len(queries)
@@ -284,72 +314,7 @@ def _local_fits(
     for start in range(0, m, _CHUNK):
         stop = min(start + _CHUNK, m)
         dist, index = tree.query(queries[start:stop], k=k, workers=-1)
-        sigma[start:stop], offset[start:stop] = _quadric_fits(pts, index, dist[:, -1])
+        sigma[start:stop], offset[start:stop] = native.quadric_fits(
+            pts, index, np.ascontiguousarray(dist[:, -1]))
         spacing[start:stop], reach[start:stop] = dist[:, 1], dist[:, -1]
     return sigma, offset, spacing, reach
-
-
-def _quadric_fits(
-    pts: np.ndarray, index: np.ndarray, reach: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """RMS residual and the sample's offset onto its fit, for one chunk.
-
-    `index` rows start with the sample itself; `reach` is each k-th neighbour distance.
-    """
-    k = index.shape[1]
-    scale = np.where(reach > 0, reach, 1.0)
-    local = (pts[index] - pts[index[:, :1]]) / scale[:, None, None]  # unit-sized neighbourhoods
-    centred = local - local.mean(axis=1, keepdims=True)
-    _, frame = np.linalg.eigh(np.matmul(centred.transpose(0, 2, 1), centred))
-    uvw = np.matmul(local, frame)  # column 0: along the smallest axis
-    h, x, y = uvw[..., 0], uvw[..., 1], uvw[..., 2]
-    design = np.empty(x.shape + (6,))
-    np.multiply(x, x, out=design[..., 0])
-    np.multiply(x, y, out=design[..., 1])
-    np.multiply(y, y, out=design[..., 2])
-    design[..., 3], design[..., 4], design[..., 5] = x, y, 1.0
-    design_t = design.transpose(0, 2, 1)
-    normal = np.matmul(design_t, design) + 1e-9 * np.eye(6)
-    coef = np.linalg.solve(normal, np.matmul(design_t, h[..., None]))
-    residual = h - np.matmul(design, coef)[..., 0]
-    rms = np.sqrt(np.einsum("nk,nk->n", residual, residual) / (k - 6))
-    # The sample sits at the origin of its frame: the fit's height there is its constant term.
-    offset = (coef[:, 5, 0] * scale)[:, None] * frame[:, :, 0]
-    ok = reach > 0
-    return np.where(ok, rms * scale, 0.0), np.where(ok[:, None], offset, 0.0)
-
-
-def _cylinder_fits(
-    pts: np.ndarray, index: np.ndarray, reach: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """Residual variance (M,) and samples per unit area (M,) of each query's cylinder fit.
-
-    The variance is over the median of its chi-square distribution, NaN with fewer than 4
-    degrees of freedom; `index` rows start with the query, `reach` is the k-th distance.
-    """
-    scale = np.where(reach > 0, reach, 1.0)
-    local = (pts[index] - pts[index[:, :1]]) / scale[:, None, None]
-    centred = local - local.mean(axis=1, keepdims=True)
-    _, frame = np.linalg.eigh(np.matmul(centred.transpose(0, 2, 1), centred))
-    uvw = np.matmul(local, frame)
-    h, x, y = uvw[..., 0], uvw[..., 1], uvw[..., 2]
-    inside = (x * x + y * y < _CYLINDER**2).astype(float)
-    design = np.empty(x.shape + (6,))
-    np.multiply(x, x, out=design[..., 0])
-    np.multiply(x, y, out=design[..., 1])
-    np.multiply(y, y, out=design[..., 2])
-    design[..., 3], design[..., 4], design[..., 5] = x, y, 1.0
-    design *= inside[..., None]
-    h = h * inside
-    design_t = design.transpose(0, 2, 1)
-    coef = np.linalg.solve(np.matmul(design_t, design) + 1e-9 * np.eye(6),
-                           np.matmul(design_t, h[..., None]))
-    residual = h - np.matmul(design, coef)[..., 0]
-    count = inside.sum(axis=1)
-    dof = count - 6
-    with np.errstate(divide="ignore", invalid="ignore"):
-        median_chi2 = (1 - 2 / (9 * dof)) ** 3  # Wilson-Hilferty: median of chi2(dof) / dof
-        variance = np.einsum("nk,nk->n", residual, residual) / (dof * median_chi2) * scale**2
-    variance = np.where((dof >= 4) & (reach > 0), variance, np.nan)
-    density = count / (np.pi * (_CYLINDER * scale) ** 2)
-    return variance, density
