@@ -59,6 +59,19 @@ def run_child(code: str, memory_limit_gb: float = 16.0, timeout: float | None = 
     return result
 
 
+def reset_peak_memory() -> None:
+    """Reset this process's peak resident memory (VmHWM) to its current resident memory (Linux)."""
+    with open("/proc/self/clear_refs", "w") as file:
+        file.write("5")
+
+
+def peak_memory_gb() -> float:
+    """This process's peak resident memory (VmHWM) in GB, since its start or the last reset."""
+    with open("/proc/self/status") as file:
+        line = next(line for line in file if line.startswith("VmHWM"))
+    return int(line.split()[1]) / 1e6
+
+
 def exit_reason(returncode: int) -> str:
     """'killed by SIGSEGV' for a negative return code, else 'exit status N'."""
     if returncode < 0:
