@@ -13,6 +13,9 @@ def test_rows_come_out_in_python_tuple_order(width, high):
     out = lexsorted_rows(rows)
     assert out.dtype == np.int64
     np.testing.assert_array_equal(out, expected)
+    sorted_here = lexsorted_rows(rows, in_place=True)
+    assert sorted_here is rows
+    np.testing.assert_array_equal(rows, expected)
 
 
 def test_empty_rows_stay_empty():

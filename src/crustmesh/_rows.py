@@ -5,13 +5,16 @@ from __future__ import annotations
 import numpy as np
 
 
-def lexsorted_rows(rows: np.ndarray) -> np.ndarray:
+def lexsorted_rows(rows: np.ndarray, *, in_place: bool = False) -> np.ndarray:
     """Return the rows of `rows` in lexicographic order (first column first).
 
     Parameters
     ----------
     rows : (K, W) ndarray of int64
         Non-negative integers (vertex indices).
+    in_place : bool
+        Sort `rows` itself (a C-contiguous int64 array) and return it: no (K, W) copy, which
+        the tiled runner's union of all candidates cannot spare. Default: False.
 
     Returns
     -------
@@ -30,12 +33,20 @@ def lexsorted_rows(rows: np.ndarray) -> np.ndarray:
     base = int(rows.max()) + 1
     width = rows.shape[1]
     if base**width >= 2**63:
-        return rows[np.lexsort(rows.T[::-1])]
+        order = np.lexsort(rows.T[::-1])
+        if not in_place:
+            return rows[order]
+        for column in rows.T:
+            column[:] = column[order]
+        return rows
     key = np.zeros(len(rows), dtype=np.int64)
     for column in rows.T:
-        key = key * base + column
+        key *= base
+        key += column
     key.sort()
-    out = np.empty((len(rows), width), dtype=np.int64)
+    out = rows if in_place else np.empty((len(rows), width), dtype=np.int64)
+    digit = np.empty_like(key)
     for j in range(width - 1, -1, -1):
-        key, out[:, j] = np.divmod(key, base)
+        np.divmod(key, base, out=(key, digit))
+        out[:, j] = digit
     return out

@@ -146,31 +146,40 @@ def reconstruct_tiled(
                 layout = split_points(work, min(n_tiles, len(work)))
                 _check_tile_memory(layout, method, slot_memory)
                 specs = _write_tiles(work, layout, folder, backend, slot_memory, client)
+            n_tiles = layout.n_tiles
+            del layout  # its order (8 bytes a point) is in the points file now
             with timer.stage("tiles"):
                 summaries = _run(client, specs, int(retries))
         whole = sum(s.n_points == len(work) for s in summaries)
-        if whole and layout.n_tiles > 1:
+        if whole and n_tiles > 1:
             logger.warning("tiles: %d of %d tiles certified their cores only with the whole cloud "
                            "(the tiles are small against the halo their certificates needed): "
-                           "the tiles saved no memory there", whole, layout.n_tiles)
+                           "the tiles saved no memory there", whole, n_tiles)
         uncertain = sum(s.n_uncertain for s in summaries)
         if uncertain:
             logger.info("tiles: %d cocone decisions not certified within %d rounds, taken as "
                         "the tiles saw them", uncertain, max(s.rounds for s in summaries))
         with timer.stage("stitch"):
-            stitched = stitch_tiles((np.load(spec.out_path) for spec in specs), len(work))
+            stitched = stitch_tiles((np.load(spec.out_path) for spec in specs), len(work),
+                                    sum(s.n_faces for s in summaries))
         tiling = {
-            "n_tiles": layout.n_tiles,
+            "n_tiles": n_tiles,
             "points_triangulated": sum(s.n_points for s in summaries),
             "largest_tile": max(s.n_points for s in summaries),
             "max_rounds": max(s.rounds for s in summaries),
             "n_uncertain": sum(s.n_uncertain for s in summaries),
             "peak_worker_rss": max(s.peak_rss for s in summaries),
         }
+        candidates = [stitched.faces]
+        n_duplicates, n_tetrahedra = stitched.n_duplicates, stitched.n_tetrahedra
+        vertex_data = stitched.vertex_data
+        del stitched
+        # Popped into the call: the filter's result replaces the candidates, which are then
+        # freed before the topology stage instead of staying here through it.
         mesh = finish_surface(
-            work, stitched.faces, stitched.vertex_data, method=method, filter=filter,
+            work, candidates.pop(), vertex_data, method=method, filter=filter,
             max_angle_deg=max_angle_deg, timer=timer, backend=_backend_name(backend),
-            n_duplicates=stitched.n_duplicates, n_tetrahedra=stitched.n_tetrahedra,
+            n_duplicates=n_duplicates, n_tetrahedra=n_tetrahedra,
             counts={}, creases=creases, extra={"tiling": tiling},
         )
     finally:

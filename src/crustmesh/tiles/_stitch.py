@@ -37,8 +37,11 @@ class Stitched:
     n_tetrahedra: int
 
 
-def stitch_tiles(results: Iterable, n_points: int) -> Stitched:
+def stitch_tiles(results: Iterable, n_points: int, n_faces: int | None = None) -> Stitched:
     """Put the tiles' results together into the whole cloud's candidates.
+
+    Holds one result at a time besides the union: given `n_faces`, each tile's triangles go
+    straight into it, sorted in place afterwards.
 
     Parameters
     ----------
@@ -47,6 +50,9 @@ def stitch_tiles(results: Iterable, n_points: int) -> Stitched:
         `VERTEX_FIELDS`, "n_duplicates", "n_tetrahedra"), e.g. loaded ``.npz`` files.
     n_points : int
         Points N of the whole cloud.
+    n_faces : int, optional
+        Triangles K over all results (the tiles' ``TileSummary.n_faces``). Default: None, the
+        results' triangles are gathered and then joined (twice the memory of the union).
 
     Returns
     -------
@@ -61,6 +67,8 @@ def stitch_tiles(results: Iterable, n_points: int) -> Stitched:
     seen = np.zeros(n_points, dtype=bool)
     vertex_data: dict = {}
     faces, n_duplicates, n_tetrahedra = [], 0, 0
+    union = None if n_faces is None else np.empty((n_faces, 3), dtype=np.int64)
+    filled = 0
     for result in results:
         rows = np.asarray(result["rows"])
         if seen[rows].any():
@@ -71,13 +79,25 @@ def stitch_tiles(results: Iterable, n_points: int) -> Stitched:
             if name not in vertex_data:
                 vertex_data[name] = np.zeros((n_points, *values.shape[1:]), dtype=values.dtype)
             vertex_data[name][rows] = values
-        faces.append(np.asarray(result["faces"], dtype=np.int64).reshape(-1, 3))
+        tile_faces = np.asarray(result["faces"], dtype=np.int64).reshape(-1, 3)
+        if union is None:
+            faces.append(tile_faces)
+        else:
+            if filled + len(tile_faces) > len(union):
+                raise CrustmeshError(f"the tiles hold more than the {n_faces} triangles their "
+                                     "summaries reported")
+            union[filled : filled + len(tile_faces)] = tile_faces
+            filled += len(tile_faces)
         n_duplicates += int(result["n_duplicates"])
         n_tetrahedra += int(result["n_tetrahedra"])
     if not seen.all():
         raise CrustmeshError(f"{int((~seen).sum())} points are in no tile's core")
-    union = np.concatenate(faces) if faces else np.empty((0, 3), dtype=np.int64)
-    union = lexsorted_rows(union)
+    if union is None:
+        union = np.concatenate(faces) if faces else np.empty((0, 3), dtype=np.int64)
+    elif filled < len(union):
+        raise CrustmeshError(f"the tiles hold {filled} of the {n_faces} triangles their "
+                             "summaries reported")
+    union = lexsorted_rows(union, in_place=True)
     repeated = (union[1:] == union[:-1]).all(axis=1)
     if repeated.any():
         raise CrustmeshError(f"{int(repeated.sum())} triangles are owned by two tiles")
