@@ -119,17 +119,10 @@ class PowerCrustResult:
 def power_crust(
     points: ArrayLike,
     *,
-    exclude_poles: ArrayLike | None = None,
-    noise_threshold: float = 1.0,
-    bad_pole_policy: Literal["second", "both"] = "second",
-    min_pole_radius: ArrayLike | None = None,
-    merge_tolerance: float = 0.25,
-    deep_cos: float = 0.0,
-    second_pass_deep_cos: float = -0.5,
     cleanup: bool = True,
     decimate: bool | int = False,
-    backend: Literal["auto", "cgal"] = "auto",
     log_warnings: bool = True,
+    **options,
 ) -> PowerCrustResult:
     """Reconstruct a watertight surface and a medial-axis approximation with the Power Crust.
 
@@ -169,45 +162,10 @@ def power_crust(
     ----------
     points : (N, 3) array_like of float
         Samples of a closed surface, in any units. Exact duplicates are merged and counted.
-    exclude_poles : (N,) or (N, 2) array_like of bool, optional
-        Poles to leave out, for example the bad poles of a noise test. (N,): the second pole of
-        each flagged sample (the Power Crust default for a bad pole); (N, 2): the first (column
-        0) and second (column 1) pole of each sample. A pole shared by several samples is kept
-        when one of them keeps it. Default: keep all.
-    noise_threshold : float
-        Bad-pole threshold r > 0 (Power Crust's ``-R``; see `crustmesh.poles.flag_bad_poles`),
-        tested on this triangulation with its box corners, as the Power Crust program does.
-        r >= 1 turns the test off. Default: 1 (off).
-    bad_pole_policy : {"second", "both"}
-        Poles left out at a bad sample. Default: "second".
-    min_pole_radius : (N,) array_like of float, optional
-        Per sample, the smallest polar radius kept: its poles with smaller radii are left out
-        (`reconstruct` passes ``small_pole_ratio`` times the estimated noise). Default: none.
-    merge_tolerance : float
-        A pole is merged into a larger pole whose centre lies within ``merge_tolerance * lfs``,
-        lfs being the smaller polar radius of the sample it belongs to (an estimate of the local
-        feature size). The merged ball lies inside the larger one grown by that distance, so the
-        union of balls, which the power crust approximates, moves by at most
-        ``merge_tolerance * lfs``. Merging removes the near-degenerate clusters of poles that
-        constant-radius tubes and spheres produce (thousands of almost equal balls along a medial
-        curve), whose power diagram is otherwise of super-linear size and whose vertices are
-        ill-conditioned. 0 keeps every pole (the original algorithm). Must lie in [0, 1].
-        Default: 0.25.
-    deep_cos : float
-        First-pass threshold on the cosine w of the angle at which two neighbouring polar balls
-        meet; a labelled pole propagates its label to neighbours with w > deep_cos. The
-        default 0 (the balls meet at more than 90 degrees, as in the Power Crust program's
-        ``-t``) separates the cases well: an inner and an outer ball of a well-sampled surface
-        meet at an angle near 180 degrees (w near -1), balls on one side overlap deeply (w near
-        1). Must lie in [0, 1]. Default: 0.
-    second_pass_deep_cos : float
-        Threshold of the second pass. An unlabelled pole takes the label of its most deeply
-        intersecting labelled neighbour when w exceeds this threshold, the side opposite its
-        labelled opposite poles deciding when both an inner and an outer neighbour qualify;
-        else the side opposite its labelled opposite poles. Looser than `deep_cos` because only
-        poles the confident propagation could not reach are left; -0.5 (balls meeting at up to
-        120 degrees) still rejects the shallow intersections of inner/outer pairs. Must lie in
-        [-1, 1]. Default: -0.5.
+    **options
+        The parameters of steps 1-4, passed to `compute_power_crust`: ``exclude_poles``,
+        ``noise_threshold``, ``bad_pole_policy``, ``min_pole_radius``, ``merge_tolerance``,
+        ``deep_cos``, ``second_pass_deep_cos`` and ``backend``.
     cleanup : bool
         Clean the triangles (step 5). False returns each power face fanned from one vertex, as
         the power diagram gives it: zero-area faces and needles included. Default: True.
@@ -216,9 +174,6 @@ def power_crust(
         cost, link condition kept) until the surface has about this many vertices; True means
         the number of distinct samples (the power crust has several times as many). Needs
         `cleanup`. Default: False.
-    backend : {"auto", "cgal"}
-        The regular triangulation needs CGAL (the native module); "auto" uses it and raises
-        `BackendUnavailableError` when it is missing. Default: "auto".
     log_warnings : bool
         Log the warnings (unlabelled poles, faces at a bounding site, ...); they are in
         ``surface.diagnostics.warnings`` either way. Default: True.
@@ -273,12 +228,8 @@ def power_crust(
     (True, 0)
     """
     _as_target(decimate, cleanup)  # refused before the work, not after
-    return compute_power_crust(
-        points, exclude_poles=exclude_poles, noise_threshold=noise_threshold,
-        bad_pole_policy=bad_pole_policy, min_pole_radius=min_pole_radius,
-        merge_tolerance=merge_tolerance, deep_cos=deep_cos,
-        second_pass_deep_cos=second_pass_deep_cos, backend=backend,
-    ).result(cleanup=cleanup, decimate=decimate, log_warnings=log_warnings)
+    return compute_power_crust(points, **options).result(
+        cleanup=cleanup, decimate=decimate, log_warnings=log_warnings)
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -394,7 +345,60 @@ def compute_power_crust(
     second_pass_deep_cos: float = -0.5,
     backend: Literal["auto", "cgal"] = "auto",
 ) -> RawPowerCrust:
-    """Return the raw power crust: steps 1-4 of `power_crust` (same parameters and errors)."""
+    """Return the raw power crust: steps 1-4 of `power_crust` (the same errors).
+
+    Parameters
+    ----------
+    points : (N, 3) array_like of float
+        Samples of a closed surface, in any units. Exact duplicates are merged and counted.
+    exclude_poles : (N,) or (N, 2) array_like of bool, optional
+        Poles to leave out, for example the bad poles of a noise test. (N,): the second pole of
+        each flagged sample (the Power Crust default for a bad pole); (N, 2): the first (column
+        0) and second (column 1) pole of each sample. A pole shared by several samples is kept
+        when one of them keeps it. Default: keep all.
+    noise_threshold : float
+        Bad-pole threshold r > 0 (Power Crust's ``-R``; see `crustmesh.poles.flag_bad_poles`),
+        tested on this triangulation with its box corners, as the Power Crust program does.
+        r >= 1 turns the test off. Default: 1 (off).
+    bad_pole_policy : {"second", "both"}
+        Poles left out at a bad sample. Default: "second".
+    min_pole_radius : (N,) array_like of float, optional
+        Per sample, the smallest polar radius kept: its poles with smaller radii are left out
+        (`reconstruct` passes ``small_pole_ratio`` times the estimated noise). Default: none.
+    merge_tolerance : float
+        A pole is merged into a larger pole whose centre lies within ``merge_tolerance * lfs``,
+        lfs being the smaller polar radius of the sample it belongs to (an estimate of the local
+        feature size). The merged ball lies inside the larger one grown by that distance, so the
+        union of balls, which the power crust approximates, moves by at most
+        ``merge_tolerance * lfs``. Merging removes the near-degenerate clusters of poles that
+        constant-radius tubes and spheres produce (thousands of almost equal balls along a medial
+        curve), whose power diagram is otherwise of super-linear size and whose vertices are
+        ill-conditioned. 0 keeps every pole (the original algorithm). Must lie in [0, 1].
+        Default: 0.25.
+    deep_cos : float
+        First-pass threshold on the cosine w of the angle at which two neighbouring polar balls
+        meet; a labelled pole propagates its label to neighbours with w > deep_cos. The
+        default 0 (the balls meet at more than 90 degrees, as in the Power Crust program's
+        ``-t``) separates the cases well: an inner and an outer ball of a well-sampled surface
+        meet at an angle near 180 degrees (w near -1), balls on one side overlap deeply (w near
+        1). Must lie in [0, 1]. Default: 0.
+    second_pass_deep_cos : float
+        Threshold of the second pass. An unlabelled pole takes the label of its most deeply
+        intersecting labelled neighbour when w exceeds this threshold, the side opposite its
+        labelled opposite poles deciding when both an inner and an outer neighbour qualify;
+        else the side opposite its labelled opposite poles. Looser than `deep_cos` because only
+        poles the confident propagation could not reach are left; -0.5 (balls meeting at up to
+        120 degrees) still rejects the shallow intersections of inner/outer pairs. Must lie in
+        [-1, 1]. Default: -0.5.
+    backend : {"auto", "cgal"}
+        The regular triangulation needs CGAL (the native module); "auto" uses it and raises
+        `BackendUnavailableError` when it is missing. Default: "auto".
+
+    Returns
+    -------
+    RawPowerCrust
+        Its `RawPowerCrust.result` makes the triangles (step 5), cleaned or not.
+    """
     timer = StageTimer()
     with timer.stage("prepare"):
         pts = as_points(points)
