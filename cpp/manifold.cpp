@@ -381,14 +381,35 @@ std::size_t greedy_complete(const Adjacency& adj, const Wedges& wedges, std::uin
                             const std::vector<Index>& order, int max_passes) {
   std::size_t added = 0;
   std::vector<LinkEdge> link;
+  // Faces on each edge so far: a face with an edge that has two already is refused by the
+  // corners at that edge's ends (their links meet the edge's other end twice), so it is skipped
+  // without building the links.
+  std::vector<std::uint8_t> edge_faces(adj.edge_a.size(), 0);
+  for (std::size_t f = 0; f < adj.n_faces; ++f) {
+    if (!in_mesh[f]) continue;
+    for (int k = 0; k < 3; ++k) {
+      std::uint8_t& count = edge_faces[adj.face_edge[3 * f + k]];
+      count = static_cast<std::uint8_t>(std::min(2, count + 1));
+    }
+  }
+  const auto edge_full = [&](Index f) {
+    for (int k = 0; k < 3; ++k) {
+      if (edge_faces[adj.face_edge[3 * f + k]] >= 2) return true;
+    }
+    return false;
+  };
   for (int pass = 0; pass < max_passes; ++pass) {
     std::size_t added_now = 0;
     for (Index f : order) {
-      if (in_mesh[f]) continue;
+      if (in_mesh[f] || edge_full(f)) continue;
       bool ok = true;
       for (int k = 0; k < 3 && ok; ++k) ok = corner_accepts(adj, wedges, in_mesh, f, k, link);
       if (ok) {
         in_mesh[f] = 1;
+        for (int k = 0; k < 3; ++k) {
+          std::uint8_t& count = edge_faces[adj.face_edge[3 * f + k]];
+          count = static_cast<std::uint8_t>(std::min(2, count + 1));
+        }
         ++added_now;
       }
     }

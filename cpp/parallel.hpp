@@ -12,9 +12,19 @@
 #ifdef CRUSTMESH_WITH_TBB
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 #endif
 
 namespace crustmesh {
+
+// The threads for_each_chunk can use: TBB's arena size, 1 without TBB.
+inline std::size_t worker_threads() {
+#ifdef CRUSTMESH_WITH_TBB
+  return static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
+#else
+  return 1;
+#endif
+}
 
 // Calls body(chunk, begin, end) for every chunk [begin, end) of [0, n) of `chunk` indices.
 template <class Body>

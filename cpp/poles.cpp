@@ -41,30 +41,47 @@ bool hull_facet(const Delaunay& dt, const Delaunay::Cell_handle& c, Vec3& normal
   return true;
 }
 
-// Calls body(cell, s, centre, d) for every incidence of a usable Voronoi vertex (the centre of
-// `cell`) and a sample s of its cell, with d = centre - s, polling for interruption. The centres
-// are computed a block at a time (in parallel), the body runs in cell order. Returns the number
-// of cells whose centre is not usable.
+// Contiguous ranges of cells ("lanes") run at once, each by one thread, at most kMaxLanes: the
+// passes below keep a running best per sample and lane and merge the lanes afterwards. Their
+// bests are maxima of a total order, so the result is the same for any number of lanes.
+constexpr std::size_t kMaxLanes = 4;
+
+std::size_t lane_count(std::size_t n_cells) {
+  constexpr std::size_t kMinCellsPerLane = 1u << 16;
+  return std::max<std::size_t>(
+      1, std::min({worker_threads(), kMaxLanes, n_cells / kMinCellsPerLane}));
+}
+
+// Calls body(lane, cell, s, centre, d) for every incidence of a usable Voronoi vertex (the
+// centre of `cell`) and a sample s of its cell, with d = centre - s; the cells are split into
+// `lanes` contiguous ranges, each run in cell order by one thread at a time, a block of each
+// lane per step, polling for interruption between steps. Returns the number of cells whose
+// centre is not usable.
 template <class Body>
 std::size_t for_each_incidence(const SampleTriangulation& st, const VoronoiVertices& voronoi,
-                               const Body& body) {
+                               std::size_t lanes, const Body& body) {
   const auto ns = static_cast<std::int64_t>(st.n_samples());
   constexpr std::size_t kBlock = 1u << 13;
   const bool stored = !voronoi.stored_usable.empty();
-  std::vector<Vec3> block_centre(stored ? 0 : kBlock);
-  std::vector<std::uint8_t> block_usable(stored ? 0 : kBlock);
-  std::size_t n_unusable = 0;
-  for (std::size_t begin = 0; begin < st.n_cells(); begin += kBlock) {
-    const std::size_t end = std::min(st.n_cells(), begin + kBlock);
-    if (!stored) voronoi.centres(begin, end, block_centre.data(), block_usable.data());
-    const Vec3* centre = stored ? voronoi.stored_centre.data() + begin : block_centre.data();
-    const std::uint8_t* usable =
-        stored ? voronoi.stored_usable.data() + begin : block_usable.data();
+  const std::size_t per_lane = (st.n_cells() + lanes - 1) / lanes;
+  std::vector<Vec3> block_centre(stored ? 0 : lanes * kBlock);
+  std::vector<std::uint8_t> block_usable(stored ? 0 : lanes * kBlock);
+  std::vector<std::size_t> n_unusable(lanes, 0);
+  const auto run_block = [&](std::size_t lane, std::size_t begin, std::size_t end) {
+    Vec3* own_centre = stored ? nullptr : block_centre.data() + lane * kBlock;
+    std::uint8_t* own_usable = stored ? nullptr : block_usable.data() + lane * kBlock;
+    for (std::size_t id = begin; id < end; ++id) {
+      if (id + 16 < end) prefetch_cell(voronoi.cell[id + 16]);
+      if (id + 8 < end) prefetch_vertices(voronoi.cell[id + 8]);
+      if (!stored) own_usable[id - begin] = voronoi.centre_of(id, own_centre[id - begin]) ? 1 : 0;
+    }
+    const Vec3* centre = stored ? voronoi.stored_centre.data() + begin : own_centre;
+    const std::uint8_t* usable = stored ? voronoi.stored_usable.data() + begin : own_usable;
     for (std::size_t id = begin; id < end; ++id) {
       if (id + 16 < end) prefetch_cell(voronoi.cell[id + 16]);
       if (id + 8 < end) prefetch_vertices(voronoi.cell[id + 8]);
       if (!usable[id - begin]) {
-        ++n_unusable;
+        ++n_unusable[lane];
         continue;
       }
       const auto& c = voronoi.cell[id];
@@ -72,10 +89,76 @@ std::size_t for_each_incidence(const SampleTriangulation& st, const VoronoiVerti
       for (int k = 0; k < 4; ++k) {
         const auto v = c->vertex(k);
         const std::int64_t s = v->info();
-        if (s < ns) body(c, s, at, sub(at, xyz_of(v->point())));
+        if (s < ns) body(lane, c, s, at, sub(at, xyz_of(v->point())));
       }
     }
-    poll_interrupt();
+  };
+  for (std::size_t offset = 0; offset < per_lane; offset += kBlock) {
+    // One chunk per lane: for_each_chunk polls for interruption after each step.
+    for_each_chunk(lanes, 1, [&](std::size_t lane, std::size_t, std::size_t) {
+      const std::size_t begin = std::min(st.n_cells(), lane * per_lane + offset);
+      const std::size_t end =
+          std::min({st.n_cells(), (lane + 1) * per_lane, begin + kBlock});
+      if (begin < end) run_block(lane, begin, end);
+    });
+  }
+  std::size_t total = 0;
+  for (const std::size_t count : n_unusable) total += count;
+  return total;
+}
+
+// A sample's farthest Voronoi vertex so far in one lane.
+struct Farthest {
+  double d2 = -1.0;
+  Delaunay::Cell_handle cell;
+  Vec3 centre{0.0, 0.0, 0.0};
+};
+
+// Whether a vertex at squared distance d2, the centre of cell c, beats the best so far: farther,
+// or as far and of smaller sorted vertex infos.
+bool farther(double d2, const Delaunay::Cell_handle& c, double best_d2,
+             const Delaunay::Cell_handle& best) {
+  return d2 > best_d2 ||
+         (d2 == best_d2 && best != Delaunay::Cell_handle() && cell_key(c) < cell_key(best));
+}
+
+// Per sample, the farthest usable Voronoi vertex among the incidences `accept(s, d)` takes,
+// starting from (d2, centre, cell); the lanes beyond the first keep their own bests, merged in.
+template <class Accept>
+std::size_t farthest_vertices(const SampleTriangulation& st, const VoronoiVertices& voronoi,
+                              std::vector<double>& d2, std::vector<Vec3>& centre,
+                              std::vector<Delaunay::Cell_handle>& cell, const Accept& accept) {
+  const std::size_t n = st.n_samples();
+  const std::size_t lanes = lane_count(st.n_cells());
+  std::vector<std::vector<Farthest>> more(lanes - 1, std::vector<Farthest>(n));
+  const std::size_t n_unusable = for_each_incidence(
+      st, voronoi, lanes,
+      [&](std::size_t lane, const Delaunay::Cell_handle& c, std::int64_t s, const Vec3& at,
+          const Vec3& d) {
+        if (!accept(s, d)) return;
+        const double dist2 = dot(d, d);
+        if (lane == 0) {
+          if (farther(dist2, c, d2[s], cell[s])) {
+            d2[s] = dist2;
+            centre[s] = at;
+            cell[s] = c;
+          }
+          return;
+        }
+        Farthest& best = more[lane - 1][s];
+        if (farther(dist2, c, best.d2, best.cell)) best = {dist2, c, at};
+      });
+  for (const auto& lane : more) {
+    for_each_chunk(n, 1u << 16, [&](std::size_t, std::size_t begin, std::size_t end) {
+      for (std::size_t s = begin; s < end; ++s) {
+        const Farthest& best = lane[s];
+        if (best.cell != Delaunay::Cell_handle() && farther(best.d2, best.cell, d2[s], cell[s])) {
+          d2[s] = best.d2;
+          centre[s] = best.centre;
+          cell[s] = best.cell;
+        }
+      }
+    });
   }
   return n_unusable;
 }
@@ -169,22 +252,10 @@ SamplePoles compute_poles(const SampleTriangulation& st, const VoronoiVertices& 
     if (out.on_hull[s]) out.first_d2[s] = std::numeric_limits<double>::infinity();
   }
 
-  const auto better = [](double d2, const Delaunay::Cell_handle& c, double best_d2,
-                         const Delaunay::Cell_handle& best) {
-    return d2 > best_d2 || (d2 == best_d2 && best != Delaunay::Cell_handle() &&
-                            cell_key(c) < cell_key(best));
-  };
   // p+: the farthest Voronoi vertex of each bounded cell.
-  out.n_unusable_centres = for_each_incidence(st, voronoi, [&](const Delaunay::Cell_handle& c, std::int64_t s,
-                                      const Vec3& centre, const Vec3& d) {
-    if (out.on_hull[s]) return;
-    const double d2 = dot(d, d);
-    if (better(d2, c, out.first_d2[s], first_of[s])) {
-      out.first_d2[s] = d2;
-      out.first[s] = centre;
-      first_of[s] = c;
-    }
-  });
+  out.n_unusable_centres =
+      farthest_vertices(st, voronoi, out.first_d2, out.first, first_of,
+                        [&](std::int64_t s, const Vec3&) { return !out.on_hull[s]; });
   // Unit pole vectors: toward p+, or the normalised normal sum on the hull.
   for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
     const std::int64_t s = v->info();
@@ -201,16 +272,11 @@ SamplePoles compute_poles(const SampleTriangulation& st, const VoronoiVertices& 
   }
   if (!second) return out;
   // p-: the farthest Voronoi vertex on the other side of the pole vector (cos <= 0).
-  for_each_incidence(st, voronoi, [&](const Delaunay::Cell_handle& c, std::int64_t s,
-                                      const Vec3& centre, const Vec3& d) {
-    if (out.vector[s] == Vec3{0.0, 0.0, 0.0} || dot(d, out.vector[s]) > 0.0) return;
-    const double d2 = dot(d, d);
-    if (better(d2, c, out.second_d2[s], second_of[s])) {
-      out.second_d2[s] = d2;
-      out.second[s] = centre;
-      second_of[s] = c;
-    }
-  });
+  farthest_vertices(st, voronoi, out.second_d2, out.second, second_of,
+                    [&](std::int64_t s, const Vec3& d) {
+                      return !(out.vector[s] == Vec3{0.0, 0.0, 0.0}) &&
+                             !(dot(d, out.vector[s]) > 0.0);
+                    });
   for (std::size_t s = 0; s < n; ++s) {
     if (second_of[s] != Delaunay::Cell_handle()) out.second_cell[s] = second_of[s]->info();
   }
@@ -224,16 +290,24 @@ std::vector<double> lfs_lower_bounds(const SampleTriangulation& st,
   std::vector<double> bound(n, 0.0);
   if (!(r < 1.0)) return bound;
   const double band = std::cos(2.0 * r);
-  for_each_incidence(st, voronoi, [&](const Delaunay::Cell_handle&, std::int64_t s, const Vec3&,
-                                      const Vec3& d) {
-    const double d2 = dot(d, d);
-    if (!(d2 > 0.0)) return;
-    const double dist = std::sqrt(d2);
-    const double cos_phi = dot(d, poles.vector[s]) / dist;
-    if (!(cos_phi > -band && cos_phi < band)) return;
-    const double value = dist / r * (std::sqrt(std::max(0.0, 1.0 - cos_phi * cos_phi)) - r);
-    if (value > bound[s]) bound[s] = value;
-  });
+  const std::size_t lanes = lane_count(st.n_cells());
+  std::vector<std::vector<double>> more(lanes - 1, std::vector<double>(n, 0.0));
+  for_each_incidence(st, voronoi, lanes,
+                     [&](std::size_t lane, const Delaunay::Cell_handle&, std::int64_t s,
+                         const Vec3&, const Vec3& d) {
+                       const double d2 = dot(d, d);
+                       if (!(d2 > 0.0)) return;
+                       const double dist = std::sqrt(d2);
+                       const double cos_phi = dot(d, poles.vector[s]) / dist;
+                       if (!(cos_phi > -band && cos_phi < band)) return;
+                       const double value =
+                           dist / r * (std::sqrt(std::max(0.0, 1.0 - cos_phi * cos_phi)) - r);
+                       double& best = lane == 0 ? bound[s] : more[lane - 1][s];
+                       if (value > best) best = value;
+                     });
+  for (const auto& lane : more) {
+    for (std::size_t s = 0; s < n; ++s) bound[s] = std::max(bound[s], lane[s]);
+  }
   return bound;
 }
 
