@@ -77,8 +77,10 @@ def _by_row(poles, k):
 
 def test_native_poles_match_the_numpy_oracle(native):
     # Random samples of a noisy torus are in general position, so CGAL and Qhull give the same
-    # triangulation; the native kernel and the NumPy one must then agree on every pole.
-    sample = datasets.torus(6000, noise=0.002, rng=8)
+    # triangulation; the native kernel and the NumPy one must then agree on every pole. 25,000
+    # samples give about 160,000 cells: enough for the native passes to split them into lanes
+    # when two or more cores are free.
+    sample = datasets.torus(25000, noise=0.002, rng=8)
     native_tri = delaunay_tetrahedra(sample.points, backend="cgal")
     numpy_tri = delaunay_tetrahedra(sample.points, backend="scipy")
     fast, oracle = compute_poles(native_tri), compute_poles(numpy_tri)
@@ -88,7 +90,7 @@ def test_native_poles_match_the_numpy_oracle(native):
         np.testing.assert_allclose(_by_row(fast, k), _by_row(oracle, k), rtol=1e-9, atol=1e-12)
     np.testing.assert_allclose(fast.vectors, oracle.vectors, rtol=1e-9, atol=1e-12)
     # The ids name the same tetrahedra (each backend in its own numbering).
-    assert (fast.negative_index >= 0).sum() > 5000
+    assert (fast.negative_index >= 0).sum() > 20000
     fast_rows = np.sort(native_tri.tetrahedra[fast.negative_index], axis=1)
     oracle_rows = np.sort(numpy_tri.tetrahedra[oracle.negative_index], axis=1)
     assert (fast_rows == oracle_rows).all()
@@ -97,7 +99,7 @@ def test_native_poles_match_the_numpy_oracle(native):
 def test_native_lfs_bounds_match_the_numpy_oracle(native):
     from crustmesh.poles import flag_bad_poles
 
-    sample = datasets.torus(4000, noise=0.004, rng=11)
+    sample = datasets.torus(25000, noise=0.004, rng=11)  # in lanes, as above
     native_tri = delaunay_tetrahedra(sample.points, backend="cgal")
     numpy_tri = delaunay_tetrahedra(sample.points, backend="scipy")
     for r in (0.5, 0.6, 0.7):
