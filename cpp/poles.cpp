@@ -41,9 +41,9 @@ bool hull_facet(const Delaunay& dt, const Delaunay::Cell_handle& c, Vec3& normal
   return true;
 }
 
-// Contiguous ranges of cells ("lanes") run at once, each by one thread, at most kMaxLanes: the
-// passes below keep a running best per sample and lane and merge the lanes afterwards. Their
-// bests are maxima of a total order, so the result is the same for any number of lanes.
+// The passes below keep a running best per sample in each of up to kMaxLanes threads ("lanes")
+// and merge the lanes afterwards. Their bests are maxima of a total order, so the result is the
+// same whichever lane saw which cell.
 constexpr std::size_t kMaxLanes = 4;
 
 std::size_t lane_count(std::size_t n_cells) {
@@ -53,27 +53,26 @@ std::size_t lane_count(std::size_t n_cells) {
 }
 
 // Calls body(lane, cell, s, centre, d) for every incidence of a usable Voronoi vertex (the
-// centre of `cell`) and a sample s of its cell, with d = centre - s; the cells are split into
-// `lanes` contiguous ranges, each run in cell order by one thread at a time, a block of each
-// lane per step, polling for interruption between steps. Returns the number of cells whose
-// centre is not usable.
+// centre of `cell`) and a sample s of its cell, with d = centre - s; blocks of cells are run in
+// cell order, each by one of `lanes` threads. Returns the number of cells whose centre is not
+// usable.
 template <class Body>
 std::size_t for_each_incidence(const SampleTriangulation& st, const VoronoiVertices& voronoi,
                                std::size_t lanes, const Body& body) {
   const auto ns = static_cast<std::int64_t>(st.n_samples());
   constexpr std::size_t kBlock = 1u << 13;
   const bool stored = !voronoi.stored_usable.empty();
-  const std::size_t per_lane = (st.n_cells() + lanes - 1) / lanes;
   std::vector<Vec3> block_centre(stored ? 0 : lanes * kBlock);
   std::vector<std::uint8_t> block_usable(stored ? 0 : lanes * kBlock);
   std::vector<std::size_t> n_unusable(lanes, 0);
-  const auto run_block = [&](std::size_t lane, std::size_t begin, std::size_t end) {
+  for_each_chunk_in_slots(st.n_cells(), kBlock, lanes, [&](std::size_t lane, std::size_t begin,
+                                                           std::size_t end) {
     Vec3* own_centre = stored ? nullptr : block_centre.data() + lane * kBlock;
     std::uint8_t* own_usable = stored ? nullptr : block_usable.data() + lane * kBlock;
-    for (std::size_t id = begin; id < end; ++id) {
+    for (std::size_t id = begin; !stored && id < end; ++id) {
       if (id + 16 < end) prefetch_cell(voronoi.cell[id + 16]);
       if (id + 8 < end) prefetch_vertices(voronoi.cell[id + 8]);
-      if (!stored) own_usable[id - begin] = voronoi.centre_of(id, own_centre[id - begin]) ? 1 : 0;
+      own_usable[id - begin] = voronoi.centre_of(id, own_centre[id - begin]) ? 1 : 0;
     }
     const Vec3* centre = stored ? voronoi.stored_centre.data() + begin : own_centre;
     const std::uint8_t* usable = stored ? voronoi.stored_usable.data() + begin : own_usable;
@@ -92,16 +91,7 @@ std::size_t for_each_incidence(const SampleTriangulation& st, const VoronoiVerti
         if (s < ns) body(lane, c, s, at, sub(at, xyz_of(v->point())));
       }
     }
-  };
-  for (std::size_t offset = 0; offset < per_lane; offset += kBlock) {
-    // One chunk per lane: for_each_chunk polls for interruption after each step.
-    for_each_chunk(lanes, 1, [&](std::size_t lane, std::size_t, std::size_t) {
-      const std::size_t begin = std::min(st.n_cells(), lane * per_lane + offset);
-      const std::size_t end =
-          std::min({st.n_cells(), (lane + 1) * per_lane, begin + kBlock});
-      if (begin < end) run_block(lane, begin, end);
-    });
-  }
+  });
   std::size_t total = 0;
   for (const std::size_t count : n_unusable) total += count;
   return total;
