@@ -38,7 +38,7 @@ def _circumcentres(points: np.ndarray, tetrahedra: np.ndarray) -> np.ndarray:
     u = points[tetrahedra[:, 1]] - a
     v = points[tetrahedra[:, 2]] - a
     w = points[tetrahedra[:, 3]] - a
-    vw, wu, uv = np.cross(v, w), np.cross(w, u), np.cross(u, v)
+    vw, wu, uv = _cross(v, w), _cross(w, u), _cross(u, v)
     det = np.einsum("ij,ij->i", u, vw)
     numerator = (
         np.einsum("ij,ij->i", u, u)[:, None] * vw
@@ -49,6 +49,19 @@ def _circumcentres(points: np.ndarray, tetrahedra: np.ndarray) -> np.ndarray:
         centres = a + numerator / (2.0 * det[:, None])
     centres[det == 0] = np.nan
     return centres
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(K, 3) row-wise cross products of (K, 3) arrays, as `np.cross` computes them.
+
+    The same operations in the same order (the same bits), without its axis handling, which
+    costs as much as the products on arrays of this shape.
+    """
+    out = np.empty_like(a)
+    np.subtract(a[:, 1] * b[:, 2], a[:, 2] * b[:, 1], out=out[:, 0])
+    np.subtract(a[:, 2] * b[:, 0], a[:, 0] * b[:, 2], out=out[:, 1])
+    np.subtract(a[:, 0] * b[:, 1], a[:, 1] * b[:, 0], out=out[:, 2])
+    return out
 
 
 def voronoi_incidences(points: np.ndarray, tetrahedra: np.ndarray, centres: np.ndarray):
