@@ -172,28 +172,27 @@ def certify_cocone(
     if focus is None:
         decide = tet_used = None
     else:  # decide the facets at `focus`; bound the poles of all their vertices (whole cells)
-        facets = opposite_faces(tetrahedra[tet], face)
-        decide = focus[facets].any(axis=1)
+        decide = _facet_meets(focus, tetrahedra, tet, face)
         ring = np.zeros(n, dtype=bool)
-        ring[facets[decide].ravel()] = True
-        near = ring[facets].any(axis=1)
+        ring[opposite_faces(tetrahedra[tet[decide]], face[decide]).ravel()] = True
+        near = _facet_meets(ring, tetrahedra, tet, face)
         tet, face, decide = tet[near], face[near], decide[near]
-        tet_used = np.zeros(len(tetrahedra), dtype=bool)
-        tet_used[ring[tetrahedra].any(axis=1)] = True
-        del facets
+        tet_used = ring[tetrahedra].any(axis=1)
+    # Only the tetrahedra with a circumcentre computed can be known (NaN fails every test).
+    chosen = np.arange(len(tetrahedra)) if tet_used is None else np.flatnonzero(tet_used)
     centres = np.full((len(tetrahedra), 3), np.nan)
-    chosen = slice(None) if tet_used is None else tet_used
     centres[chosen] = circumcentres(points, tetrahedra[chosen])
-    radii = np.linalg.norm(centres - points[tetrahedra[:, 0]], axis=1)
-    flat = ~np.isfinite(radii)
-    if tet_used is not None:
-        flat &= tet_used
-    known = _ball_inside(centres, radii, lo, hi)
-    touched = np.flatnonzero(has_extra[tetrahedra].any(axis=1))
+    radii = np.full(len(tetrahedra), np.nan)
+    radii[chosen] = np.linalg.norm(centres[chosen] - points[tetrahedra[chosen, 0]], axis=1)
+    flat = np.zeros(len(tetrahedra), dtype=bool)
+    flat[chosen] = ~np.isfinite(radii[chosen])
+    known = np.zeros(len(tetrahedra), dtype=bool)
+    known[chosen] = _ball_inside(centres[chosen], radii[chosen], lo, hi)
     for k in range(4):
-        corner = tetrahedra[touched, k]
-        known[touched] |= _ball_inside(centres[touched], radii[touched], extra[0][corner],
-                                       extra[1][corner])
+        boxed = chosen[has_extra[tetrahedra[chosen, k]]]
+        corner = tetrahedra[boxed, k]
+        known[boxed] |= _ball_inside(centres[boxed], radii[boxed], extra[0][corner],
+                                     extra[1][corner])
     known &= np.isfinite(radii)
     axis = np.nan_to_num(vectors)
     reach = np.maximum(_reach_along(points, axis, positive, np.broadcast_to(lo, points.shape),
@@ -228,6 +227,17 @@ def certify_cocone(
         _bytes(check), lo, hi, _bytes(has_extra), *(np.ascontiguousarray(e) for e in extra))
     return CoconeCertificate(uncertain, incomplete.view(bool), delta, int(n_flat), accepted,
                              rejected)
+
+
+def _facet_meets(mask: np.ndarray, tetrahedra: np.ndarray, tet: np.ndarray,
+                 face: np.ndarray) -> np.ndarray:
+    """(f,) bool: the facets have a vertex in `mask` (n,) bool.
+
+    A facet is tetrahedron ``tet`` without its vertex ``face`` (f,) int64 each; counted on
+    the tetrahedra's vertices, without making the facets.
+    """
+    inside = mask[tetrahedra]
+    return inside[tet].sum(axis=1) > inside[tet, face]
 
 
 def _bytes(mask: np.ndarray) -> np.ndarray:
