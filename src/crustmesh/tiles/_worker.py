@@ -188,11 +188,11 @@ def run_tile(spec: TileSpec) -> TileSummary:
     n_points = len(local)
     seen = _sorted_rows(np.concatenate([rows[cert.candidates], rows[cert.rejected],
                                         rows[cert.uncertain_faces]]))
-    uncertain = {tuple(f) for f in rows[cert.uncertain_faces].tolist()}
+    uncertain = _unique_rows(rows[cert.uncertain_faces])  # row triples, as all below
     pending = np.union1d(positions[cert.uncertain_faces.ravel()],
                          positions[cert.incomplete])
     unsure = set(rows[cert.incomplete].tolist())  # core samples a candidate may be missing at
-    added, removed = set(), set()
+    added = removed = np.zeros((0, 3), dtype=np.int64)
     cubes: dict[int, float] = {}  # file position of a sample -> half-width of its cube
     rounds = 1
     while len(pending) and rounds < MAX_ROUNDS:
@@ -213,31 +213,29 @@ def run_tile(spec: TileSpec) -> TileSummary:
         # A facet round 1 did not have can be a candidate only at a sample it left unsure.
         fresh = (~_rows_in(rows[cert.uncertain_faces], seen)
                  & np.isin(rows[cert.uncertain_faces[:, 0]], list(unsure)))
-        for f in rows[cert.candidates].tolist():
-            added.add(tuple(f))
-            removed.discard(tuple(f))
-        decided = {tuple(f) for f in rows[cert.candidates].tolist()}
-        decided |= {tuple(f) for f in rows[cert.rejected].tolist()}
-        present = decided | {tuple(f) for f in rows[cert.uncertain_faces].tolist()}
+        accepted, rejected = rows[cert.candidates], rows[cert.rejected]
+        decided = _sorted_rows(np.concatenate([accepted, rejected]))
+        present = _sorted_rows(np.concatenate([accepted, rejected,
+                                               rows[cert.uncertain_faces]]))
         # An uncertain facet of the last round whose vertices are all in this one but which is
         # no Delaunay facet of it is none of the whole cloud's either.
-        gone = {f for f in uncertain if f not in present}
-        for f in decided - {tuple(g) for g in rows[cert.candidates].tolist()} | gone:
-            removed.add(f)
-            added.discard(f)
-        uncertain = ((uncertain - decided - gone)
-                     | {tuple(f) for f in rows[cert.uncertain_faces][fresh].tolist()})
+        still = _rows_in(uncertain, present)
+        dropped = np.concatenate([rejected, uncertain[~still]])
+        added = _unique_rows(_rows_not_in(np.concatenate([added, accepted]), dropped))
+        removed = _unique_rows(np.concatenate([_rows_not_in(removed, accepted), dropped]))
+        uncertain = _unique_rows(np.concatenate([
+            uncertain[still & ~_rows_in(uncertain, decided)],
+            rows[cert.uncertain_faces][fresh]]))
         unsure = ((unsure - set(rows[np.isin(positions, pending)].tolist()))
                   | set(rows[cert.incomplete].tolist()))
-        stuck = np.array(sorted({v for f in uncertain for v in f}), dtype=np.int64)
+        stuck = np.unique(uncertain)
         pending = np.union1d(positions[np.isin(rows, stuck)], positions[cert.incomplete])
         if all(cubes.get(p, 0.0) >= MAX_CUBE_SPACINGS * spacing for p in pending.tolist()):
             break
-    if removed:
-        faces = faces[~_rows_in(faces, _sorted_rows(np.array(sorted(removed))))]
-    if added:
-        extra_faces = np.array(sorted(added), dtype=np.int64)
-        faces = np.concatenate([faces, extra_faces[~_rows_in(extra_faces, _sorted_rows(faces))]])
+    if len(removed):
+        faces = _rows_not_in(faces, removed)
+    if len(added):
+        faces = np.concatenate([faces, _rows_not_in(added, faces)])
     n_uncertain = len(uncertain) + len(unsure)
     out = Path(spec.out_path)
     partial = out.with_name(out.stem + ".partial.npz")
@@ -305,6 +303,20 @@ def _rows_in(faces: np.ndarray, table: np.ndarray) -> np.ndarray:
         return np.zeros(len(asked), dtype=bool)
     slot = np.minimum(np.searchsorted(table, asked), len(table) - 1)
     return table[slot] == asked
+
+
+def _rows_not_in(faces: np.ndarray, other: np.ndarray) -> np.ndarray:
+    """Return the row triples of `faces` (k, 3) that are not rows of `other` (j, 3), in order."""
+    return faces[~_rows_in(faces, _sorted_rows(other))]
+
+
+def _unique_rows(faces: np.ndarray) -> np.ndarray:
+    """(u, 3) int64: the distinct row triples of `faces` (k, 3), in lexicographic order."""
+    faces = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
+    faces = faces[np.lexsort(faces.T[::-1])]
+    distinct = np.ones(len(faces), dtype=bool)
+    distinct[1:] = (faces[1:] != faces[:-1]).any(axis=1)
+    return faces[distinct]
 
 
 def _cube_groups(points, cubes: dict[int, float]):
