@@ -103,6 +103,16 @@ WIDE_NOISE = 0.5
 #: thin torus or the knot at 6k 1.04-1.12; the knot at 3k 1.24-1.53, where 32 neighbours wrap
 #: around the tube and the moved samples came back with holes or a wrong genus (3 of 3 seeds).
 FIT_SCALE = 1.15
+#: Below WIDE_NOISE, the first projections keep to 16 neighbours also when more than
+#: MISFIT_SHARE of the samples have a 32-neighbour residual over MISFIT x their 16-neighbour
+#: one: a quadric misses the surface over 32 neighbours in whole regions (creases, thin
+#: parts, tight bends), which the median does not see and where 32-neighbour projections tear
+#: the crust or give it handles. Measured share (10k samples of the built-in shapes at
+#: 6k-20k, 0.1-0.5% of the diagonal, 0.043-0.098; the shared fandisk.off, spot.obj and
+#: fertility.off vertices at 0.25%: 0.20-0.21, 0.30-0.33, 0.35, at 0.5% 0.14-0.23). On
+#: fandisk at 0.25% (seeds 0-2), 16 neighbours gave genus 0 in 3 of 3, 32 then 16 in 0.
+MISFIT = 1.5
+MISFIT_SHARE = 0.14
 #: Samples `measure_noise` fits at for a noisy input (the median over 1,000 fits is within 2% of
 #: the median over all).
 SIGMA_QUERIES = 1000
@@ -217,8 +227,10 @@ def _choose_measured(points: np.ndarray, near, at: np.ndarray | None) -> Choice:
                                            "cocone")
     kind = "very wide" if wide >= VERY_WIDE_NOISE else "wide"
     if kind == "wide" and level < WIDE_NOISE:
-        grown = np.median(estimate_noise(points, k=32, at=at).sigma) / np.median(near.sigma)
-        kind = "light" if grown > FIT_SCALE else "wide"
+        fit32 = estimate_noise(points, k=32, at=at).sigma
+        grown = np.median(fit32) / np.median(near.sigma)
+        misfit = np.mean(fit32 > MISFIT * near.sigma)
+        kind = "light" if grown > FIT_SCALE or misfit > MISFIT_SHARE else "wide"
     # The 16-neighbour residual reads low once the noise nears the spacing; measure_noise does
     # not, and says how many neighbours reach 4 sigma: the first projections take at least as
     # many (noise of 5 x the spacing needs 256), so that they fit the surface, not the noise.
