@@ -51,6 +51,25 @@ def test_light_noise_keeps_to_16_neighbours_where_32_wrap_around_a_thin_part():
     assert choose(datasets.sphere(3000, noise=0.0025, rng=0).points).schedule[0] == (32, 2)
 
 
+@pytest.mark.parametrize("name, noise", [("fandisk.off", 0.0025), ("bunny.ply", 0.0005)])
+def test_light_noise_keeps_to_16_neighbours_where_32_miss_whole_regions(shared_file, name,
+                                                                        noise):
+    """On fandisk and the bunny a 32-neighbour fit misses a sixth to a fifth of the noisy
+    samples by over 1.5 x the 16-neighbour one, though the median ratio is near noise alone's;
+    projected with 32 neighbours first, the crust came back with genus 2 (fandisk) or 1 (the
+    bunny) on this seed."""
+    from crustmesh.io import read_mesh
+
+    truth = read_mesh(shared_file(name))
+    points = truth.vertices[np.unique(truth.faces)]
+    diagonal = np.linalg.norm(points.max(axis=0) - points.min(axis=0))
+    noisy = points + np.random.default_rng(2).normal(scale=noise * diagonal, size=points.shape)
+    mesh = crustmesh.reconstruct(noisy)
+    d = mesh.diagnostics
+    assert d.method == "crust" and d.denoise_steps == 2, d.auto_reason
+    assert d.is_watertight and d.n_components == 1 and d.genus == 0
+
+
 # The issue's grid: every built-in shape at noise of 0.1-1% of the diagonal, five seeds each,
 # all kept (no seed picking). benchmarks/bench_noise.py prints the same grid at other sizes.
 SEEDS = range(5)

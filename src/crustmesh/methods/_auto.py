@@ -105,12 +105,16 @@ WIDE_NOISE = 0.5
 FIT_SCALE = 1.15
 #: Below WIDE_NOISE, the first projections keep to 16 neighbours also when more than
 #: MISFIT_SHARE of the samples have a 32-neighbour residual over MISFIT x their 16-neighbour
-#: one: a quadric misses the surface over 32 neighbours in whole regions (creases, thin
-#: parts, tight bends), which the median does not see and where 32-neighbour projections tear
-#: the crust or give it handles. Measured share (10k samples of the built-in shapes at
-#: 6k-20k, 0.1-0.5% of the diagonal, 0.043-0.098; the shared fandisk.off, spot.obj and
-#: fertility.off vertices at 0.25%: 0.20-0.21, 0.30-0.33, 0.35, at 0.5% 0.14-0.23). On
-#: fandisk at 0.25% (seeds 0-2), 16 neighbours gave genus 0 in 3 of 3, 32 then 16 in 0.
+#: one: a quadric misses the surface over 32 neighbours in whole regions (creases, thin parts,
+#: tight bends), which the median ratio does not see, and 32-neighbour projections tear the
+#: crust there or give it handles. Measured share: 0.043-0.098 on the built-in shapes at
+#: 6k-20k samples and 0.1-0.5% of the diagonal (no schedule changed on them, the ellipsoid or
+#: thin torus of `benchmarks/` at 3k-20k and 0.05-1%, two seeds); on the shared models'
+#: vertices (seeds 0-2) 0.20-0.22 for fandisk.off at 0.25%, 0.17 for bunny.ply at 0.05%, 0.15
+#: for armadillo.obj at 0.1%, 0.16-0.20 for spot.obj at 0.5% (median ratios 1.12-1.17). There,
+#: 32 then 16 neighbours left fandisk with genus 2 (seed 2) and the bunny with genus 1 (seed 2)
+#: or open, replaced by a power crust up to 57 sigma off (seeds 0, 1); 16 neighbours: genus 0
+#: and closed on all, the armadillo's and spot's topology unchanged.
 MISFIT = 1.5
 MISFIT_SHARE = 0.14
 #: Samples `measure_noise` fits at for a noisy input (the median over 1,000 fits is within 2% of
