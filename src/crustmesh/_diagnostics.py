@@ -25,7 +25,8 @@ class Diagnostics:
     `n_holes_filled` the holes the filter patched, `n_holes_delaunay` those of them closed with
     faces of the samples' Delaunay triangulation, `n_loops_joined` the boundary loops of them joined
     in facing pairs by one strip of such faces; `n_handles_removed` the handles a few sample
-    spacings wide (spurious, at sharp edges) cut out and closed that way; `n_inner_shells` the
+    spacings wide (spurious, at sharp edges) cut out and closed that way, `n_handles_left` such
+    handles found but left in (no cut's disks closed them); `n_inner_shells` the
     closed shells facing inward, as inner walls of a hollow solid;
     `n_stray_components` the pieces of a few triangles next to a bigger sheet that were merged
     into it, `n_samples_inserted` the samples in no face that were inserted into the sheet;
@@ -57,6 +58,7 @@ class Diagnostics:
     n_holes_delaunay: int | None = None
     n_loops_joined: int | None = None
     n_handles_removed: int | None = None
+    n_handles_left: int | None = None
     n_inner_shells: int | None = None
     n_stray_components: int | None = None
     n_samples_inserted: int | None = None

@@ -70,6 +70,21 @@ def test_light_noise_keeps_to_16_neighbours_where_32_miss_whole_regions(shared_f
     assert d.is_watertight and d.n_components == 1 and d.genus == 0
 
 
+def test_a_closed_crust_with_a_small_handle_left_in_gives_way_to_the_power_crust(shared_file):
+    """fertility.off's vertices (genus 4) with noise of 0.25% of the diagonal: the denoised
+    crust closes with a fifth handle across a narrow gap, found by the handle remover but not
+    closed; the power crust has exactly one handle fewer and replaces it."""
+    from crustmesh.io import read_mesh
+
+    truth = read_mesh(shared_file("fertility.off"))
+    points = truth.vertices[np.unique(truth.faces)]
+    diagonal = np.linalg.norm(points.max(axis=0) - points.min(axis=0))
+    noisy = points + np.random.default_rng(2).normal(scale=0.0025 * diagonal, size=points.shape)
+    d = crustmesh.reconstruct(noisy).diagnostics
+    assert d.method == "powercrust" and "1 handle a few spacings wide" in d.auto_reason
+    assert d.is_watertight and d.n_components == 1 and d.genus == 4
+
+
 # The issue's grid: every built-in shape at noise of 0.1-1% of the diagonal, five seeds each,
 # all kept (no seed picking). benchmarks/bench_noise.py prints the same grid at other sizes.
 SEEDS = range(5)

@@ -185,6 +185,8 @@ class FilterResult:
     n_handles_removed : int
         Handles a few sample spacings wide cut out and closed with Delaunay faces
         (`remove_small_handles`); the new faces are in `n_faces_filled`.
+    n_handles_left : int
+        Such handles found but left in the mesh: no cut's disks closed them.
     n_loops_joined : int
         Boundary loops closed by `join_facing_loops`: pairs of loops facing each other across a
         gap (as at a concave junction) joined by a strip of Delaunay faces, and the loops the
@@ -206,6 +208,7 @@ class FilterResult:
     n_inner_shells: int = 0
     n_holes_delaunay: int = 0
     n_handles_removed: int = 0
+    n_handles_left: int = 0
     n_loops_joined: int = 0
     timings: dict[str, float] = field(default_factory=dict)
 
@@ -368,7 +371,7 @@ def filter_crust(
     # 8. Small holes left: minimum-area triangulations of their loops, then the cleanup again;
     # 9. the loops still open: Delaunay patches (peeling around them where needed).
     n_holes_delaunay = 0
-    n_handles_removed = 0
+    n_handles_removed = n_handles_left = 0
     n_loops_joined = 0
     if fill_holes and max_hole_edges >= 3 and out["n_boundary_edges"] > 0:
         # 8a. Two loops facing each other across a gap (a concave junction): one strip.
@@ -421,6 +424,7 @@ def filter_crust(
                                                               handles.faces)
             n_handles_removed = handles.n_handles
             n_faces_filled += len(handles.faces)
+        n_handles_left = handles.n_left
         timings["handles"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
@@ -458,6 +462,7 @@ def filter_crust(
         n_inner_shells=n_inner_shells,
         n_holes_delaunay=n_holes_delaunay,
         n_handles_removed=n_handles_removed,
+        n_handles_left=n_handles_left,
         n_loops_joined=n_loops_joined,
         timings=timings,
     )

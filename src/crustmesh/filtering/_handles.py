@@ -22,7 +22,8 @@ samples, so such a handle is always spurious:
    minimum cut, each loop closed by a disk, nothing crossing). If that leaves handles, the
    zone grows by one ring and the cut runs once more.
 4. **Accept** only when the total genus went down and neither a boundary edge nor a component
-   was added; otherwise the mesh is returned unchanged.
+   was added; otherwise the mesh is returned unchanged, and the handles a cut would have
+   removed (the drop of the capped genus at the first cut that had one) are reported as left.
 
 `filter_crust` runs it after the hole patches (step 10).
 """
@@ -62,12 +63,15 @@ class HandleRepair:
         Handles removed (the drop of the total genus); 0 when nothing changed.
     n_bad_vertices : int
         Vertices whose neighbourhood was not a disk.
+    n_left : int
+        Handles found but not removed (no cut's disks closed them); 0 when some were removed.
     """
 
     keep: np.ndarray
     faces: np.ndarray
     n_handles: int
     n_bad_vertices: int
+    n_left: int = 0
 
 
 def remove_small_handles(points: np.ndarray, faces: np.ndarray, candidates: np.ndarray, *,
@@ -111,13 +115,14 @@ def remove_small_handles(points: np.ndarray, faces: np.ndarray, candidates: np.n
     before = mesh_topology(faces, n)
     if before.genus is None or before.genus == 0:
         return HandleRepair(unchanged.keep, unchanged.faces, 0, len(bad))
-    zone = bad
+    zone, found = bad, 0
     for attempt in range(_ATTEMPTS):
         cut = ~np.isin(faces, zone).any(axis=1)
         capped = mesh_topology(faces[cut], n).genus  # the genus with every cut loop capped
         if capped is None or capped >= before.genus:
             zone = _within_rings(adjacency, zone, 1)
             continue  # the zone holds no handle (a pinch at its rim): no cut can help
+        found = found or before.genus - capped
         opened = np.zeros(n, dtype=bool)
         opened[faces[~cut].ravel()] = True
         closing = delaunay_patches(points, faces[cut], candidates, max_edges=max_edges,
@@ -132,8 +137,9 @@ def remove_small_handles(points: np.ndarray, faces: np.ndarray, candidates: np.n
                         before.genus - after.genus, len(bad), attempt)
             return HandleRepair(keep, closing.faces, before.genus - after.genus, len(bad))
         zone = _within_rings(adjacency, zone, 1)
-    logger.info("remove_small_handles: %d vertices in no disk, no cut removed a handle", len(bad))
-    return HandleRepair(unchanged.keep, unchanged.faces, 0, len(bad))
+    logger.info("remove_small_handles: %d vertices in no disk, no cut removed a handle (%d found)",
+                len(bad), found)
+    return HandleRepair(unchanged.keep, unchanged.faces, 0, len(bad), found)
 
 
 def _fold_vertices(points: np.ndarray, faces: np.ndarray) -> np.ndarray:

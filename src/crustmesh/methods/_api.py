@@ -342,7 +342,8 @@ def reconstruct(
         extra={"auto_reason": auto_reason, "noise_level": auto_noise},
     )
     if (auto_reason is not None and choice.schedule and denoise is None and holes == "fill"
-            and filter_name == "umbrella" and not is_closed(mesh)):
+            and filter_name == "umbrella"
+            and (not is_closed(mesh) or mesh.diagnostics.n_handles_left)):
         power = _power_crust_second_try(mesh, original, choice.sigma, threshold,
                                         bad_pole_policy, merge_tolerance, small_pole_ratio)
         if power is not None:
@@ -464,6 +465,7 @@ def finish_surface(
             "n_holes_delaunay": result.n_holes_delaunay,
             "n_loops_joined": result.n_loops_joined,
             "n_handles_removed": result.n_handles_removed,
+            "n_handles_left": result.n_handles_left,
             "n_inner_shells": result.n_inner_shells,
             "n_stray_components": result.n_stray_components,
             "n_samples_inserted": result.n_inserted,
@@ -572,7 +574,9 @@ def _power_crust_second_try(
     merge_tolerance: float | None,
     small_pole_ratio: float,
 ) -> Mesh | None:
-    """Return the power crust of noisy `samples` where it should replace their open `crust`.
+    """Return the power crust of noisy `samples` where it should replace their `crust`.
+
+    The crust is open, in pieces or has handles a few spacings wide left in it.
 
     None keeps the crust. Updates ``crust.diagnostics.auto_reason`` either way (see
     `_closed_fallback`). The decision reads the power crust before its clean-up, which can be

@@ -10,6 +10,14 @@ only when (a) it is watertight and in one piece once its noise bubbles are gone,
 crust with more handles than the torn crust has tunnels through thin parts (a thin disk and a
 thin box of the sharp-shape bench with noise of 0.25-0.5% of the diagonal: genus 12 and 22).
 
+A closed crust is tried too when it carries handles a few spacings wide that
+`remove_small_handles` found but could not close (``n_handles_left``): no surface feature that
+small is resolved by the samples, so the crust has that many handles too many, and the power
+crust replaces it only when it has exactly that many fewer (besides (a) and (b)). Measured on
+fertility.off's vertices with noise of 0.25% of the diagonal (seed 2): the crust had genus 5, one
+handle found across a narrow gap where the moved samples lie 3.7 sigma off; the power crust
+genus 4, the truth's.
+
 Measured (noise of 0.5% and 1% of the diagonal, two seeds; the same figure for ``area > 5
 spacings``): on the shared spot, fertility, fandisk and armadillo, 0 to 0.008 of the power
 crust's area; on the open range scan bun000.ply, clean and with noise of 0.25% and 0.5%, 0.19 to
@@ -130,7 +138,8 @@ def judge(crust: Mesh, power: Mesh, samples: np.ndarray, sigma: float) -> tuple[
     Parameters
     ----------
     crust : Mesh
-        The denoised samples' crust, not closed (see `is_closed`), with diagnostics.
+        The denoised samples' crust, with diagnostics: not closed (see `is_closed`), or closed
+        with ``n_handles_left`` handles a few spacings wide in it.
     power : Mesh
         The power crust of the samples as they are, cleaned or not (the clean-up keeps its
         topology and moves it by a fraction of the spacing).
@@ -148,6 +157,11 @@ def judge(crust: Mesh, power: Mesh, samples: np.ndarray, sigma: float) -> tuple[
     d = crust.diagnostics
     pieces = "one piece" if d.n_components == 1 else f"{d.n_components} pieces"
     left = f"the denoised crust left {d.n_boundary_edges} boundary edges in {pieces}"
+    spurious = is_closed(crust) and d.genus is not None and bool(d.n_handles_left)
+    if spurious:
+        handles = "handle" if d.n_handles_left == 1 else "handles"
+        left = (f"the denoised crust has genus {d.genus} with {d.n_handles_left} {handles} a "
+                "few spacings wide left in")
     closed, n_bubbles = drop_bubbles(power, sigma)
     if not len(closed.faces):
         return False, f"{left}; the power crust is empty: kept the crust"
@@ -162,6 +176,9 @@ def judge(crust: Mesh, power: Mesh, samples: np.ndarray, sigma: float) -> tuple[
     if not (topology.is_watertight and topology.n_components == 1):
         return False, (f"{left}; the power crust is no better ({topology.n_components} "
                        f"pieces, watertight {topology.is_watertight}): kept the crust")
+    if spurious and topology.genus != d.genus - d.n_handles_left:
+        return False, (f"{left}; the power crust has genus {topology.genus}, not "
+                       f"{d.genus - d.n_handles_left}: kept the crust")
     if d.genus is not None and topology.genus is not None and topology.genus > d.genus:
         return False, (f"{left}; the power crust has genus {topology.genus} where the crust "
                        f"has {d.genus} (tunnels through thin parts): kept the crust")
