@@ -6,9 +6,12 @@ it is the right answer when the samples bound a solid, and a wrong one on an ope
 scene, where it closes the openings with sheets far from every sample. So it replaces the crust
 only when (a) it is watertight and in one piece once its noise bubbles are gone, (b) at most
 `FAR_SHARE` of its area lies farther than `FAR_SPACINGS` sample spacings from every sample, and
-(c) its genus is no higher than the crust's: tearing a surface removes handles, and a power
-crust with more handles than the torn crust has tunnels through thin parts (a thin disk and a
-thin box of the sharp-shape bench with noise of 0.25-0.5% of the diagonal: genus 12 and 22).
+(c) its genus is no higher than the crust's plus half the crust's boundary loops: a tube torn
+across leaves two loops and one handle fewer, and a power crust with more handles than that
+has tunnels through thin parts (a thin disk and a thin box of the sharp-shape bench with noise
+of 0.25-0.5% of the diagonal: genus 11-22 beside a crust of genus 0 with one loop). Measured on
+fertility.off's vertices with noise of 0.25% (seed 3): the crust genus 3 with two loops, the
+power crust genus 4, the truth's.
 
 A closed crust is tried too when it carries handles a few spacings wide that
 `remove_small_handles` found but could not close (``n_handles_left``): no surface feature that
@@ -179,9 +182,11 @@ def judge(crust: Mesh, power: Mesh, samples: np.ndarray, sigma: float) -> tuple[
     if spurious and topology.genus != d.genus - d.n_handles_left:
         return False, (f"{left}; the power crust has genus {topology.genus}, not "
                        f"{d.genus - d.n_handles_left}: kept the crust")
-    if d.genus is not None and topology.genus is not None and topology.genus > d.genus:
+    torn = len(d.openings or ()) // 2
+    if d.genus is not None and topology.genus is not None and topology.genus > d.genus + torn:
         return False, (f"{left}; the power crust has genus {topology.genus} where the crust "
-                       f"has {d.genus} (tunnels through thin parts): kept the crust")
+                       f"has {d.genus} with {len(d.openings or ())} boundary loops (tunnels "
+                       "through thin parts): kept the crust")
     bubbles = f" ({n_bubbles} noise bubbles dropped)" if n_bubbles else ""
     return True, (f"{left}; the power crust of the samples{bubbles} is closed and follows "
                   "them: the power crust instead")
