@@ -14,6 +14,7 @@
 #include <limits>
 #include <memory>
 #include <unordered_set>
+#include <utility>
 
 #include "filtering.hpp"
 
@@ -98,6 +99,14 @@ bool faces_cross(const double* p, const std::array<Index, 3>& a, const std::arra
 
 namespace {
 
+// The box grown on each side by a millionth of its largest extent (of 1e-294 at least).
+CGAL::Bbox_3 widened(const CGAL::Bbox_3& b) {
+  const double e = 1e-6 * std::max({b.xmax() - b.xmin(), b.ymax() - b.ymin(),
+                                    b.zmax() - b.zmin(), 1e-294});
+  return CGAL::Bbox_3(b.xmin() - e, b.ymin() - e, b.zmin() - e, b.xmax() + e, b.ymax() + e,
+                      b.zmax() + e);
+}
+
 // The mesh's faces in an AABB tree, built on first use (most calls find no loop to fill).
 class CrossingTest {
  public:
@@ -107,15 +116,18 @@ class CrossingTest {
   // Whether triangle t crosses a mesh face or a patch triangle accepted before.
   bool crosses(const std::array<Index, 3>& t) {
     if (!tree_) build();
-    const Triangle query(point(points_, t[0]), point(points_, t[1]), point(points_, t[2]));
+    // The faces that meet the triangle's box, widened a little: the faces sharing its corners
+    // meet it anyway, and only touch the unwidened box there, which the tree's filtered test
+    // then decides with exact arithmetic. faces_cross tells which of them cross it.
+    const CGAL::Bbox_3 box = widened(
+        Triangle(point(points_, t[0]), point(points_, t[1]), point(points_, t[2])).bbox());
     hits_.clear();
-    tree_->all_intersected_primitives(query, std::back_inserter(hits_));
+    tree_->all_intersected_primitives(box, std::back_inserter(hits_));
     for (const TriangleIter& hit : hits_) {
       const Index f = ids_[hit - triangles_.begin()];
       const std::array<Index, 3> face{faces_[3 * f], faces_[3 * f + 1], faces_[3 * f + 2]};
       if (faces_cross(points_, t, face)) return true;
     }
-    const CGAL::Bbox_3 box = query.bbox();
     for (std::size_t i = 0; i < patches_.size(); ++i) {
       if (CGAL::do_overlap(box, patch_boxes_[i]) && faces_cross(points_, t, patches_[i])) {
         return true;
@@ -157,10 +169,11 @@ class CrossingTest {
 // The minimum-area triangulation of the polygon `loop` into `patch` (triangles oriented against
 // the loop) that adds no edge in `undirected` and uses no triangle of zero area (collinear
 // corners, or nearly: kZeroAreaRtol) nor, given `crossing`, one that crosses the mesh or an
-// earlier patch. False when there is none. best and split are scratch space.
+// earlier patch. False when there is none. best, split and options are scratch space.
 bool triangulate_loop(const double* points, const std::vector<Index>& loop,
                       const std::unordered_set<std::uint64_t>& undirected,
                       CrossingTest* crossing, std::vector<double>& best, std::vector<int>& split,
+                      std::vector<std::pair<double, int>>& options,
                       std::vector<std::array<Index, 3>>& patch) {
   const int L = static_cast<int>(loop.size());
   // best[i][j]: cheapest triangulation of the polygon loop[i..j] (j > i + 1).
@@ -173,22 +186,27 @@ bool triangulate_loop(const double* points, const std::vector<Index>& loop,
       const int j = i + len;
       // The chord (i, j) must be new, except the closing pair (0, L - 1) which is a loop edge.
       if (!(i == 0 && j == L - 1) && undirected.count(edge_key(loop[i], loop[j]))) continue;
+      options.clear();  // (cost, k) of every apex k with a finite, non-flat triangle
       for (int k = i + 1; k < j; ++k) {
         const double sub = best[i * L + k] + best[k * L + j];
         if (!(sub < inf)) continue;
         const double area = triangle_area(points, loop[i], loop[k], loop[j]);
-        if (!(sub + area < best[i * L + j]) ||
-            !(area > kZeroAreaRtol * longest_edge2(points, loop[i], loop[k], loop[j]))) {
-          continue;
+        if (area > kZeroAreaRtol * longest_edge2(points, loop[i], loop[k], loop[j])) {
+          options.emplace_back(sub + area, k);
         }
-        // Each (i, k, j) comes up once and is tested only where it would win.
+      }
+      // The cheapest apex (the first of equal costs) that passes the exact tests, which are
+      // tried cheapest first: most of the time the first one passes.
+      std::sort(options.begin(), options.end());
+      for (const auto& [cost, k] : options) {
         const std::array<Index, 3> t{loop[j], loop[k], loop[i]};
         if (CGAL::collinear(point(points, t[0]), point(points, t[1]), point(points, t[2])) ||
             (crossing && crossing->crosses(t))) {
           continue;
         }
-        best[i * L + j] = sub + area;
+        best[i * L + j] = cost;
         split[i * L + j] = k;
+        break;
       }
     }
   }
@@ -262,6 +280,7 @@ HoleFill fill_holes(const double* points, std::size_t n_vertices, const Index* f
   std::vector<Index> loop;
   std::vector<double> best;
   std::vector<int> split;
+  std::vector<std::pair<double, int>> options;
   std::vector<std::array<Index, 3>> patch;
   for (Index s : starts) {
     if (done[s] || next[s] < 0) continue;
@@ -289,13 +308,15 @@ HoleFill fill_holes(const double* points, std::size_t n_vertices, const Index* f
     }
     ++out.n_loops;
     if (loop.size() < 3) continue;
-    if (!triangulate_loop(points, loop, undirected, nullptr, best, split, patch)) continue;
+    if (!triangulate_loop(points, loop, undirected, nullptr, best, split, options, patch)) {
+      continue;
+    }
     // Most minimum-area patches miss the mesh and the earlier patches; where one does not, the
     // dynamic programme runs again without the triangles that cross them.
     const bool crosses_mesh = std::any_of(patch.begin(), patch.end(),
                                           [&](const auto& t) { return crossing.crosses(t); });
     if (crosses_mesh &&
-        !triangulate_loop(points, loop, undirected, &crossing, best, split, patch)) {
+        !triangulate_loop(points, loop, undirected, &crossing, best, split, options, patch)) {
       continue;
     }
     // Each triangle misses the mesh and the earlier patches; the patch must also miss itself (a
