@@ -13,7 +13,6 @@
 #include <iterator>
 #include <limits>
 #include <memory>
-#include <unordered_set>
 #include <utility>
 
 #include "filtering.hpp"
@@ -26,6 +25,11 @@ namespace {
 inline std::uint64_t edge_key(Index a, Index b) {
   if (a > b) std::swap(a, b);
   return (static_cast<std::uint64_t>(a) << 32) ^ static_cast<std::uint64_t>(b);
+}
+
+// Whether `sorted` (ascending) holds `key`: sorted keys build faster than a hash set of as many.
+inline bool holds(const std::vector<std::uint64_t>& sorted, std::uint64_t key) {
+  return std::binary_search(sorted.begin(), sorted.end(), key);
 }
 
 double triangle_area(const double* p, Index a, Index b, Index c) {
@@ -167,11 +171,11 @@ class CrossingTest {
 };
 
 // The minimum-area triangulation of the polygon `loop` into `patch` (triangles oriented against
-// the loop) that adds no edge in `undirected` and uses no triangle of zero area (collinear
+// the loop) that adds no edge in `undirected` (sorted edge keys) and uses no triangle of zero area (collinear
 // corners, or nearly: kZeroAreaRtol) nor, given `crossing`, one that crosses the mesh or an
 // earlier patch. False when there is none. best, split and options are scratch space.
 bool triangulate_loop(const double* points, const std::vector<Index>& loop,
-                      const std::unordered_set<std::uint64_t>& undirected,
+                      const std::vector<std::uint64_t>& undirected,
                       CrossingTest* crossing, std::vector<double>& best, std::vector<int>& split,
                       std::vector<std::pair<double, int>>& options,
                       std::vector<std::array<Index, 3>>& patch) {
@@ -185,7 +189,7 @@ bool triangulate_loop(const double* points, const std::vector<Index>& loop,
     for (int i = 0; i + len < L; ++i) {
       const int j = i + len;
       // The chord (i, j) must be new, except the closing pair (0, L - 1) which is a loop edge.
-      if (!(i == 0 && j == L - 1) && undirected.count(edge_key(loop[i], loop[j]))) continue;
+      if (!(i == 0 && j == L - 1) && holds(undirected, edge_key(loop[i], loop[j]))) continue;
       options.clear();  // (cost, k) of every apex k with a finite, non-flat triangle
       for (int k = i + 1; k < j; ++k) {
         const double sub = best[i * L + k] + best[k * L + j];
@@ -247,7 +251,7 @@ HoleFill fill_holes(const double* points, std::size_t n_vertices, const Index* f
     throw std::invalid_argument("fill_holes supports fewer than 2**31 vertices");
   }
   // Directed edges of the faces; a boundary half-edge has no reverse.
-  std::unordered_set<std::uint64_t> directed, undirected;
+  std::vector<std::uint64_t> directed, undirected;
   directed.reserve(3 * n_faces);
   undirected.reserve(3 * n_faces);
   const auto key = [](Index a, Index b) {
@@ -256,17 +260,20 @@ HoleFill fill_holes(const double* points, std::size_t n_vertices, const Index* f
   for (std::size_t f = 0; f < n_faces; ++f) {
     for (int k = 0; k < 3; ++k) {
       const Index a = faces[3 * f + k], b = faces[3 * f + (k + 1) % 3];
-      directed.insert(key(a, b));
-      undirected.insert(edge_key(a, b));
+      directed.push_back(key(a, b));
+      undirected.push_back(edge_key(a, b));
     }
   }
+  std::sort(directed.begin(), directed.end());
+  std::sort(undirected.begin(), undirected.end());
+  undirected.erase(std::unique(undirected.begin(), undirected.end()), undirected.end());
   CrossingTest crossing(points, faces, n_faces);
   std::vector<Index> next(n_vertices, -1);
   std::vector<Index> starts;
   for (std::size_t f = 0; f < n_faces; ++f) {
     for (int k = 0; k < 3; ++k) {
       const Index a = faces[3 * f + k], b = faces[3 * f + (k + 1) % 3];
-      if (!directed.count(key(b, a))) {
+      if (!holds(directed, key(b, a))) {
         if (next[a] >= 0) {
           next[a] = -2;  // two outgoing boundary edges: not a single fan; leave it alone
         } else if (next[a] == -1) {
