@@ -34,6 +34,7 @@ def test_native_and_numpy_edge_tables_agree(native, monkeypatch, case):
     faces, n = list(_broken_meshes())[case]
     fast = mesh_topology(faces, n)
     monkeypatch.setattr("crustmesh.quality._topology.native_module", lambda: None)
+    monkeypatch.setattr("crustmesh._components.native_module", lambda: None)
     slow = mesh_topology(faces, n)
     assert fast.as_dict() == slow.as_dict()
     assert np.array_equal(fast.nonmanifold_vertices, slow.nonmanifold_vertices)

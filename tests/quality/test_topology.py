@@ -13,6 +13,7 @@ def kernel(request, monkeypatch):
         request.getfixturevalue("native")
     else:
         monkeypatch.setattr("crustmesh.quality._topology.native_module", lambda: None)
+        monkeypatch.setattr("crustmesh._components.native_module", lambda: None)
     return request.param
 
 

@@ -8,9 +8,10 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.sparse import coo_matrix, csr_matrix
+from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
+from .._components import vertex_components
 from .._validation import as_faces
 from ..delaunay import native_module
 from ..errors import InputError, InputTypeError
@@ -438,7 +439,8 @@ def mesh_topology(faces: ArrayLike, n_vertices: int) -> Topology:
     smaller end) or, without the native module, from one NumPy sort; then a walk around every
     vertex (native, or all vertices at once in NumPy; when the faces are not consistently
     oriented or an edge is non-manifold, the connected components of the vertex links), and
-    sparse connected components of the vertices (and of the orientation double cover when the
+    the connected components of the vertices (`vertex_components`: a native union-find, or
+    SciPy's sparse components; sparse components of the orientation double cover when the
     faces are not consistently oriented). Both paths give the same result.
 
     Degenerate faces (a repeated index) are counted in ``n_faces`` and ``n_degenerate_faces`` and
@@ -520,14 +522,7 @@ def mesh_topology(faces: ArrayLike, n_vertices: int) -> Topology:
     nonmanifold_vertices = np.flatnonzero(bad_vertex).astype(np.int64)
 
     # Components by vertex connectivity (every face, degenerate ones included).
-    if n_degenerate:
-        _, vlabel = _components(n, np.r_[tri[:, 0], tri[:, 1]], np.r_[tri[:, 1], tri[:, 2]])
-    else:
-        # `edges` is sorted by its first column: a CSR adjacency without a conversion.
-        indptr = np.zeros(n + 1, np.int64)
-        np.cumsum(np.bincount(edges[:, 0], minlength=n), out=indptr[1:])
-        graph = csr_matrix((np.ones(n_edges, np.int8), edges[:, 1], indptr), shape=(n, n))
-        _, vlabel = connected_components(graph, directed=True, connection="weak")
+    vlabel = vertex_components(n, tri)
     present = np.bincount(vlabel[used], minlength=n) > 0 if n_used else np.zeros(0, bool)
     n_components = int(present.sum())
     relabel = np.cumsum(present) - 1
