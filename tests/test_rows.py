@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from crustmesh._rows import lexsorted_rows
+from crustmesh._rows import lexsorted_rows, stable_argsort
 
 
 @pytest.mark.parametrize("width", [2, 3, 4])
@@ -20,3 +20,10 @@ def test_rows_come_out_in_python_tuple_order(width, high):
 
 def test_empty_rows_stay_empty():
     assert lexsorted_rows(np.empty((0, 3), dtype=np.int64)).shape == (0, 3)
+
+
+@pytest.mark.parametrize("bound", [1, 5, 10**5, 2**62])  # composite keys, and the stable sort
+def test_stable_argsort_is_numpys_stable_order(bound):
+    values = np.random.default_rng(3).integers(0, bound, 5000)
+    np.testing.assert_array_equal(stable_argsort(values, bound),
+                                  np.argsort(values, kind="stable"))

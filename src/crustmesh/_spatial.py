@@ -34,7 +34,13 @@ def spatial_order(points: np.ndarray) -> np.ndarray:
     cells = np.clip((points - lo) * scale, 0, (1 << _BITS) - 1).astype(np.uint64)
     key = _spread(cells[:, 0]) | (_spread(cells[:, 1]) << np.uint64(1)) | (
         _spread(cells[:, 2]) << np.uint64(2))
-    return np.argsort(key, kind="stable").astype(np.int64)
+    # NumPy's default (introsort, vectorised) argsort is about 4 x faster than its stable one
+    # on 1M keys; it can differ only among equal keys, which the stable sort then orders.
+    order = np.argsort(key)
+    ordered = key[order]
+    if np.any(ordered[1:] == ordered[:-1]):
+        order = np.argsort(key, kind="stable")
+    return order.astype(np.int64, copy=False)
 
 
 def _spread(x: np.ndarray) -> np.ndarray:

@@ -119,6 +119,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .._rows import stable_argsort
 from .._spatial import spatial_order
 from .._validation import as_faces, as_points
 from ..delaunay import require_native
@@ -335,7 +336,7 @@ def filter_crust(
     inv[perm] = np.arange(n)
     pts, normals = np.take(pts, perm, axis=0), np.take(normals, perm, axis=0)
     tri = np.take(inv, tri)
-    rows = np.argsort(np.minimum(np.minimum(tri[:, 0], tri[:, 1]), tri[:, 2]), kind="stable")
+    rows = stable_argsort(np.minimum(np.minimum(tri[:, 0], tri[:, 1]), tri[:, 2]), n)
     tri = np.take(tri, rows, axis=0)
 
     # 1-2. Per-triangle geometry (native): degenerate faces, normal test, cost.
