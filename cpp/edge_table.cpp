@@ -85,20 +85,49 @@ std::vector<std::int64_t> oriented_fans(const std::int64_t* faces, std::size_t n
     const std::int64_t incoming = 3 * (c / 3) + (c % 3 + 2) % 3;
     if (first[v] < 0 || twin[incoming] < 0) first[v] = c;  // a fan's start if it has one
   }
+  // Each walk chases twin[] through memory, one miss a step: kLanes walks (of as many
+  // vertices) advance in turn, so that their misses overlap instead of following each other.
+  constexpr int kLanes = 16;
+  struct Walk {
+    std::int64_t v, c, visited;
+  };
+  Walk lane[kLanes];
+  int n_active = 0;
+  std::size_t next_vertex = 0;
+  const auto start_walks = [&] {
+    while (n_active < kLanes && next_vertex < n) {
+      const std::size_t v = next_vertex++;
+      if (corners[v] == 0) continue;
+      lane[n_active++] = {static_cast<std::int64_t>(v), first[v], 1};
+      __builtin_prefetch(&twin[first[v]]);
+    }
+  };
   std::vector<std::int64_t> fans(n, 0);
   InterruptPoller poller;
-  for (std::size_t v = 0; v < n; ++v) {
-    if (corners[v] == 0) continue;
-    std::int64_t visited = 1, c = first[v];
-    // At most corners[v] steps: a walk that does not return to its start ends at a boundary.
-    while (visited <= corners[v]) {
-      const std::int64_t next = rotate(c);
-      if (next == first[v] || next == c) break;
-      c = next;
-      ++visited;
+  start_walks();
+  while (n_active > 0) {
+    for (int i = 0; i < n_active;) {
+      Walk& w = lane[i];
+      // At most corners[v] steps: a walk that does not return to its start ends at a boundary.
+      bool done = w.visited > corners[w.v];
+      if (!done) {
+        const std::int64_t next = rotate(w.c);
+        done = next == first[w.v] || next == w.c;
+        if (!done) {
+          w.c = next;
+          ++w.visited;
+          __builtin_prefetch(&twin[next]);
+        }
+      }
+      if (done) {
+        fans[w.v] = w.visited == corners[w.v] ? 1 : 2;
+        lane[i] = lane[--n_active];
+        poller.tick();
+      } else {
+        ++i;
+      }
     }
-    fans[v] = visited == corners[v] ? 1 : 2;
-    poller.tick();
+    start_walks();
   }
   return fans;
 }
