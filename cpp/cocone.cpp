@@ -39,6 +39,13 @@ std::vector<std::uint8_t> side_codes(const SampleTriangulation& st, const Vorono
     for (std::size_t id = begin; id < end; ++id) {
       if (id + 16 < end) prefetch_cell(voronoi.cell[id + 16]);
       if (id + 8 < end) prefetch_vertices(voronoi.cell[id + 8]);
+      if (id + 4 < end) {  // the vertices' records are in cache: ask for their pole vectors
+        const auto& ahead = voronoi.cell[id + 4];
+        for (int k = 0; k < 4; ++k) {
+          const std::int64_t info = ahead->vertex(k)->info();
+          if (info < ns) __builtin_prefetch(&poles.vector[info]);
+        }
+      }
       Vec3 centre;
       if (!voronoi.centre_of(id, centre)) {
         code[id] = kUnknown;
