@@ -118,20 +118,6 @@ std::vector<std::int64_t> SampleTriangulation::neighbours() const {
   return out;
 }
 
-CanonicalCell canonical_cell(const Delaunay::Cell_handle& c) {
-  int order[4] = {0, 1, 2, 3};
-  std::int64_t info[4];
-  for (int k = 0; k < 4; ++k) info[k] = c->vertex(k)->info();
-  std::sort(order, order + 4, [&](int a, int b) { return info[a] > info[b]; });
-  CanonicalCell out;
-  for (int k = 0; k < 4; ++k) {
-    const Point& p = c->vertex(order[k])->point();
-    out.info[k] = info[order[k]];
-    out.point[k] = {p.x(), p.y(), p.z()};
-  }
-  return out;
-}
-
 std::array<std::int64_t, 4> cell_key(const Delaunay::Cell_handle& c) {
   std::array<std::int64_t, 4> key{c->vertex(0)->info(), c->vertex(1)->info(),
                                   c->vertex(2)->info(), c->vertex(3)->info()};

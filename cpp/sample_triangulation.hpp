@@ -76,7 +76,31 @@ struct CanonicalCell {
   std::array<std::int64_t, 4> info;
   std::array<Vec3, 4> point;
 };
-CanonicalCell canonical_cell(const Delaunay::Cell_handle& c);
+// Inline, with a sorting network of the four (distinct) infos: branch-free compare-exchanges
+// where std::sort's insertion sort mispredicted, in a function every centre goes through.
+inline CanonicalCell canonical_cell(const Delaunay::Cell_handle& c) {
+  std::int64_t info[4];
+  int order[4] = {0, 1, 2, 3};
+  for (int k = 0; k < 4; ++k) info[k] = c->vertex(k)->info();
+  const auto exchange = [&](int a, int b) {  // slot a gets the larger info
+    const bool swap = info[order[a]] < info[order[b]];
+    const int x = order[a], y = order[b];
+    order[a] = swap ? y : x;
+    order[b] = swap ? x : y;
+  };
+  exchange(0, 1);
+  exchange(2, 3);
+  exchange(0, 2);
+  exchange(1, 3);
+  exchange(1, 2);
+  CanonicalCell out;
+  for (int k = 0; k < 4; ++k) {
+    const Point& p = c->vertex(order[k])->point();
+    out.info[k] = info[order[k]];
+    out.point[k] = {p.x(), p.y(), p.z()};
+  }
+  return out;
+}
 
 // The circumcentre of a finite cell from its canonical vertex order; false as `circumcentre`.
 inline bool cell_centre(const CanonicalCell& cell, Vec3& out) {
