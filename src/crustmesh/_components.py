@@ -18,8 +18,8 @@ def vertex_components(n: int, faces: np.ndarray) -> np.ndarray:
     Notes
     -----
     Native (a union-find over the faces, O(K + N)) when built; else SciPy's sparse graph
-    components, with the same labels: on a 1M-sample torus's 2M faces, 0.03 s of CPU against
-    0.22 s.
+    components, with the same labels: on a 1M-sample torus cocone's 2M faces, 0.05-0.11 s of
+    CPU against 0.52-0.66 s (medians of 5 on a loaded machine).
     """
     native = native_module()
     if native is not None:
