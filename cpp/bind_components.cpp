@@ -9,7 +9,6 @@ using namespace crustmesh;
 
 namespace {
 
-using FacesArray = nb::ndarray<const std::int64_t, nb::shape<-1, 3>, nb::c_contig, nb::device::cpu>;
 
 void bind(nb::module_& m) {
   m.def(
@@ -18,18 +17,11 @@ void bind(nb::module_& m) {
         if (n < 0 || n > INT32_MAX) {
           throw std::invalid_argument("n must lie in [0, 2^31); got " + std::to_string(n));
         }
-        const std::int64_t* f = faces.data();
-        for (std::size_t k = 0; k < 3 * faces.shape(0); ++k) {
-          if (f[k] < 0 || f[k] >= n) {
-            throw std::invalid_argument("faces row " + std::to_string(k / 3) + " has index " +
-                                        std::to_string(f[k]) + " outside [0, " +
-                                        std::to_string(n) + ")");
-          }
-        }
+        check_face_indices(faces, n);
         std::vector<std::int32_t> label;
         {
           nb::gil_scoped_release release;
-          label = vertex_components(f, faces.shape(0), static_cast<std::size_t>(n));
+          label = vertex_components(faces.data(), faces.shape(0), static_cast<std::size_t>(n));
         }
         return owned(std::move(label), {static_cast<std::size_t>(n)});
       },

@@ -9,7 +9,6 @@ using namespace crustmesh;
 
 namespace {
 
-using FacesArray = nb::ndarray<const std::int64_t, nb::shape<-1, 3>, nb::c_contig, nb::device::cpu>;
 
 void bind(nb::module_& m) {
   m.def(

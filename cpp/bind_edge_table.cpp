@@ -8,7 +8,6 @@ using namespace crustmesh;
 
 namespace {
 
-using FacesArray = nb::ndarray<const std::int64_t, nb::shape<-1, 3>, nb::c_contig, nb::device::cpu>;
 using HalfArray = nb::ndarray<const std::int64_t, nb::shape<-1>, nb::c_contig, nb::device::cpu>;
 
 // Refuses what the kernels assume: indices in [0, n), three distinct ones per face.

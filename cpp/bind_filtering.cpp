@@ -13,7 +13,6 @@ using namespace crustmesh;
 
 namespace {
 
-using FacesArray = nb::ndarray<const std::int64_t, nb::shape<-1, 3>, nb::c_contig, nb::device::cpu>;
 using VectorArray = nb::ndarray<const double, nb::shape<-1>, nb::c_contig, nb::device::cpu>;
 using MaskArray = nb::ndarray<const std::uint8_t, nb::shape<-1>, nb::c_contig, nb::device::cpu>;
 
@@ -79,14 +78,7 @@ void bind(nb::module_& m) {
         if (normals.shape(0) != n) {
           throw std::invalid_argument("normals must have one row per point");
         }
-        for (std::size_t k = 0; k < 3 * nf; ++k) {
-          const std::int64_t v = faces.data()[k];
-          if (v < 0 || static_cast<std::size_t>(v) >= n) {
-            throw std::invalid_argument("faces row " + std::to_string(k / 3) + " has index " +
-                                        std::to_string(v) + " outside [0, " +
-                                        std::to_string(n) + ")");
-          }
-        }
+        check_face_indices(faces, static_cast<std::int64_t>(n));
         filtering::FaceGeometry out;
         {
           nb::gil_scoped_release release;

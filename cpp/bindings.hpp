@@ -22,8 +22,22 @@ struct RegisterBindings {
 
 using PointsArray =
     nanobind::ndarray<const double, nanobind::shape<-1, 3>, nanobind::c_contig, nanobind::device::cpu>;
+using FacesArray = nanobind::ndarray<const std::int64_t, nanobind::shape<-1, 3>, nanobind::c_contig,
+                                     nanobind::device::cpu>;
 template <std::size_t Cols>
 using IndexArray = nanobind::ndarray<nanobind::numpy, std::int64_t, nanobind::shape<-1, Cols>>;
+
+// Throws std::invalid_argument naming the first face row with an index outside [0, n).
+inline void check_face_indices(const FacesArray& faces, std::int64_t n) {
+  const std::int64_t* f = faces.data();
+  for (std::size_t k = 0; k < 3 * faces.shape(0); ++k) {
+    if (f[k] < 0 || f[k] >= n) {
+      throw std::invalid_argument("faces row " + std::to_string(k / 3) + " has index " +
+                                  std::to_string(f[k]) + " outside [0, " + std::to_string(n) +
+                                  ")");
+    }
+  }
+}
 
 // Moves a vector into a NumPy array of shape (size / Cols, Cols) that owns it.
 template <std::size_t Cols>
