@@ -9,7 +9,6 @@ using namespace crustmesh;
 
 namespace {
 
-
 void bind(nb::module_& m) {
   m.def(
       "vertex_components",
