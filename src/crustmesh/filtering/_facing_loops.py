@@ -28,10 +28,9 @@ from __future__ import annotations
 import logging
 
 import numpy as np
-import scipy.sparse as sp
-from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
+from .._components import vertex_components
 from ..quality import mesh_topology
 from ._delaunay_patches import DelaunayPatches, delaunay_patches
 
@@ -67,10 +66,7 @@ def facing_loop_pairs(points: np.ndarray, faces: np.ndarray,
              if 3 <= len(loop) <= max_edges and loop[0] != loop[-1]]
     if len(loops) < 2:
         return []
-    edges = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
-    graph = sp.coo_matrix((np.ones(len(edges), dtype=np.int8), (edges[:, 0], edges[:, 1])),
-                          shape=(n, n))
-    _, component = connected_components(graph, directed=False)
+    component = vertex_components(n, faces)
     lengths = [np.linalg.norm(points[lp] - points[np.roll(lp, 1)], axis=1) for lp in loops]
     owner = np.concatenate([np.full(len(lp), i) for i, lp in enumerate(loops)])
     corners = np.concatenate(loops)
