@@ -9,7 +9,14 @@ import pytest
 import crustmesh
 from crustmesh import datasets
 from crustmesh._mesh import Mesh
-from crustmesh.methods._closed_fallback import BUBBLE_SIGMAS, drop_bubbles, far_share, judge
+from crustmesh.methods._closed_fallback import (
+    BUBBLE_SIGMAS,
+    UNCOVERED_SHARE,
+    drop_bubbles,
+    far_share,
+    judge,
+    uncovered_share,
+)
 from crustmesh.quality import mesh_topology, point_mesh_distance
 
 OCTAHEDRON = np.array([[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4],
@@ -57,6 +64,32 @@ def test_far_share_is_the_area_no_sample_is_near():
     assert far_share(mesh, on_all) == 0.0
     on_one = w @ corners[0]  # every face has the same area; seven have no sample near
     assert far_share(mesh, on_one) == pytest.approx(7 / 8)
+
+
+def test_uncovered_share_counts_the_samples_no_vertex_is_near():
+    mesh = Mesh(_octahedron([0, 0, 0], 1.0), OCTAHEDRON)
+    near = _octahedron([0, 0, 0], 1.05)  # 0.05 from a vertex
+    far = _octahedron([10, 0, 0], 1.0)
+    samples = np.vstack([near, far[:2]])
+    # reach = 6 sigma + 2 spacings = 0.06 + 0.02
+    assert uncovered_share(mesh, samples, sigma=0.01, spacing=0.01) == pytest.approx(2 / 8)
+    assert uncovered_share(mesh, samples, sigma=0.001, spacing=0.01) == 1.0  # reach 0.026
+    assert uncovered_share(Mesh(np.zeros((0, 3)), np.zeros((0, 3), int)), samples, 1, 1) == 1.0
+
+
+def test_a_power_crust_that_leaves_samples_out_is_refused():
+    """A closed piece near a fifth of the samples (what is left of a power crust fallen into
+    noise bubbles) does not replace the crust, however closed it is."""
+    samples = np.vstack([datasets.sphere(2000, rng=0).points,  # the same density on both
+                         datasets.sphere(8000, radius=2.0, rng=1).points + [5.0, 0.0, 0.0]])
+    power = crustmesh.reconstruct(samples[:2000], "cocone")
+    crust = crustmesh.reconstruct(samples, "cocone")
+    crust.diagnostics = crust.diagnostics.replace(n_boundary_edges=12)
+    replace, why = judge(crust, power, samples, sigma=1e-3)
+    assert not replace and "leaves 80% of the samples" in why, why
+    assert 0.8 > UNCOVERED_SHARE
+    replace, why = judge(crust, power, samples[:2000], sigma=1e-3)
+    assert replace, why
 
 
 def test_a_power_crust_with_more_handles_than_the_crust_is_refused():

@@ -5,8 +5,8 @@ noise near the spacing). The power crust of the samples as they are is closed by
 it is the right answer when the samples bound a solid, and a wrong one on an open scan or a
 scene, where it closes the openings with sheets far from every sample. So it replaces the crust
 only when (a) it is watertight and in one piece once its noise bubbles are gone, (b) at most
-`FAR_SHARE` of its area lies farther than `FAR_SPACINGS` sample spacings from every sample, and
-(c) its genus is no higher than the crust's plus half the crust's boundary loops: a tube torn
+`FAR_SHARE` of its area lies farther than `FAR_SPACINGS` sample spacings from every sample,
+(c) at most `UNCOVERED_SHARE` of the samples lie far from it (`uncovered_share`), and (d) its genus is no higher than the crust's plus half the crust's boundary loops: a tube torn
 across leaves two loops and one handle fewer, and a power crust with more handles than that
 has tunnels through thin parts (a thin disk and a thin box of the sharp-shape bench with noise
 of 0.25-0.5% of the diagonal: genus 11-22 beside a crust of genus 0 with one loop). Measured on
@@ -47,6 +47,16 @@ logger = logging.getLogger("crustmesh")
 FAR_SPACINGS = 5.0
 #: The largest share of the power crust's area that may lie far from the samples.
 FAR_SHARE = 0.01
+#: A sample is left out by the power crust when no vertex of it lies within this many noise
+#: sigmas plus `UNCOVERED_SPACINGS` sample spacings.
+UNCOVERED_SIGMAS = 6.0
+UNCOVERED_SPACINGS = 2.0
+#: The largest share of the samples the power crust may leave out. Measured (without its noise
+#: bubbles): 0 to 0.0036 on the shared spot, fertility and fandisk with noise of 0.25-1% of the
+#: diagonal (two seeds), 0.002-0.027 on armadillo.obj with 0.25-0.5%, 0.068 and 0.21 with 1% (it
+#: loses limbs); 0.88 on two tori 2.3 tube radii apart with noise of 1% (a quarter of the tube
+#: radius), whose power crust fell apart into bubbles beside a piece of 135 vertices.
+UNCOVERED_SHARE = 0.1
 #: A closed piece of the power crust whose bounding box has a diagonal of at most this many noise
 #: sigmas, beside a bigger piece, is a noise bubble (measured: 3-10.5 sigma on armadillo.obj's
 #: vertices with noise of 0.5-1% of the diagonal, beside a main sheet of 57-130 sigma).
@@ -109,6 +119,37 @@ def drop_bubbles(mesh: Mesh, sigma: float) -> tuple[Mesh, int]:
     return out, n_bubbles
 
 
+def uncovered_share(mesh: Mesh, samples: np.ndarray, sigma: float, spacing: float) -> float:
+    """Return the share of `samples` with no vertex of `mesh` near (see `UNCOVERED_SIGMAS`).
+
+    Parameters
+    ----------
+    mesh : Mesh
+    samples : (N, 3) ndarray of float64
+        In the mesh's units.
+    sigma, spacing : float
+        The samples' noise and their median nearest-neighbour distance, in the same units.
+
+    Returns
+    -------
+    float
+        In [0, 1]; 1 for a mesh without vertices.
+    """
+    if not len(mesh.vertices) or not len(samples):
+        return 1.0 if len(samples) else 0.0
+    reach = UNCOVERED_SIGMAS * sigma + UNCOVERED_SPACINGS * spacing
+    near = cKDTree(mesh.vertices).query(samples, distance_upper_bound=reach)[0]
+    return float(np.count_nonzero(np.isinf(near))) / len(samples)
+
+
+def sample_spacing(samples: np.ndarray, tree: cKDTree | None = None) -> float:
+    """The median distance from a sample to its nearest other sample (0 for fewer than 2)."""
+    if len(samples) < 2:
+        return 0.0
+    tree = cKDTree(samples) if tree is None else tree
+    return float(np.median(tree.query(samples, k=2)[0][:, 1]))
+
+
 def far_share(mesh: Mesh, samples: np.ndarray) -> float:
     """Return the share of `mesh`'s area over `FAR_SPACINGS` sample spacings from the samples.
 
@@ -124,7 +165,7 @@ def far_share(mesh: Mesh, samples: np.ndarray) -> float:
         In [0, 1]; 1 for a mesh of zero area.
     """
     tree = cKDTree(samples)
-    spacing = float(np.median(tree.query(samples, k=2)[0][:, 1]))
+    spacing = sample_spacing(samples, tree)
     corners = mesh.vertices[mesh.faces]
     area = 0.5 * np.linalg.norm(np.cross(corners[:, 1] - corners[:, 0],
                                          corners[:, 2] - corners[:, 0]), axis=1)
@@ -173,6 +214,11 @@ def judge(crust: Mesh, power: Mesh, samples: np.ndarray, sigma: float) -> tuple[
         return False, (f"{left}; the power crust puts {share:.0%} of its area over "
                        f"{FAR_SPACINGS:g} spacings from every sample (the samples bound no "
                        "solid): kept the crust")
+    left_out = uncovered_share(closed, samples, sigma, sample_spacing(samples))
+    if left_out > UNCOVERED_SHARE:
+        return False, (f"{left}; the power crust leaves {left_out:.0%} of the samples over "
+                       f"{UNCOVERED_SIGMAS:g} sigma and {UNCOVERED_SPACINGS:g} spacings from "
+                       "it: kept the crust")
     from ..quality import mesh_topology
 
     topology = mesh_topology(closed.faces, closed.n_vertices)
