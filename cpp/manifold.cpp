@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "filtering.hpp"
+#include "parallel.hpp"
 #include "union_find.hpp"
 
 namespace crustmesh {
@@ -173,18 +174,20 @@ std::size_t prune_sharp_edges(const double* points, const Adjacency& adj, std::u
 std::vector<std::uint8_t> outer_walk(const double* points, const Adjacency& adj,
                                      const std::uint8_t* alive, const std::vector<Index>& seeds) {
   std::vector<std::uint8_t> visited(2 * adj.n_faces, 0);
-  std::deque<Index> queue;  // states 2f + side
+  // The states (2f + side) reached from the seeds: a closure, the same in any visiting order.
+  // Depth first, the walk stays near where it is (the faces are numbered spatially); breadth
+  // first, its front is a ring around the whole surface.
+  std::vector<Index> stack;
   for (std::size_t i = 0; i + 1 < seeds.size(); i += 2) {
     const Index state = 2 * seeds[i] + seeds[i + 1];
     if (alive[seeds[i]] && !visited[state]) {
       visited[state] = 1;
-      queue.push_back(state);
+      stack.push_back(state);
     }
   }
-  std::vector<std::pair<double, Index>> around;
-  while (!queue.empty()) {
-    const Index state = queue.front();
-    queue.pop_front();
+  while (!stack.empty()) {
+    const Index state = stack.back();
+    stack.pop_back();
     const Index f = state / 2;
     const int side = static_cast<int>(state % 2);
     const Index* F = adj.faces + 3 * f;
@@ -200,7 +203,7 @@ std::vector<std::uint8_t> outer_walk(const double* points, const Adjacency& adj,
       const Index next_state = 2 * next + next_side;
       if (!visited[next_state]) {
         visited[next_state] = 1;
-        queue.push_back(next_state);
+        stack.push_back(next_state);
       }
     }
   }
@@ -419,21 +422,91 @@ std::size_t greedy_complete(const Adjacency& adj, const Wedges& wedges, std::uin
   return added;
 }
 
+namespace {
+
+// The fans (components of the link) of a vertex's in-mesh faces, with reusable storage.
+struct VertexFans {
+  std::vector<Index> faces;  // the in-mesh faces at the vertex
+  std::vector<Index> nodes;  // their other vertices, sorted, unique
+  UnionFind link{0};         // over `nodes`
+
+  Index node(Index x) const {
+    return static_cast<Index>(std::lower_bound(nodes.begin(), nodes.end(), x) - nodes.begin());
+  }
+  // The number of fans at v (0 without faces); `link` then holds them.
+  std::size_t count(const Adjacency& adj, const std::uint8_t* in_mesh, Index v) {
+    faces.clear();
+    nodes.clear();
+    for (Index i = adj.vf_offset[v]; i < adj.vf_offset[v + 1]; ++i) {
+      const Index g = adj.vf[i];
+      if (!in_mesh[g]) continue;
+      faces.push_back(g);
+      for (int k = 0; k < 3; ++k) {
+        if (adj.faces[3 * g + k] != v) nodes.push_back(adj.faces[3 * g + k]);
+      }
+    }
+    if (faces.size() <= 1) return faces.size();
+    std::sort(nodes.begin(), nodes.end());
+    nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+    link.reset(nodes.size());
+    for (Index g : faces) {
+      Index o[2];
+      int j = 0;
+      for (int k = 0; k < 3; ++k) {
+        if (adj.faces[3 * g + k] != v) o[j++] = adj.faces[3 * g + k];
+      }
+      link.unite(node(o[0]), node(o[1]));
+    }
+    std::size_t n_fans = 0;
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      n_fans += link.find(static_cast<Index>(i)) == static_cast<Index>(i);
+    }
+    return n_fans;
+  }
+  // The fan of each of `faces` (a root of `link`), after count.
+  Index fan_of(const Adjacency& adj, Index v, Index g) {
+    const Index o = adj.faces[3 * g] != v ? adj.faces[3 * g] : adj.faces[3 * g + 1];
+    return link.find(node(o));
+  }
+};
+
+// The in-mesh faces at edge e.
+inline std::size_t in_mesh_faces(const Adjacency& adj, const std::uint8_t* in_mesh, Index e) {
+  std::size_t count = 0;
+  for (Index i = adj.ef_offset[e]; i < adj.ef_offset[e + 1]; ++i) count += in_mesh[adj.ef[i]];
+  return count;
+}
+
+}  // namespace
+
 std::array<std::size_t, 3> cleanup_and_orient(const double* points, const Adjacency& adj,
                                               std::uint8_t* in_mesh, const double* cost,
                                               std::vector<std::uint8_t>& flip,
                                               std::int8_t* state) {
-  const std::size_t nf = adj.n_faces, n_edges = adj.edge_a.size();
+  const std::size_t nf = adj.n_faces, n_edges = adj.edge_a.size(), nv = adj.n_vertices;
+  constexpr std::size_t kChunk = 1u << 13;
   std::array<std::size_t, 3> removed{0, 0, 0};
   flip.assign(nf, 0);
   std::vector<Index> faces;
-  std::vector<Index> nodes;  // the other vertices of the faces at a vertex
-  UnionFind fans(0);         // their link components
+  VertexFans fans;
   std::vector<std::uint8_t> seen(nf, 0);
+  // Steps 1 and 2 remove faces one element at a time, in element order, each decision seeing
+  // the removals before it. Only removals shrink an element's faces, and an element none of
+  // whose faces went since the round's check found at most two faces (an edge) or one fan (a
+  // vertex) has nothing to do, so those checks run first in parallel over all elements, and
+  // the ordered passes visit only the elements they flagged or whose faces changed since.
+  std::vector<std::uint8_t> pending(std::max(n_edges, nv));
+  std::vector<std::uint8_t> touched(nv);
   for (int round = 0;; ++round) {
     std::size_t removed_round = 0;
     // 1. Edges in more than two faces keep their two cheapest.
+    for_each_chunk(n_edges, kChunk, [&](std::size_t, std::size_t begin, std::size_t end) {
+      for (std::size_t e = begin; e < end; ++e) {
+        pending[e] = in_mesh_faces(adj, in_mesh, static_cast<Index>(e)) > 2;
+      }
+    });
     for (std::size_t e = 0; e < n_edges; ++e) {
+      if (!pending[e]) continue;
       faces.clear();
       for (Index i = adj.ef_offset[e]; i < adj.ef_offset[e + 1]; ++i) {
         if (in_mesh[adj.ef[i]]) faces.push_back(adj.ef[i]);
@@ -450,73 +523,55 @@ std::array<std::size_t, 3> cleanup_and_orient(const double* points, const Adjace
       }
     }
     // 2. Vertices whose faces form several fans keep the fan with most faces.
-    for (std::size_t v = 0; v < adj.n_vertices; ++v) {
-      faces.clear();
-      nodes.clear();
-      for (Index i = adj.vf_offset[v]; i < adj.vf_offset[v + 1]; ++i) {
-        const Index g = adj.vf[i];
-        if (!in_mesh[g]) continue;
-        faces.push_back(g);
-        for (int k = 0; k < 3; ++k) {
-          if (adj.faces[3 * g + k] != static_cast<Index>(v)) nodes.push_back(adj.faces[3 * g + k]);
-        }
+    for_each_chunk(nv, kChunk, [&](std::size_t, std::size_t begin, std::size_t end) {
+      VertexFans local;
+      for (std::size_t v = begin; v < end; ++v) {
+        pending[v] = local.count(adj, in_mesh, static_cast<Index>(v)) > 1;
       }
-      if (faces.size() <= 1) continue;
-      std::sort(nodes.begin(), nodes.end());
-      nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
-      const auto id = [&](Index x) {
-        return static_cast<Index>(std::lower_bound(nodes.begin(), nodes.end(), x) - nodes.begin());
-      };
-      fans.reset(nodes.size());
-      for (Index g : faces) {
-        Index o[2];
-        int j = 0;
-        for (int k = 0; k < 3; ++k) {
-          if (adj.faces[3 * g + k] != static_cast<Index>(v)) o[j++] = adj.faces[3 * g + k];
-        }
-        fans.unite(id(o[0]), id(o[1]));
-      }
-      std::size_t n_comp = 0;
-      for (std::size_t i = 0; i < nodes.size(); ++i) n_comp += fans.find(static_cast<Index>(i)) == static_cast<Index>(i);
-      if (n_comp <= 1) continue;
-      std::vector<Index> comp_faces(nodes.size(), 0);
-      std::vector<double> comp_cost(nodes.size(), 0);
-      std::vector<Index> face_comp(faces.size());
-      for (std::size_t i = 0; i < faces.size(); ++i) {
-        const Index g = faces[i];
-        const Index o = adj.faces[3 * g] != static_cast<Index>(v) ? adj.faces[3 * g] : adj.faces[3 * g + 1];
-        face_comp[i] = fans.find(id(o));
+    });
+    std::fill(touched.begin(), touched.end(), 0);
+    for (std::size_t vi = 0; vi < nv; ++vi) {
+      if (!pending[vi] && !touched[vi]) continue;
+      const auto v = static_cast<Index>(vi);
+      const std::size_t n_fans = fans.count(adj, in_mesh, v);
+      if (n_fans <= 1) continue;
+      std::vector<Index> comp_faces(fans.nodes.size(), 0);
+      std::vector<double> comp_cost(fans.nodes.size(), 0);
+      std::vector<Index> face_comp(fans.faces.size());
+      for (std::size_t i = 0; i < fans.faces.size(); ++i) {
+        const Index g = fans.faces[i];
+        face_comp[i] = fans.fan_of(adj, v, g);
         ++comp_faces[face_comp[i]];
         comp_cost[face_comp[i]] += cost[g];
       }
       Index keep = -1;
-      for (std::size_t c = 0; c < nodes.size(); ++c) {
+      for (std::size_t c = 0; c < fans.nodes.size(); ++c) {
         if (comp_faces[c] == 0) continue;
         if (keep < 0 || comp_faces[c] > comp_faces[keep] ||
             (comp_faces[c] == comp_faces[keep] && comp_cost[c] < comp_cost[keep])) {
           keep = static_cast<Index>(c);
         }
       }
-      for (std::size_t i = 0; i < faces.size(); ++i) {
-        if (face_comp[i] != keep) {
-          in_mesh[faces[i]] = 0;
-          state[faces[i]] = kVertex;
-          ++removed[1];
-          ++removed_round;
-        }
+      for (std::size_t i = 0; i < fans.faces.size(); ++i) {
+        if (face_comp[i] == keep) continue;
+        const Index g = fans.faces[i];
+        in_mesh[g] = 0;
+        state[g] = kVertex;
+        for (int k = 0; k < 3; ++k) touched[adj.faces[3 * g + k]] = 1;
+        ++removed[1];
+        ++removed_round;
       }
     }
     // 3. Orientation by breadth-first search over the (now manifold) edges.
     std::fill(seen.begin(), seen.end(), 0);
-    std::deque<Index> queue;
+    std::vector<Index> queue;  // first in, first out from `head`
     for (std::size_t root = 0; root < nf; ++root) {
       if (!in_mesh[root] || seen[root]) continue;
       seen[root] = 1;
       flip[root] = 0;
-      queue.push_back(static_cast<Index>(root));
-      while (!queue.empty()) {
-        const Index f = queue.front();
-        queue.pop_front();
+      queue.assign(1, static_cast<Index>(root));
+      for (std::size_t head = 0; head < queue.size(); ++head) {
+        const Index f = queue[head];
         if (!in_mesh[f]) continue;
         for (int k = 0; k < 3; ++k) {
           Index x = adj.faces[3 * f + k], y = adj.faces[3 * f + (k + 1) % 3];
