@@ -45,6 +45,8 @@ void bind(nb::module_& m) {
         out["count"] = owned(std::move(table.count), {n_edges});
         out["first_half"] = owned(std::move(table.first_half), {n_edges});
         out["twin"] = owned(std::move(table.twin), {n_half});
+        out["n_misoriented"] = table.n_misoriented;
+        out["n_duplicate_faces"] = table.n_duplicate_faces;
         return out;
       },
       nb::arg("faces"), nb::arg("n"),
@@ -52,7 +54,9 @@ void bind(nb::module_& m) {
       "faces[f, j] -> faces[f, (j + 1) % 3]. Returns a dict: 'edges' (E, 2) with lo < hi in\n"
       "lexicographic order, 'edge_of_half' (3K,), 'count' (E,) half-edges per edge,\n"
       "'first_half' (E,) the smallest half-edge of each edge, 'twin' (3K,) the other half of\n"
-      "an edge in exactly two faces, else -1.");
+      "an edge in exactly two faces, else -1, 'n_misoriented' the edges in two faces that\n"
+      "both traverse in the same direction, 'n_duplicate_faces' the faces whose vertex set\n"
+      "repeats an earlier face's.");
   m.def(
       "oriented_fans",
       [](const FacesArray& faces, const HalfArray& twin, std::int64_t n) {

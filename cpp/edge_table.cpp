@@ -17,13 +17,39 @@ inline std::int64_t head_of(const std::int64_t* faces, std::int64_t h) {
   return faces[3 * (h / 3) + (h % 3 + 1) % 3];
 }
 
+// Faces whose vertex set repeats an earlier face's. A copy of a face shares its three edges, so a
+// face whose edges are each in two faces repeats another iff its three twins lie in one face, a
+// face with an edge in one face repeats none, and the rest (next to a non-manifold edge) are
+// keyed by their smallest edge and the vertex opposite it, and sorted.
+std::int64_t count_duplicate_faces(const std::int64_t* faces, std::size_t n_faces,
+                                   const EdgeTable& table) {
+  std::int64_t n_duplicate = 0;
+  std::vector<std::pair<std::int64_t, std::int64_t>> keyed;
+  for (std::int64_t f = 0; f < static_cast<std::int64_t>(n_faces); ++f) {
+    const std::int64_t* t = &table.twin[3 * f];
+    const std::int64_t* e = &table.edge_of_half[3 * f];
+    if (t[0] >= 0 && t[1] >= 0 && t[2] >= 0) {
+      const std::int64_t g = t[0] / 3;
+      n_duplicate += g > f && t[1] / 3 == g && t[2] / 3 == g;
+    } else if (table.count[e[0]] > 2 || table.count[e[1]] > 2 || table.count[e[2]] > 2) {
+      if (table.count[e[0]] == 1 || table.count[e[1]] == 1 || table.count[e[2]] == 1) continue;
+      const int j = e[0] < e[1] ? (e[0] < e[2] ? 0 : 2) : (e[1] < e[2] ? 1 : 2);
+      keyed.emplace_back(e[j], faces[3 * f + (j + 2) % 3]);
+    }
+  }
+  std::sort(keyed.begin(), keyed.end());
+  for (std::size_t i = 1; i < keyed.size(); ++i) n_duplicate += keyed[i] == keyed[i - 1];
+  return n_duplicate;
+}
+
 }  // namespace
 
 EdgeTable edge_table(const std::int64_t* faces, std::size_t n_faces, std::size_t n) {
   const std::int64_t n_half = static_cast<std::int64_t>(3 * n_faces);
   // Bucket the half-edges by their smaller endpoint (a counting sort, each entry carrying the
   // larger endpoint so that no face is read out of order again), then sort each bucket by
-  // (larger endpoint, half-edge): the edges come out in the order of the key lo * n + hi.
+  // (larger endpoint, half-edge): the edges come out in the order of the key lo * n + hi. An
+  // entry holds 2 h + 1 for a half-edge h that runs lo -> hi, 2 h for hi -> lo.
   std::vector<std::int64_t> start(n + 1, 0);
   for (std::int64_t h = 0; h < n_half; ++h) {
     ++start[std::min(tail_of(faces, h), head_of(faces, h)) + 1];
@@ -34,7 +60,7 @@ EdgeTable edge_table(const std::int64_t* faces, std::size_t n_faces, std::size_t
     std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
     for (std::int64_t h = 0; h < n_half; ++h) {
       const std::int64_t a = tail_of(faces, h), b = head_of(faces, h);
-      bucket[fill[std::min(a, b)]++] = {std::max(a, b), h};
+      bucket[fill[std::min(a, b)]++] = {std::max(a, b), 2 * h + (a < b)};
     }
   }
   EdgeTable table;
@@ -48,7 +74,8 @@ EdgeTable edge_table(const std::int64_t* faces, std::size_t n_faces, std::size_t
     const auto begin = bucket.begin() + start[v], end = bucket.begin() + start[v + 1];
     std::sort(begin, end);
     for (auto it = begin; it != end; ++it) {
-      const auto [hi, h] = *it;
+      const auto [hi, code] = *it;
+      const std::int64_t h = code >> 1;
       if (it == begin || (it - 1)->first != hi) {
         table.edges.push_back(static_cast<std::int64_t>(v));
         table.edges.push_back(hi);
@@ -60,12 +87,15 @@ EdgeTable edge_table(const std::int64_t* faces, std::size_t n_faces, std::size_t
       ++table.count[e];
       // The second half of an edge follows its first in the sorted bucket.
       if (table.count[e] == 2 && (it + 1 == end || (it + 1)->first != hi)) {
-        table.twin[h] = (it - 1)->second;
-        table.twin[(it - 1)->second] = h;
+        const std::int64_t other_code = (it - 1)->second;
+        table.twin[h] = other_code >> 1;
+        table.twin[other_code >> 1] = h;
+        table.n_misoriented += (code & 1) == (other_code & 1);
       }
     }
     poller.tick();
   }
+  table.n_duplicate_faces = count_duplicate_faces(faces, n_faces, table);
   return table;
 }
 

@@ -14,6 +14,8 @@ struct EdgeTable {
   std::vector<std::int64_t> count;         // (E,) half-edges on the edge
   std::vector<std::int64_t> first_half;    // (E,) its smallest half-edge
   std::vector<std::int64_t> twin;          // (3K,) the other half-edge of a 2-face edge, else -1
+  std::int64_t n_misoriented = 0;      // 2-face edges whose two faces traverse them the same way
+  std::int64_t n_duplicate_faces = 0;  // faces whose vertex set repeats an earlier face's
 };
 
 // `faces` holds K rows of 3 distinct indices in [0, n) (the caller checks).

@@ -40,6 +40,24 @@ def test_native_and_numpy_edge_tables_agree(native, monkeypatch, case):
     assert np.array_equal(fast.nonmanifold_vertices, slow.nonmanifold_vertices)
 
 
+@pytest.mark.parametrize(
+    "faces, n_duplicate",
+    [
+        ([[0, 1, 2], [2, 1, 0], [1, 2, 3]], 1),  # a reversed copy, next to a boundary
+        ([[0, 1, 2], [0, 1, 3], [1, 0, 4], [0, 1, 2], [2, 1, 0]], 2),  # on a non-manifold edge
+        ([[0, 1, 2], [1, 0, 2], [0, 2, 3], [2, 0, 3]], 2),  # closed pairs, all edges in two faces
+    ],
+)
+def test_native_edge_table_counts_like_numpy(native, faces, n_duplicate):
+    from crustmesh.quality._topology import _edge_table
+
+    faces = np.array(faces, np.int64)
+    table = native.edge_table(faces, 5)
+    *_, n_misoriented, n_duplicate_numpy = _edge_table(faces, 5)
+    assert table["n_duplicate_faces"] == n_duplicate_numpy == n_duplicate
+    assert table["n_misoriented"] == n_misoriented
+
+
 def test_native_edge_table_refuses_bad_faces(native):
     with pytest.raises(ValueError, match=r"faces\[0, 2\] = 5 is outside \[0, 5\)"):
         native.edge_table(np.array([[0, 1, 5]], np.int64), 5)

@@ -286,6 +286,10 @@ def _edge_table(good: np.ndarray, n: int) -> tuple[np.ndarray, ...]:
         One half-edge of each edge.
     twin : (3K,) ndarray of int64
         The other half of an edge in exactly two faces, else -1.
+    n_misoriented : int
+        Edges in exactly two faces that both traverse in the same direction.
+    n_duplicate : int
+        Faces whose vertex set repeats an earlier face (each extra copy counts once).
     """
     tail = good.reshape(-1)
     head = good[:, [1, 2, 0]].reshape(-1)
@@ -319,7 +323,26 @@ def _edge_table(good: np.ndarray, n: int) -> tuple[np.ndarray, ...]:
     pair = starts[count[eid[order[starts]]] == 2]
     twin[order[pair]] = order[pair + 1]
     twin[order[pair + 1]] = order[pair]
-    return eid, edges, count, first_half, twin
+    n_forward = np.bincount(eid[_forward(good)], minlength=n_edges)
+    n_misoriented = int(np.count_nonzero(n_forward[count == 2] != 1))
+    # Duplicate faces: the same vertex set. A face's key is the smallest (edge id, opposite
+    # vertex) pair over its three edges, which does not depend on the order of its indices.
+    if len(good) and n_edges * n < 2**62:
+        e3 = eid.reshape(-1, 3)
+        opposite = good[:, [2, 0, 1]]
+        fkey = np.sort(np.min(e3 * n + opposite, axis=1))
+        n_duplicate = int(np.count_nonzero(fkey[1:] == fkey[:-1]))
+    elif len(good):
+        srt = np.sort(good, axis=1)
+        n_duplicate = int(len(good) - len(np.unique(srt, axis=0)))
+    else:
+        n_duplicate = 0
+    return eid, edges, count, first_half, twin, n_misoriented, n_duplicate
+
+
+def _forward(good: np.ndarray) -> np.ndarray:
+    """Return (3K,) bool: half-edge h = 3 f + j runs from the smaller to the larger index."""
+    return good.reshape(-1) < good[:, [1, 2, 0]].reshape(-1)
 
 
 def _fans_oriented(
@@ -436,7 +459,9 @@ def mesh_topology(faces: ArrayLike, n_vertices: int) -> Topology:
     Notes
     -----
     The edges come from the native edge table (a counting sort of the 3K half-edges by their
-    smaller end) or, without the native module, from one NumPy sort; then a walk around every
+    smaller end, which also counts the misoriented edges and the duplicate faces: a face whose
+    edges are each in two faces repeats another iff its three twins lie in one face) or, without
+    the native module, from one NumPy sort; then a walk around every
     vertex (native, or all vertices at once in NumPy; when the faces are not consistently
     oriented or an edge is non-manifold, the connected components of the vertex links), and
     the connected components of the vertices (`vertex_components`: a native union-find, or
@@ -478,42 +503,29 @@ def mesh_topology(faces: ArrayLike, n_vertices: int) -> Topology:
         table = native.edge_table(good, n)
         eid, edges, count, first_half, twin = (np.asarray(table[name]) for name in (
             "edge_of_half", "edges", "count", "first_half", "twin"))
+        n_misoriented, n_duplicate = table["n_misoriented"], table["n_duplicate_faces"]
         del table
     else:
-        eid, edges, count, first_half, twin = _edge_table(good, n)
+        eid, edges, count, first_half, twin, n_misoriented, n_duplicate = _edge_table(good, n)
     n_edges = len(edges)
-    # Half-edge h = 3 f + j runs good[f, j] -> good[f, (j + 1) % 3].
-    forward = good.reshape(-1) < good[:, [1, 2, 0]].reshape(-1)
-    n_forward = np.bincount(eid[forward], minlength=n_edges)
 
     boundary = count == 1
     nonmanifold_edge = count > 2
-    n_boundary_edges = int(boundary.sum())
-    n_nonmanifold_edges = int(nonmanifold_edge.sum())
-    interior = count == 2
-    is_oriented = bool(np.all(n_forward[interior] == 1))
-
-    # Duplicate faces: the same vertex set. A face's key is the smallest (edge id, opposite
-    # vertex) pair over its three edges, which does not depend on the order of its indices.
-    if k and n_edges * n < 2**62:
-        e3 = eid.reshape(-1, 3)
-        opposite = good[:, [2, 0, 1]]
-        fkey = np.sort(np.min(e3 * n + opposite, axis=1))
-        n_duplicate = int(np.count_nonzero(fkey[1:] == fkey[:-1]))
-    elif k:
-        srt = np.sort(good, axis=1)
-        n_duplicate = int(k - len(np.unique(srt, axis=0)))
-    else:
-        n_duplicate = 0
+    n_boundary_edges = int(np.count_nonzero(boundary))
+    n_nonmanifold_edges = int(np.count_nonzero(nonmanifold_edge))
+    is_oriented = n_misoriented == 0
 
     # Fans around the vertices, and for each boundary edge end the fan it closes.
     b_edges = np.flatnonzero(boundary)
     b_half = first_half[b_edges]
-    b_dir = forward[b_half]
+    # Half-edge h = 3 f + j runs good[f, j] -> good[f, (j + 1) % 3].
+    b_dir = good.reshape(-1)[b_half] < good.reshape(-1)[b_half - b_half % 3 + (b_half + 1) % 3]
     fans = None
     if n_nonmanifold_edges == 0 and is_oriented:
         fans = _fans_oriented(good, twin, edges, b_edges, n)
+    forward = None
     if fans is None:
+        forward = _forward(good)
         fans = _fans_general(edges, eid, forward, b_edges)
     fans_per_vertex, end_fan = fans
     bad_vertex = fans_per_vertex > 1
@@ -521,20 +533,20 @@ def mesh_topology(faces: ArrayLike, n_vertices: int) -> Topology:
         bad_vertex[edges[nonmanifold_edge].reshape(-1)] = True
     nonmanifold_vertices = np.flatnonzero(bad_vertex).astype(np.int64)
 
-    # Components by vertex connectivity (every face, degenerate ones included).
+    # Components by vertex connectivity (every face, degenerate ones included); the labels are
+    # 0, 1, ..., and each unused vertex is a component of its own.
     vlabel = vertex_components(n, tri)
-    present = np.bincount(vlabel[used], minlength=n) > 0 if n_used else np.zeros(0, bool)
-    n_components = int(present.sum())
-    relabel = np.cumsum(present) - 1
-    comp_of_vertex = np.full(n, -1, np.int64)
-    comp_of_vertex[used] = relabel[vlabel[used]]
+    n_components = int(vlabel.max()) + 1 - (n - n_used) if n else 0
 
     # Boundary loops.
     loops = _boundary_loops(edges, b_edges, b_dir, end_fan)
 
-    used_good = np.zeros(n, bool)
-    used_good[good.reshape(-1)] = True
-    chi = int(used_good.sum()) - n_edges + k
+    if n_degenerate:
+        used_good = np.zeros(n, bool)
+        used_good[good.reshape(-1)] = True
+        chi = int(used_good.sum()) - n_edges + k
+    else:
+        chi = n_used - n_edges + k
 
     is_manifold = (
         n_nonmanifold_edges == 0
@@ -545,8 +557,16 @@ def mesh_topology(faces: ArrayLike, n_vertices: int) -> Topology:
     is_orientable: bool | None = None
     genus: int | None = None
     if is_manifold:
+        if not is_oriented and forward is None:
+            forward = _forward(good)
         is_orientable = is_oriented or _orientable(eid, forward, count, k)
-        if is_orientable and n_components:
+        if is_orientable and n_components == 1:
+            genus = (2 - chi - len(loops)) // 2
+        elif is_orientable and n_components:
+            present = np.bincount(vlabel[used], minlength=n) > 0
+            relabel = np.cumsum(present) - 1
+            comp_of_vertex = np.full(n, -1, np.int64)
+            comp_of_vertex[used] = relabel[vlabel[used]]
             v_c = np.bincount(comp_of_vertex[used], minlength=n_components)
             e_c = np.bincount(comp_of_vertex[edges[:, 0]], minlength=n_components)
             f_c = np.bincount(comp_of_vertex[good[:, 0]], minlength=n_components)
