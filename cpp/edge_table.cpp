@@ -103,61 +103,75 @@ std::vector<std::int64_t> oriented_fans(const std::int64_t* faces, std::size_t n
                                         const std::int64_t* twin, std::size_t n) {
   const std::int64_t n_half = static_cast<std::int64_t>(3 * n_faces);
   // Corner c sits at faces[c] and owns the outgoing half-edge c; rotating about its vertex it
-  // moves to the corner of the face across that half-edge, at the same vertex.
-  auto rotate = [&](std::int64_t c) {
-    const std::int64_t t = twin[c];
-    return t < 0 ? c : 3 * (t / 3) + (t % 3 + 1) % 3;
-  };
-  std::vector<std::int64_t> corners(n, 0), first(n, -1);
-  for (std::int64_t c = 0; c < n_half; ++c) {
-    const std::int64_t v = faces[c];
-    ++corners[v];
-    const std::int64_t incoming = 3 * (c / 3) + (c % 3 + 2) % 3;
-    if (first[v] < 0 || twin[incoming] < 0) first[v] = c;  // a fan's start if it has one
-  }
-  // Each walk chases twin[] through memory, one miss a step: kLanes walks (of as many
-  // vertices) advance in turn, so that their misses overlap instead of following each other.
+  // moves to the corner of the face across that half-edge, at the same vertex, and back across
+  // its incoming half-edge. A walk from a corner goes forward until it closes or meets the
+  // boundary, then backward from its first corner: it visits that corner's whole fan. The
+  // corners are taken in order and an unvisited one starts a walk unless its vertex has had one;
+  // such a corner left unvisited once every walk is over lies in a second fan of its vertex.
+  std::vector<bool> visited(n_half, false), walked(n, false);
+  std::vector<std::int64_t> second;  // corners of vertices with a walk, unvisited when met
+  // Each walk chases twin[] through memory, one miss a step: kLanes walks advance in turn, so
+  // that their misses overlap instead of following each other.
   constexpr int kLanes = 16;
   struct Walk {
-    std::int64_t v, c, visited;
+    std::int64_t first, c;
+    bool backward;
   };
   Walk lane[kLanes];
   int n_active = 0;
-  std::size_t next_vertex = 0;
+  std::int64_t next_corner = 0;
+  std::vector<std::int64_t> fans(n, 0);
   const auto start_walks = [&] {
-    while (n_active < kLanes && next_vertex < n) {
-      const std::size_t v = next_vertex++;
-      if (corners[v] == 0) continue;
-      lane[n_active++] = {static_cast<std::int64_t>(v), first[v], 1};
-      __builtin_prefetch(&twin[first[v]]);
+    for (; n_active < kLanes && next_corner < n_half; ++next_corner) {
+      const std::int64_t c = next_corner, v = faces[c];
+      if (visited[c]) continue;
+      if (walked[v]) {
+        second.push_back(c);
+        continue;
+      }
+      walked[v] = true;
+      fans[v] = 1;
+      visited[c] = true;
+      lane[n_active++] = {c, c, false};
+      __builtin_prefetch(&twin[c]);
     }
   };
-  std::vector<std::int64_t> fans(n, 0);
   InterruptPoller poller;
   start_walks();
   while (n_active > 0) {
     for (int i = 0; i < n_active;) {
       Walk& w = lane[i];
-      // At most corners[v] steps: a walk that does not return to its start ends at a boundary.
-      bool done = w.visited > corners[w.v];
-      if (!done) {
-        const std::int64_t next = rotate(w.c);
-        done = next == first[w.v] || next == w.c;
-        if (!done) {
-          w.c = next;
-          ++w.visited;
-          __builtin_prefetch(&twin[next]);
+      // Forward across the outgoing half-edge, backward across the incoming one; every step
+      // visits a new corner, so a walk ends even on inconsistent twins.
+      std::int64_t next = -1;
+      if (!w.backward) {
+        const std::int64_t t = twin[w.c];
+        if (t >= 0) {
+          next = 3 * (t / 3) + (t % 3 + 1) % 3;
+          if (visited[next]) next = -2;  // the fan closed
+        } else {
+          w.backward = true;  // the boundary: walk back from the first corner
+          w.c = w.first;
         }
       }
-      if (done) {
-        fans[w.v] = w.visited == corners[w.v] ? 1 : 2;
+      if (w.backward) {
+        const std::int64_t t = twin[3 * (w.c / 3) + (w.c % 3 + 2) % 3];
+        next = t >= 0 && !visited[t] ? t : -2;
+      }
+      if (next >= 0) {
+        visited[next] = true;
+        w.c = next;
+        __builtin_prefetch(w.backward ? &twin[3 * (next / 3) + (next % 3 + 2) % 3] : &twin[next]);
+        ++i;
+      } else {
         lane[i] = lane[--n_active];
         poller.tick();
-      } else {
-        ++i;
       }
     }
     start_walks();
+  }
+  for (const std::int64_t c : second) {
+    if (!visited[c]) fans[faces[c]] = 2;
   }
   return fans;
 }
