@@ -6,10 +6,11 @@ it is the right answer when the samples bound a solid, and a wrong one on an ope
 scene, where it closes the openings with sheets far from every sample. So it replaces the crust
 only when (a) it is watertight and in one piece once its noise bubbles are gone, (b) at most
 `FAR_SHARE` of its area lies farther than `FAR_SPACINGS` sample spacings from every sample,
-(c) at most `UNCOVERED_SHARE` of the samples lie far from it (`uncovered_share`), and (d) its genus is no higher than the crust's plus half the crust's boundary loops: a tube torn
-across leaves two loops and one handle fewer, and a power crust with more handles than that
-has tunnels through thin parts (a thin disk and a thin box of the sharp-shape bench with noise
-of 0.25-0.5% of the diagonal: genus 11-22 beside a crust of genus 0 with one loop). Measured on
+(c) at most `UNCOVERED_SHARE` of the samples lie far from it (`uncovered_share`), and (d) its
+genus is no higher than the crust's plus half the crust's boundary loops: a tube torn across
+leaves two loops and one handle fewer, and a power crust with more handles than that has tunnels
+through thin parts (a thin disk and a thin box of the sharp-shape bench with noise of 0.25-0.5%
+of the diagonal: genus 11-22 beside a crust of genus 0 with one loop). Measured on
 fertility.off's vertices with noise of 0.25% (seed 3): the crust genus 3 with two loops, the
 power crust genus 4, the truth's.
 
@@ -53,10 +54,11 @@ UNCOVERED_SIGMAS = 6.0
 UNCOVERED_SPACINGS = 2.0
 #: The largest share of the samples the power crust may leave out. Measured (without its noise
 #: bubbles): 0 to 0.0036 on the shared spot, fertility and fandisk with noise of 0.25-1% of the
-#: diagonal (two seeds), 0.002-0.027 on armadillo.obj with 0.25-0.5%, 0.068 and 0.21 with 1% (it
-#: loses limbs); 0.88 on two tori 2.3 tube radii apart with noise of 1% (a quarter of the tube
-#: radius), whose power crust fell apart into bubbles beside a piece of 135 vertices.
-UNCOVERED_SHARE = 0.1
+#: diagonal (two seeds), 0.002-0.027 on armadillo.obj with 0.25-0.5%, 0.068 and 0.21 with 1%
+#: (thinner limbs, but closed with the true genus 0 where the crust stays open); 0.88 on two
+#: tori 2.3 tube radii apart with noise of 1% (a quarter of the tube radius), whose power crust
+#: fell apart into bubbles beside a piece of 135 vertices.
+UNCOVERED_SHARE = 1 / 3
 #: A closed piece of the power crust whose bounding box has a diagonal of at most this many noise
 #: sigmas, beside a bigger piece, is a noise bubble (measured: 3-10.5 sigma on armadillo.obj's
 #: vertices with noise of 0.5-1% of the diagonal, beside a main sheet of 57-130 sigma).
@@ -143,7 +145,7 @@ def uncovered_share(mesh: Mesh, samples: np.ndarray, sigma: float, spacing: floa
 
 
 def sample_spacing(samples: np.ndarray, tree: cKDTree | None = None) -> float:
-    """The median distance from a sample to its nearest other sample (0 for fewer than 2)."""
+    """Return the median distance from a sample to its nearest other (0 for fewer than 2)."""
     if len(samples) < 2:
         return 0.0
     tree = cKDTree(samples) if tree is None else tree
