@@ -347,13 +347,16 @@ def _close_loop(mesh: _Mesh, region: _Tetrahedra, loops, loop_of, done, i,
         touched = [int(j) for j in touched if j >= 0 and not done[j]]
         for j in touched:
             allowed[loops[j]] = True
-        while True:  # samples in no face next to the region join it
+        # Samples in no face next to the region join it, until none is left or the region
+        # outgrows the loop (it only grows, so stopping there decides the same).
+        most = _GROWTH * len(loop) + _GROWTH_MIN
+        while np.count_nonzero(allowed) <= most:
             near = np.unique(region.tets[region.star(np.flatnonzero(allowed))])
             near = near[~mesh.used[near] & ~allowed[near]]
             if not len(near):
                 break
             allowed[near] = True
-        if np.count_nonzero(allowed) > _GROWTH * len(loop) + _GROWTH_MIN:
+        if np.count_nonzero(allowed) > most:
             break  # the peel spreads: this loop is not a hole the triangulation can close
         patch = region.cut(mesh, kept, allowed, scale)
         stray = np.unique(patch[~allowed[patch]]) if len(patch) else patch.ravel()
