@@ -40,6 +40,7 @@ from scipy.spatial import cKDTree
 from .._components import vertex_components
 from .._diagnostics import topology_fields
 from .._mesh import Mesh
+from ._power_crust_cleanup import sample_spacing
 
 logger = logging.getLogger("crustmesh")
 
@@ -144,15 +145,7 @@ def uncovered_share(mesh: Mesh, samples: np.ndarray, sigma: float, spacing: floa
     return float(np.count_nonzero(np.isinf(near))) / len(samples)
 
 
-def sample_spacing(samples: np.ndarray, tree: cKDTree | None = None) -> float:
-    """Return the median distance from a sample to its nearest other (0 for fewer than 2)."""
-    if len(samples) < 2:
-        return 0.0
-    tree = cKDTree(samples) if tree is None else tree
-    return float(np.median(tree.query(samples, k=2)[0][:, 1]))
-
-
-def far_share(mesh: Mesh, samples: np.ndarray) -> float:
+def far_share(mesh: Mesh, samples: np.ndarray, spacing: float | None = None) -> float:
     """Return the share of `mesh`'s area over `FAR_SPACINGS` sample spacings from the samples.
 
     Parameters
@@ -160,14 +153,16 @@ def far_share(mesh: Mesh, samples: np.ndarray) -> float:
     mesh : Mesh
     samples : (N, 3) ndarray of float64
         In the mesh's units.
+    spacing : float, optional
+        The samples' `sample_spacing`, when the caller has it.
 
     Returns
     -------
     float
         In [0, 1]; 1 for a mesh of zero area.
     """
+    spacing = sample_spacing(samples) if spacing is None else spacing
     tree = cKDTree(samples)
-    spacing = sample_spacing(samples, tree)
     corners = mesh.vertices[mesh.faces]
     area = 0.5 * np.linalg.norm(np.cross(corners[:, 1] - corners[:, 0],
                                          corners[:, 2] - corners[:, 0]), axis=1)
@@ -211,12 +206,13 @@ def judge(crust: Mesh, power: Mesh, samples: np.ndarray, sigma: float) -> tuple[
     closed, n_bubbles = drop_bubbles(power, sigma)
     if not len(closed.faces):
         return False, f"{left}; the power crust is empty: kept the crust"
-    share = far_share(closed, samples)
+    spacing = sample_spacing(samples)
+    share = far_share(closed, samples, spacing)
     if share > FAR_SHARE:
         return False, (f"{left}; the power crust puts {share:.0%} of its area over "
                        f"{FAR_SPACINGS:g} spacings from every sample (the samples bound no "
                        "solid): kept the crust")
-    left_out = uncovered_share(closed, samples, sigma, sample_spacing(samples))
+    left_out = uncovered_share(closed, samples, sigma, spacing)
     if left_out > UNCOVERED_SHARE:
         return False, (f"{left}; the power crust leaves {left_out:.0%} of the samples over "
                        f"{UNCOVERED_SIGMAS:g} sigma and {UNCOVERED_SPACINGS:g} spacings from "
