@@ -89,12 +89,14 @@ void bind(nb::module_& m) {
         result["flat"] = owned(std::move(out.flat), {nf});
         result["alive"] = owned(std::move(out.alive), {nf});
         result["cost"] = owned(std::move(out.cost), {nf});
+        result["span"] = owned(std::move(out.span), {nf});
         return result;
       },
       nb::arg("points"), nb::arg("faces"), nb::arg("normals"), nb::arg("cos_limit"),
       nb::arg("all_vertices"),
       "The filter's per-face steps: flat (F,) uint8 (repeated vertex or no area), alive (F,)\n"
-      "uint8 (normal test), cost (F,) float64 (circumradius over spacing plus alignment).");
+      "uint8 (normal test), cost (F,) float64 (circumradius over spacing plus alignment), span\n"
+      "(F,) float64 (longest edge over its vertices' largest local spacing).");
 
   m.def(
       "fill_holes",

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -6,6 +7,26 @@
 
 namespace crustmesh {
 namespace filtering {
+namespace {
+
+// Inserts length into the ascending three shortest distinct lengths seen (the same edge comes
+// from each face on it, with bit-identical lengths).
+void insert_distinct(std::array<double, 3>& shortest, double length) {
+  if (length >= shortest[2] || length == shortest[0] || length == shortest[1]) return;
+  shortest[2] = length;
+  if (shortest[2] < shortest[1]) std::swap(shortest[1], shortest[2]);
+  if (shortest[1] < shortest[0]) std::swap(shortest[0], shortest[1]);
+}
+
+// The third shortest distinct edge, or the longest one when the vertex has fewer.
+double third_shortest(const std::array<double, 3>& shortest) {
+  for (int k = 2; k > 0; --k) {
+    if (std::isfinite(shortest[k])) return shortest[k];
+  }
+  return shortest[0];
+}
+
+}  // namespace
 
 FaceGeometry face_geometry(const double* points, std::size_t n_vertices, const Index* faces,
                            std::size_t n_faces, const double* normals, double cos_limit,
@@ -14,8 +35,11 @@ FaceGeometry face_geometry(const double* points, std::size_t n_vertices, const I
   out.flat.assign(n_faces, 0);
   out.alive.assign(n_faces, 0);
   out.cost.assign(n_faces, 0.0);
-  std::vector<double> spacing(n_vertices, std::numeric_limits<double>::infinity());
-  std::vector<double> radius(n_faces, 0.0), cos_min(n_faces, 1.0);
+  out.span.assign(n_faces, 0.0);
+  // The three shortest distinct edges of non-flat faces at each vertex, ascending.
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  std::vector<std::array<double, 3>> shortest(n_vertices, {kNone, kNone, kNone});
+  std::vector<double> radius(n_faces, 0.0), cos_min(n_faces, 1.0), longest_edge(n_faces, 0.0);
   for (std::size_t f = 0; f < n_faces; ++f) {
     const Index* v = faces + 3 * f;
     if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2]) {
@@ -51,19 +75,21 @@ FaceGeometry face_geometry(const double* points, std::size_t n_vertices, const I
     const double tested = std::isnan(hi) ? 1.0 : (all_vertices ? cos_min[f] : hi);
     out.alive[f] = tested >= cos_limit - 1e-12;
     radius[f] = lab * lbc * lca / (2.0 * double_area);
+    longest_edge[f] = longest;
     const double length[3] = {lab, lbc, lca};
     for (int k = 0; k < 3; ++k) {
-      double& s0 = spacing[v[k]];
-      double& s1 = spacing[v[(k + 1) % 3]];
-      s0 = std::min(s0, length[k]);
-      s1 = std::min(s1, length[k]);
+      insert_distinct(shortest[v[k]], length[k]);
+      insert_distinct(shortest[v[(k + 1) % 3]], length[k]);
     }
   }
   for (std::size_t f = 0; f < n_faces; ++f) {
     if (out.flat[f]) continue;
     const Index* v = faces + 3 * f;
-    const double h = (spacing[v[0]] + spacing[v[1]] + spacing[v[2]]) / 3.0;
+    const double h = (shortest[v[0]][0] + shortest[v[1]][0] + shortest[v[2]][0]) / 3.0;
     out.cost[f] = radius[f] / h + 2.0 * (1.0 - cos_min[f]);
+    out.span[f] = longest_edge[f] / std::max({third_shortest(shortest[v[0]]),
+                                              third_shortest(shortest[v[1]]),
+                                              third_shortest(shortest[v[2]])});
   }
   return out;
 }

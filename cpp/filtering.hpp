@@ -63,10 +63,12 @@ Adjacency build_adjacency(const Index* faces, std::size_t n_faces, std::size_t n
 // the largest (all_vertices: smallest) |cos| between its normal and its vertices' pole vectors
 // reaches cos_limit (a vertex with a NaN pole vector does not count; none left counts as 1);
 // cost[f] = R / h + 2 (1 - min |cos|), R the circumradius and h the mean over its vertices of
-// the shortest edge of a non-flat face there. Flat faces have alive 0 and cost 0.
+// the shortest edge of a non-flat face there; span[f] = the longest edge of f over the largest
+// spacing of its vertices, a vertex's spacing being its third shortest distinct edge of a
+// non-flat face (its longest when it has fewer). Flat faces have alive 0, cost 0 and span 0.
 struct FaceGeometry {
   std::vector<std::uint8_t> flat, alive;  // (n_faces)
-  std::vector<double> cost;               // (n_faces)
+  std::vector<double> cost, span;         // (n_faces)
 };
 FaceGeometry face_geometry(const double* points, std::size_t n_vertices, const Index* faces,
                            std::size_t n_faces, const double* normals, double cos_limit,

@@ -31,6 +31,9 @@ class Diagnostics:
     `n_stray_components` the pieces of a few triangles next to a bigger sheet that were merged
     into it, `n_samples_inserted` the samples in no face that were inserted into the sheet;
     `n_crease_flips` the edges flipped onto sharp creases (``creases=True``);
+    `holes` what the filter did with openings ("fill": patched the small ones, candidates
+    spanning the rest stayed; "keep": no patch, and candidates spanning openings refused),
+    as asked or, by default, chosen from the data;
     `openings` the edge counts of the boundary loops, longest first; `auto_reason` why
     ``method="auto"`` chose `method`;
     `tiling`, for a tiled run (`crustmesh.tiles`), the tile count ("n_tiles"), the points
@@ -54,6 +57,7 @@ class Diagnostics:
     n_candidates: int | None = None
     n_faces: int | None = None
     removed: dict[str, int] = field(default_factory=dict)
+    holes: str | None = None
     n_holes_filled: int | None = None
     n_holes_delaunay: int | None = None
     n_loops_joined: int | None = None

@@ -71,7 +71,7 @@ def test_result_fields(shape_result):
     # Every rule has a count, even at zero; the bookkeeping itself is checked in
     # test_filter_options.py::test_every_candidate_is_kept_or_removed_once.
     _, _, _, points, result = shape_result
-    assert set(result.removed) == {"degenerate", "duplicate", "normal", "sharp_edge",
+    assert set(result.removed) == {"degenerate", "opening", "duplicate", "normal", "sharp_edge",
                                    "outer_sheet", "umbrella", "edge", "vertex", "orientation",
                                    "peeled", "handle", "stray", "split"}
     assert f"holes filled {result.n_holes_filled} ({result.n_faces_filled} faces)" in repr(result)

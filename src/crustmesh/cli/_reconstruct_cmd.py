@@ -38,7 +38,8 @@ def add_reconstruction_options(parser) -> None:
         default=None,
         help="crust and cocone: fill the small openings the filter leaves, or keep every "
         "opening open (a range scan, a scene); larger ones are kept and reported either way "
-        "(default: fill)",
+        "(default: keep when Delaunay triangles many sample spacings long span openings, "
+        "else fill)",
     )
     parser.add_argument("--backend", choices=BACKENDS, default="auto", help="default: auto")
     parser.add_argument(
@@ -247,7 +248,9 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
             shown = ", ".join(str(n) for n in d.openings[:5]) + (", ..." if len(d.openings) > 5
                                                                   else "")
             lines.append(f"openings   {len(d.openings)} ({shown} edges)"
-                         + (", kept as asked" if args.holes == "keep" else ""))
+                         + (", kept as asked" if args.holes == "keep" else
+                            ", kept: triangles spanning them refused" if d.holes == "keep"
+                            else ""))
         if d.n_holes_filled or d.n_handles_removed:
             lines.append(f"repaired   {d.n_holes_filled or 0} hole(s) filled "
                          f"({d.n_holes_delaunay or 0} with Delaunay faces, "

@@ -11,6 +11,8 @@ alternatives and on guaranteeing the output rules, in this order:
 
 1. **Clean input** (native). Degenerate faces (repeated index, or area below 1e-12 of the squared
    longest edge) and exact duplicates (native) are dropped: rules "degenerate", "duplicate".
+   With ``openings="keep"`` (or "auto" finding them) so are the candidates spanning a real
+   opening (`opening_faces`: over 8 local spacings long), rule "opening".
 2. **Normal filtering** (native; Amenta, Bern & Kamvysselis 1998). A face is dropped when its
    normal makes more than `max_angle_deg` with the (unoriented) pole vectors at its vertices,
    ``|cos| < cos(max_angle_deg)``. By default (``normal_test="any"``) the face survives when at
@@ -128,6 +130,7 @@ from ._delaunay_patches import delaunay_patches
 from ._facing_loops import join_facing_loops
 from ._handles import remove_small_handles
 from ._nesting import orient_components
+from ._openings import OPENING_AREA_SHARE, area_share, opening_faces
 from ._strays import merge_stray_pieces
 
 logger = logging.getLogger(__name__)
@@ -154,8 +157,9 @@ class FilterResult:
         sheet nearest to them.
     removed : dict of str to int
         Input faces removed, per rule, each face counted once under the first rule that removed
-        it: "degenerate", "duplicate", "normal", "sharp_edge", "outer_sheet", "umbrella" (a
-        candidate neither agreed by the umbrellas nor admitted by the completion), "edge",
+        it: "degenerate", "opening" (spanning an opening), "duplicate", "normal", "sharp_edge",
+        "outer_sheet", "umbrella" (a candidate neither agreed by the umbrellas nor admitted by
+        the completion), "edge",
         "vertex", "orientation" (the final cleanup), "peeled" (next to a hole, rebuilt by its
         Delaunay patch), "handle" (around a handle a few spacings wide, replaced by a Delaunay
         patch), "stray" (in a small piece next to a bigger sheet), "split" (replaced by the
@@ -193,6 +197,9 @@ class FilterResult:
         gap (as at a concave junction) joined by a strip of Delaunay faces, and the loops the
         strip's region reached, closed with it; counted in `n_holes_filled` too, their faces in
         `n_faces_filled`.
+    openings_kept : bool
+        Whether the candidates spanning openings were refused (``openings="keep"``, or "auto"
+        finding them), so that no patch closed a hole either.
     timings : dict of str to float
         Wall-clock seconds per step.
     """
@@ -211,6 +218,7 @@ class FilterResult:
     n_handles_removed: int = 0
     n_handles_left: int = 0
     n_loops_joined: int = 0
+    openings_kept: bool = False
     timings: dict[str, float] = field(default_factory=dict)
 
     def __repr__(self) -> str:
@@ -233,6 +241,7 @@ def filter_crust(
     max_hole_edges: int = 60,
     normal_test: str = "any",
     max_delaunay_edges: int = 200,
+    openings: str = "cover",
 ) -> FilterResult:
     """Filter crust triangles into a manifold, consistently oriented surface.
 
@@ -268,6 +277,14 @@ def filter_crust(
         triangulation (`delaunay_patches`) before the minimum-area patches; used only when
         `max_hole_edges` is 3 or more. Default: 200 (hippo.mat's open thin parts have loops of
         up to 129 edges; a single range scan's outer border, bun000's 586, stays open).
+    openings : {"cover", "keep", "auto"}
+        Candidates that span an opening (`opening_faces`: over 8 local spacings long, and those
+        edge-connected to them over 4) are the Delaunay triangles over a range scan's border, a
+        cut-off cap or a rim on the convex hull. "cover" keeps them as candidates; "keep"
+        refuses them (rule "opening"); "auto" refuses them and patches no hole (as
+        ``max_hole_edges=0``) when they hold at least `OPENING_AREA_SHARE` of the candidates'
+        area, and keeps them otherwise (`FilterResult.openings_kept` says which). Default:
+        "cover".
 
     Returns
     -------
@@ -320,12 +337,14 @@ def filter_crust(
         raise InputError(f"normal_test must be one of 'any', 'all'; got {normal_test!r}")
     if outer_sheet not in (True, False, "prefer"):
         raise InputError(f"outer_sheet must be True, False or 'prefer'; got {outer_sheet!r}")
+    if openings not in ("cover", "keep", "auto"):
+        raise InputError(f"openings must be one of 'cover', 'keep', 'auto'; got {openings!r}")
     if not (0 <= float(sharp_angle_deg) < 180):
         raise InputError(f"sharp_angle_deg must lie in [0, 180); got {sharp_angle_deg!r}")
     native = require_native("filter_crust (the umbrella filter)")
     timings: dict[str, float] = {}
     removed = dict.fromkeys(RULES[1:], 0)
-    removed = {"degenerate": 0, **removed, "peeled": 0, "handle": 0}
+    removed = {"degenerate": 0, "opening": 0, **removed, "peeled": 0, "handle": 0}
 
     # The kernels chase vertex and face ids through their adjacency: number the vertices along
     # a space-filling curve and the faces by their first vertex, so that neighbours are near in
@@ -345,6 +364,16 @@ def filter_crust(
                                     normal_test == "all")
     good = ~np.asarray(geometry["flat"], dtype=bool)
     removed["degenerate"] = int(len(tri) - np.count_nonzero(good))
+    openings_kept = False
+    if openings != "cover":
+        opening = opening_faces(tri, np.asarray(geometry["span"]))
+        openings_kept = openings == "keep" or (
+            opening.any() and area_share(pts, tri[good], opening[good]) >= OPENING_AREA_SHARE)
+        if openings_kept:
+            removed["opening"] = int(np.count_nonzero(opening & good))
+            good &= ~opening
+            if openings == "auto":
+                max_hole_edges = 0
     rows, tri = rows[good], tri[good]
     alive = np.asarray(geometry["alive"])[good]
     cost = np.ascontiguousarray(np.asarray(geometry["cost"])[good])
@@ -465,6 +494,7 @@ def filter_crust(
         n_handles_removed=n_handles_removed,
         n_handles_left=n_handles_left,
         n_loops_joined=n_loops_joined,
+        openings_kept=openings_kept,
         timings=timings,
     )
 

@@ -33,6 +33,8 @@ logger = logging.getLogger(__name__)
 METHODS = _choices.METHODS
 #: The values of `reconstruct`'s ``holes=``.
 HOLES = _choices.HOLES
+#: `reconstruct`'s ``holes=`` -> `filter_crust`'s ``openings=``.
+_OPENINGS = {"fill": "cover", "keep": "keep", None: "auto"}
 #: Relative noise (`NoiseEstimate.relative`) above which an open crust gets a warning: the
 #: clean shared data measure at most 0.08 except at sharp edges and on the sparse knot.pts.
 NOISY = 0.2
@@ -86,12 +88,16 @@ def reconstruct(
         Default: "auto".
     holes : {"fill", "keep"} or None
         For the crust and the cocone: "fill" closes the boundary loops of at most 60 edges
-        that the umbrellas and their completion leave, with minimum-area patches that cross no
-        face; "keep" adds no patch (a range scan, a scene). Larger loops stay open either way,
-        and all are reported in ``diagnostics.openings``. Candidate triangles that span an
-        opening with empty balls (a sphere with a cap cut off) are crust triangles and stay.
-        The power crust's surface bounds a solid and is always closed: "keep" is refused for
-        it. Default: None, "fill".
+        that the umbrellas and their completion leave (200 with the samples' Delaunay faces),
+        with patches that cross no face; candidate triangles that span a wider opening with
+        empty balls (a cut-off cap, a rim on the convex hull) stay. "keep" (a range scan, a
+        scene) adds no patch and refuses the candidates spanning openings: those over 8 local
+        sample spacings long, and the ones edge-connected to them over 4. None chooses from
+        the data: "keep" when such candidates hold 3% or more of the candidates' area (an
+        open hemisphere 33%, the range scan bun000.ply 15%, bunny.ply's closed base 0.9%),
+        "fill" otherwise; ``diagnostics.holes`` says which. Loops left open are reported in
+        ``diagnostics.openings``. The power crust's surface bounds a solid and is always
+        closed: "keep" is refused for it. Default: None.
     filter : {"umbrella", "none"} or None
         For the crust and the cocone: "umbrella" turns the candidate triangles into a
         manifold, oriented surface (`crustmesh.filtering.filter_crust`); None or "none" returns
@@ -205,7 +211,8 @@ def reconstruct(
     frame = Frame.of(pts)  # work on O(1) coordinates; results are mapped back on return
     samples, pts = pts, frame.forward(pts)
     check_choice(method, "method", METHODS)
-    holes = check_choice("fill" if holes is None else holes, "holes", HOLES)
+    if holes is not None:
+        holes = check_choice(holes, "holes", HOLES)
     if denoise is not None:
         denoise = check_count(denoise, "denoise", MAX_DENOISE_STEPS)
     schedule = ((16, denoise),) if denoise else ()  # (neighbours, steps) pairs
@@ -263,7 +270,8 @@ def reconstruct(
 
         mesh = reconstruct_tiled(
             samples, method, filter=filter_name, max_angle_deg=max_angle_deg, denoise=n_steps,
-            creases=bool(creases), backend=backend, tiles=tiles, scheduler=scheduler,
+            creases=bool(creases), holes=holes, backend=backend, tiles=tiles,
+            scheduler=scheduler,
         )
         if auto_reason is not None:
             mesh.diagnostics = mesh.diagnostics.replace(auto_reason=auto_reason,
@@ -341,7 +349,8 @@ def reconstruct(
         denoise=n_steps, creases=bool(creases),
         extra={"auto_reason": auto_reason, "noise_level": auto_noise},
     )
-    if (auto_reason is not None and choice.schedule and denoise is None and holes == "fill"
+    if (auto_reason is not None and choice.schedule and denoise is None
+            and mesh.diagnostics.holes != "keep"
             and filter_name == "umbrella"
             and (not is_closed(mesh) or mesh.diagnostics.n_handles_left)):
         power = _power_crust_second_try(mesh, original, choice.sigma, threshold,
@@ -400,7 +409,7 @@ def finish_surface(
     n_duplicates: int,
     n_tetrahedra: int | None,
     counts: dict,
-    holes: str = "fill",
+    holes: str | None = None,
     denoise: int = 0,
     creases: bool = False,
     extra: dict | None = None,
@@ -432,8 +441,8 @@ def finish_surface(
         Finite Delaunay tetrahedra of the samples.
     counts : dict
         Further `Diagnostics` fields of the method (pole counts).
-    holes : {"fill", "keep"}
-        See `reconstruct`. Default: "fill".
+    holes : {"fill", "keep"} or None
+        See `reconstruct`. Default: None, chosen by the filter from the data.
     denoise : int
         Denoising steps applied to the samples first. Default: 0.
     creases : bool
@@ -455,11 +464,12 @@ def finish_surface(
 
         with timer.stage("filter"):
             result = filter_crust(pts, faces, vertex_data["pole_vector"],
-                                  max_angle_deg=max_angle_deg,
+                                  max_angle_deg=max_angle_deg, openings=_OPENINGS[holes],
                                   **({"max_hole_edges": 0} if holes == "keep" else {}))
         faces = result.faces
         vertex_data["no_umbrella"] = result.no_umbrella
         filtered = {
+            "holes": "keep" if result.openings_kept else "fill",
             "removed": {k: v for k, v in result.removed.items() if v},
             "n_holes_filled": result.n_holes_filled,
             "n_holes_delaunay": result.n_holes_delaunay,

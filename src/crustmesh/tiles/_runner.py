@@ -53,6 +53,7 @@ def reconstruct_tiled(
     max_angle_deg: float = 60.0,
     denoise: int = 0,
     creases: bool = False,
+    holes: str | None = None,
     backend: str = "auto",
     tiles: int | str = "auto",
     scheduler=None,
@@ -84,6 +85,9 @@ def reconstruct_tiled(
     creases : bool
         Flip the stitched surface's edges toward sharp creases, as in `crustmesh.reconstruct`.
         Default: False.
+    holes : {"fill", "keep"} or None
+        What the filter does with openings, as in `crustmesh.reconstruct`. Default: None
+        (chosen from the data).
     backend : {"auto", "cgal", "scipy"}
         Delaunay backend of the tiles. Default: "auto".
     tiles : int or "auto"
@@ -180,7 +184,7 @@ def reconstruct_tiled(
             work, candidates.pop(), vertex_data, method=method, filter=filter,
             max_angle_deg=max_angle_deg, timer=timer, backend=_backend_name(backend),
             n_duplicates=n_duplicates, n_tetrahedra=n_tetrahedra,
-            counts={}, creases=creases, extra={"tiling": tiling},
+            counts={}, holes=holes, creases=creases, extra={"tiling": tiling},
         )
     finally:
         shutil.rmtree(folder, ignore_errors=True)

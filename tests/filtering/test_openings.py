@@ -1,0 +1,94 @@
+"""Openings: candidates spanning a real opening are refused where the data shows one."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.spatial import cKDTree
+
+import crustmesh
+from crustmesh.filtering._openings import area_share, opening_faces
+from crustmesh.quality import mesh_topology
+
+pytestmark = pytest.mark.usefixtures("native")
+
+
+def _unit_vectors(n, rng):
+    v = rng.normal(size=(n, 3))
+    return v / np.linalg.norm(v, axis=1)[:, None]
+
+
+def _spacing(points):
+    return float(np.median(cKDTree(points).query(points, k=2)[0][:, 1]))
+
+
+def _open_surfaces():
+    """Open surfaces with a known rim: samples (N, 3) and the distance (N,) of a point to it."""
+    rng = np.random.default_rng(5)
+    hemisphere = _unit_vectors(9000, rng)
+    hemisphere[:, 2] = np.abs(hemisphere[:, 2])
+    cut = _unit_vectors(12000, rng)
+    cut = cut[cut[:, 2] < 0.6]  # a sphere with a cap of radius 0.8 cut off
+    angle, height = rng.uniform(0, 2 * np.pi, 9000), rng.uniform(-1, 1, 9000)
+    tube = np.c_[np.cos(angle), np.sin(angle), height]
+    return {
+        "hemisphere": (hemisphere, lambda p: p[:, 2], lambda p: np.linalg.norm(p, axis=1) - 1),
+        "cut sphere": (cut, lambda p: 0.6 - p[:, 2], lambda p: np.linalg.norm(p, axis=1) - 1),
+        "tube": (tube, lambda p: 1 - np.abs(p[:, 2]),
+                 lambda p: np.linalg.norm(p[:, :2], axis=1) - 1),
+    }
+
+
+def test_a_seed_spreads_to_the_long_faces_it_touches_and_no_further():
+    # A strip of faces, each sharing an edge with the next: spans 9, 5, 5, 3, 5 and a lone 5.
+    faces = np.array([[0, 1, 2], [1, 2, 3], [2, 3, 4], [3, 4, 5], [4, 5, 6], [7, 8, 9]])
+    span = np.array([9.0, 5.0, 5.0, 3.0, 5.0, 5.0])
+    assert opening_faces(faces, span).tolist() == [True, True, True, False, False, False]
+    assert not opening_faces(faces, np.minimum(span, 8.0)).any()  # no seed, no opening
+
+
+def test_area_share_weighs_by_area():
+    points = np.array([[0.0, 0, 0], [2, 0, 0], [0, 2, 0], [0, 0, 6]])
+    faces = np.array([[0, 1, 2], [0, 1, 3], [0, 2, 3]])
+    assert area_share(points, faces, np.array([True, False, False])) == pytest.approx(2 / 14)
+    assert area_share(points, faces[:0], np.zeros(0, dtype=bool)) == 0.0
+
+
+@pytest.mark.parametrize("name", ["hemisphere", "cut sphere", "tube"])
+def test_an_open_surface_keeps_its_rim_open_by_default(name):
+    """The default run refuses the Delaunay triangles over the opening: every face lies on the
+    surface, and the boundary runs along the rim; asked to fill, the opening is covered."""
+    points, to_rim, off_surface = _open_surfaces()[name]
+    spacing = _spacing(points)
+    mesh = crustmesh.reconstruct(points)
+    d = mesh.diagnostics
+    assert d.holes == "keep" and d.removed["opening"] > 0
+    topology = mesh_topology(mesh.faces, len(mesh.vertices))
+    assert topology.n_boundary_loops == (2 if name == "tube" else 1)
+    assert d.n_components == 1 and topology.n_nonmanifold_edges == 0 and topology.is_oriented
+    rim = np.unique(np.concatenate(topology.boundary_loops))
+    assert to_rim(mesh.vertices[rim]).max() < 4 * spacing
+    centroids = mesh.vertices[mesh.faces].mean(axis=1)
+    assert np.abs(off_surface(centroids)).max() < 2 * spacing  # no cap across the opening
+    filled = crustmesh.reconstruct(points, holes="fill").diagnostics
+    assert filled.holes == "fill" and "opening" not in filled.removed
+    assert filled.n_boundary_edges < d.n_boundary_edges
+
+
+@pytest.mark.parametrize("name", ["sphere", "torus", "knot"])
+def test_closed_shapes_have_no_opening(name):
+    points = crustmesh.datasets.shape_by_name(name).sample(6000, rng=3).points
+    d = crustmesh.reconstruct(points).diagnostics
+    assert d.holes == "fill" and "opening" not in d.removed and d.is_watertight
+
+
+def test_keep_refuses_the_spanning_faces_even_where_auto_would_not(shared_file):
+    """bunny.ply's base holes hold 0.9% of the candidates' area: closed by default, opened when
+    asked to keep them."""
+    from crustmesh.io import read_points
+
+    points = read_points(shared_file("bunny.ply")).points
+    default = crustmesh.reconstruct(points).diagnostics
+    kept = crustmesh.reconstruct(points, holes="keep").diagnostics
+    assert default.holes == "fill" and default.is_watertight
+    assert kept.holes == "keep" and kept.removed["opening"] > 0 and not kept.is_watertight
