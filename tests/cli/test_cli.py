@@ -73,6 +73,21 @@ def test_noisy_input_gets_a_noise_line_and_a_warning(tmp_path, capsys):
     assert "watertight yes" in summary and "denoised   2 step(s)" in summary
 
 
+def test_an_open_surface_reports_its_kept_opening(tmp_path, capsys):
+    rng = np.random.default_rng(2)
+    points = rng.normal(size=(4000, 3))
+    points /= np.linalg.norm(points, axis=1)[:, None]
+    points[:, 2] = np.abs(points[:, 2])  # a hemisphere: its rim is an opening
+    path = tmp_path / "bowl.xyz"
+    write_points(path, points)
+    assert main(["reconstruct", str(path), "-o", str(tmp_path / "bowl.ply")]) == 0
+    summary = capsys.readouterr().out
+    assert "openings   1 (" in summary and "kept: triangles spanning them refused" in summary
+    assert main(["reconstruct", str(path), "-o", str(tmp_path / "cap.ply"), "--holes",
+                 "fill"]) == 0
+    assert "openings" not in capsys.readouterr().out  # covered by the cap of hull facets
+
+
 def test_info(capsys):
     assert main(["info"]) == 0
     out = capsys.readouterr().out

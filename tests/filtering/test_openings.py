@@ -63,6 +63,7 @@ def test_an_open_surface_keeps_its_rim_open_by_default(name):
     mesh = crustmesh.reconstruct(points)
     d = mesh.diagnostics
     assert d.holes == "keep" and d.removed["opening"] > 0
+    assert f"openings kept: {d.removed['opening']} candidate triangles" in d.auto_reason
     topology = mesh_topology(mesh.faces, len(mesh.vertices))
     assert topology.n_boundary_loops == (2 if name == "tube" else 1)
     assert d.n_components == 1 and topology.n_nonmanifold_edges == 0 and topology.is_oriented

@@ -468,6 +468,9 @@ def finish_surface(
                                   **({"max_hole_edges": 0} if holes == "keep" else {}))
         faces = result.faces
         vertex_data["no_umbrella"] = result.no_umbrella
+        if holes is None and result.openings_kept and extra.get("auto_reason"):
+            extra["auto_reason"] += (f"; openings kept: {result.removed['opening']} candidate "
+                                     "triangles spanning them refused, no hole patched")
         filtered = {
             "holes": "keep" if result.openings_kept else "fill",
             "removed": {k: v for k, v in result.removed.items() if v},
