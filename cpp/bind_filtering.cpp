@@ -116,6 +116,23 @@ void bind(nb::module_& m) {
       "seen, loops filled).");
 
   m.def(
+      "fold_vertices",
+      [](const PointsArray& points, const FacesArray& faces) {
+        const std::size_t n = points.shape(0), nf = faces.shape(0);
+        check_face_indices(faces, static_cast<std::int64_t>(n));
+        std::vector<filtering::Index> out;
+        {
+          nb::gil_scoped_release release;
+          out = filtering::fold_vertices(points.data(), n, faces.data(), nf);
+        }
+        const std::size_t size = out.size();
+        return owned(std::move(out), {size});
+      },
+      nb::arg("points"), nb::arg("faces"),
+      "(K,) int64, ascending: the vertices of the (F, 3) faces that face away from the\n"
+      "area-weighted normal at one of their corners (folded back over their neighbours).");
+
+  m.def(
       "crossing_faces",
       [](const PointsArray& points, const FacesArray& faces, const FacesArray& queries) {
         const std::size_t n = points.shape(0), nf = faces.shape(0), nq = queries.shape(0);

@@ -74,6 +74,13 @@ FaceGeometry face_geometry(const double* points, std::size_t n_vertices, const I
                            std::size_t n_faces, const double* normals, double cos_limit,
                            bool all_vertices);
 
+// ---- folds.cpp -------------------------------------------------------------------------------
+
+// The vertices, ascending, of the faces that face away (by more than 90 degrees) from the
+// area-weighted normal at one of their corners: the seeds of the small-handle search.
+std::vector<Index> fold_vertices(const double* points, std::size_t n_vertices, const Index* faces,
+                                 std::size_t n_faces);
+
 // ---- umbrella.cpp ----------------------------------------------------------------------------
 
 // Per-corner tangent-plane wedges: for corner k of face f at vertex v = faces[3f + k], the angle

@@ -105,3 +105,39 @@ def test_true_handles_are_kept(make):
     repair = remove_small_handles(mesh.vertices, mesh.faces, raw.faces, max_edges=200)
     assert repair.n_handles == 0 and repair.keep.all() and len(repair.faces) == 0
     assert mesh.diagnostics.n_handles_removed == 0
+
+
+def _folds_reference(points, faces):
+    """The handle search's seeds in NumPy: vertices of faces turned over 90 degrees from the
+    area-weighted normal at one of their corners."""
+    corners = points[faces]
+    normal = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+    n = len(points)
+    vertex_normal = np.stack([sum(np.bincount(faces[:, k], normal[:, j], minlength=n)
+                                  for k in range(3)) for j in range(3)], axis=1)
+    away = np.zeros(len(faces), dtype=bool)
+    for k in range(3):
+        away |= np.einsum("ij,ij->i", normal, vertex_normal[faces[:, k]]) < 0
+    return np.unique(faces[away])
+
+
+def test_folded_faces_seed_the_handle_search(native):
+    """The native seeds are the NumPy reference's, bit for bit, on a sphere with faces turned
+    over (their vertices, and only theirs) and on a cube's crust with its edge handle."""
+    mesh = crustmesh.reconstruct(crustmesh.datasets.sphere(3000, rng=2).points, "cocone")
+    points, faces = mesh.vertices, mesh.faces.copy()
+    assert len(native.fold_vertices(points, faces)) == 0
+    turned = np.random.default_rng(0).choice(len(faces), 40, replace=False)
+    faces[turned] = faces[turned][:, ::-1]
+    seeds = np.asarray(native.fold_vertices(points, faces))
+    assert np.array_equal(seeds, _folds_reference(points, faces))
+    assert set(seeds) == set(faces[turned].ravel())
+    truth_v, truth_f = _box_mesh((1, 1, 1))
+    cube, _ = sample_surface(truth_v, truth_f, 20_000, rng=np.random.default_rng(1))
+    crust = crustmesh.reconstruct(cube, "crust", filter=None)
+    result = filter_crust(crust.vertices, crust.faces, crust.vertex_data["pole_vector"],
+                          max_delaunay_edges=0)
+    seeds = np.asarray(native.fold_vertices(crust.vertices, result.faces))
+    assert len(seeds) and np.array_equal(seeds, _folds_reference(crust.vertices, result.faces))
+    with pytest.raises(ValueError, match="faces row 0 has index 99999"):
+        native.fold_vertices(points, np.array([[0, 1, 99999]]))

@@ -36,6 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
+from ..delaunay import require_native
 from ..quality import mesh_topology
 from ._delaunay_patches import delaunay_patches
 
@@ -103,7 +104,9 @@ def remove_small_handles(points: np.ndarray, faces: np.ndarray, candidates: np.n
     unchanged = HandleRepair(np.ones(len(faces), dtype=bool), np.empty((0, 3), np.int64), 0, 0)
     if len(faces) == 0:
         return unchanged
-    seeds = _fold_vertices(points, faces)
+    native = require_native("remove_small_handles")
+    seeds = np.asarray(native.fold_vertices(np.ascontiguousarray(points, dtype=np.float64),
+                                            np.ascontiguousarray(faces, dtype=np.int64)))
     if not len(seeds):
         return unchanged
     adjacency = _vertex_adjacency(faces, n)
@@ -140,24 +143,6 @@ def remove_small_handles(points: np.ndarray, faces: np.ndarray, candidates: np.n
     logger.info("remove_small_handles: %d vertices in no disk, no cut removed a handle (%d found)",
                 len(bad), found)
     return HandleRepair(unchanged.keep, unchanged.faces, 0, len(bad), found)
-
-
-def _fold_vertices(points: np.ndarray, faces: np.ndarray) -> np.ndarray:
-    """Sorted vertices of the faces that face away from one of their vertices' normals.
-
-    A vertex's normal is the area-weighted mean of its faces' normals; a face turned by more
-    than 90 degrees from it at one of its corners is folded back over its neighbours.
-    """
-    corners = np.take(points, faces, axis=0)
-    normal = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
-    n = len(points)
-    columns, components = faces.T.copy(), normal.T.copy()  # contiguous for bincount
-    vertex_normal = np.stack([sum(np.bincount(columns[k], components[j], minlength=n)
-                                  for k in range(3)) for j in range(3)], axis=1)
-    away = np.zeros(len(faces), dtype=bool)
-    for k in range(3):
-        away |= np.einsum("ij,ij->i", normal, np.take(vertex_normal, columns[k], axis=0)) < 0
-    return np.unique(faces[away])
 
 
 def _vertex_adjacency(faces: np.ndarray, n: int) -> sp.csr_matrix:
