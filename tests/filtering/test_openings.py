@@ -93,3 +93,13 @@ def test_keep_refuses_the_spanning_faces_even_where_auto_would_not(shared_file):
     kept = crustmesh.reconstruct(points, holes="keep").diagnostics
     assert default.holes == "fill" and default.is_watertight
     assert kept.holes == "keep" and kept.removed["opening"] > 0 and not kept.is_watertight
+
+
+def test_an_unknown_openings_mode_is_refused():
+    from crustmesh.filtering import filter_crust
+
+    sample = crustmesh.datasets.sphere(500, rng=0)
+    crust = crustmesh.reconstruct(sample.points, filter=None)
+    with pytest.raises(ValueError, match="openings must be one of 'cover', 'keep', 'auto'"):
+        filter_crust(sample.points, crust.faces, crust.vertex_data["pole_vector"],
+                     openings="close")
