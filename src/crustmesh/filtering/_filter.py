@@ -159,11 +159,10 @@ class FilterResult:
         Input faces removed, per rule, each face counted once under the first rule that removed
         it: "degenerate", "opening" (spanning an opening), "duplicate", "normal", "sharp_edge",
         "outer_sheet", "umbrella" (a candidate neither agreed by the umbrellas nor admitted by
-        the completion), "edge",
-        "vertex", "orientation" (the final cleanup), "peeled" (next to a hole, rebuilt by its
-        Delaunay patch), "handle" (around a handle a few spacings wide, replaced by a Delaunay
-        patch), "stray" (in a small piece next to a bigger sheet), "split" (replaced by the
-        faces that insert a left-out sample).
+        the completion), "edge", "vertex", "orientation" (the final cleanup), "peeled" (next
+        to a hole, rebuilt by its Delaunay patch), "handle" (around a handle a few spacings
+        wide, replaced by a Delaunay patch), "stray" (in a small piece next to a bigger sheet),
+        "split" (replaced by the faces that insert a left-out sample).
     n_holes_filled : int
         Edge-connected groups of kept faces added by the completion step (each closes, or helps
         close, one hole of the agreed umbrellas).
