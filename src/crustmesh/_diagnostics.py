@@ -32,8 +32,8 @@ class Diagnostics:
     into it, `n_samples_inserted` the samples in no face that were inserted into the sheet;
     `n_crease_flips` the edges flipped onto sharp creases (``creases=True``);
     `holes` what the filter did with openings ("fill": patched the small ones, candidates
-    spanning the rest stayed; "keep": no patch, and candidates spanning openings refused),
-    as asked or, by default, chosen from the data;
+    spanning the rest stayed; "keep": candidates spanning openings refused, and no patch, or
+    by default a patch only on the loops clear of them), as asked or chosen from the data;
     `openings` the edge counts of the boundary loops, longest first; `auto_reason` why
     ``method="auto"`` chose `method`;
     `tiling`, for a tiled run (`crustmesh.tiles`), the tile count ("n_tiles"), the points

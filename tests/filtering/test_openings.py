@@ -103,3 +103,25 @@ def test_an_unknown_openings_mode_is_refused():
     with pytest.raises(ValueError, match="openings must be one of 'cover', 'keep', 'auto'"):
         filter_crust(sample.points, crust.faces, crust.vertex_data["pole_vector"],
                      openings="close")
+
+
+def test_auto_patches_a_gap_and_keeps_the_opening():
+    """A hemisphere's candidates without those at the sample nearest the pole (a gap the
+    umbrellas cannot close): "auto" patches the gap and keeps the rim open; "keep" with no
+    patches leaves both open."""
+    from crustmesh.filtering import filter_crust
+
+    points, to_rim, _ = _open_surfaces()["hemisphere"]
+    spacing = _spacing(points)
+    raw = crustmesh.reconstruct(points, "cocone", filter=None)
+    pole = int(np.argmax(points[:, 2]))
+    candidates = raw.faces[~(raw.faces == pole).any(axis=1)]
+    args = (points, candidates, raw.vertex_data["pole_vector"])
+    auto = filter_crust(*args, openings="auto")
+    kept = filter_crust(*args, openings="keep", max_hole_edges=0)
+    assert auto.openings_kept and kept.openings_kept and auto.removed["opening"] > 0
+    loops = mesh_topology(auto.faces, len(points)).boundary_loops
+    assert len(loops) == 1 and to_rim(points[loops[0]]).max() < 4 * spacing
+    loops = mesh_topology(kept.faces, len(points)).boundary_loops
+    assert len(loops) == 2
+    assert sorted(to_rim(points[loop]).min() > 0.9 for loop in loops) == [False, True]

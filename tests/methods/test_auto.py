@@ -173,7 +173,8 @@ def test_holes_keep_is_refused_for_the_power_crust():
 
 def test_a_range_scan_keeps_its_openings(shared_file):
     """One view of the bunny is open: by default its outline's spanning triangles are refused
-    and no hole is patched, as with holes="keep"; "fill" patches the small loops."""
+    and its loops stay open, as with holes="keep", while the small gaps are patched, as with
+    "fill"."""
     from collections import Counter
 
     from crustmesh.io import read_points
@@ -182,8 +183,12 @@ def test_a_range_scan_keeps_its_openings(shared_file):
     default = crustmesh.reconstruct(points).diagnostics
     kept = crustmesh.reconstruct(points, holes="keep").diagnostics
     filled = crustmesh.reconstruct(points, holes="fill").diagnostics
-    assert default.holes == kept.holes == "keep" and default.openings == kept.openings
-    assert kept.removed["opening"] > 0 and "opening" not in filled.removed
+    assert default.holes == kept.holes == "keep"
+    assert default.removed["opening"] == kept.removed["opening"] > 0
+    assert "opening" not in filled.removed
+    assert max(default.openings) == max(kept.openings) > 200  # the outline, open
+    assert default.n_boundary_edges < kept.n_boundary_edges  # the gaps patched
+    assert not Counter(default.openings) - Counter(kept.openings)  # no loop made
     assert filled.holes == "fill" and max(filled.openings) > 60  # the outline stays open
     assert kept.n_faces < filled.n_faces and len(kept.openings) > len(filled.openings)
     extra = Counter(kept.openings) - Counter(filled.openings)  # the loops "fill" patched

@@ -38,8 +38,8 @@ def add_reconstruction_options(parser) -> None:
         default=None,
         help="crust and cocone: fill the small openings the filter leaves, or keep every "
         "opening open (a range scan, a scene); larger ones are kept and reported either way "
-        "(default: keep when Delaunay triangles many sample spacings long span openings, "
-        "else fill)",
+        "(default: fill, but where Delaunay triangles many sample spacings long span openings "
+        "they are refused and those openings kept)",
     )
     parser.add_argument("--backend", choices=BACKENDS, default="auto", help="default: auto")
     parser.add_argument(

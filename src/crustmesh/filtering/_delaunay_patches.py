@@ -98,6 +98,7 @@ def delaunay_patches(
     max_edges: int,
     near: np.ndarray | None = None,
     pairs: list[tuple[np.ndarray, np.ndarray]] | None = None,
+    avoid: np.ndarray | None = None,
 ) -> DelaunayPatches:
     """Close the boundary loops of an oriented mesh with faces of the Delaunay triangulation.
 
@@ -119,6 +120,8 @@ def delaunay_patches(
         most `max_edges` edges) are tried, each pair joined by one strip of faces (an annulus)
         instead of two disks; other loops the strip's region reaches are closed by disks with
         it.
+    avoid : (N,) ndarray of bool, optional
+        When given, the loops through one of these vertices (an opening's rim) are not tried.
 
     Returns
     -------
@@ -136,6 +139,8 @@ def delaunay_patches(
              if 3 <= len(loop) <= max_edges]
     if near is not None:
         loops = [loop for loop in loops if near[loop].any()]
+    if avoid is not None:
+        loops = [loop for loop in loops if not avoid[loop].any()]
     if not loops:
         return empty
     rows = _near_loops(points, loops) if n > _WHOLE_BELOW else np.arange(n)

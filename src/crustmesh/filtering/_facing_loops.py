@@ -54,6 +54,8 @@ def facing_loop_pairs(points: np.ndarray, faces: np.ndarray,
         A manifold mesh on `points`.
     max_edges : int
         Longest loop considered, in edges.
+    avoid : (N,) ndarray of bool, optional
+        When given, the loops through one of these vertices (an opening's rim) are left open.
 
     Returns
     -------
@@ -95,7 +97,7 @@ def facing_loop_pairs(points: np.ndarray, faces: np.ndarray,
 
 
 def join_facing_loops(points: np.ndarray, faces: np.ndarray, candidates: np.ndarray, *,
-                      max_edges: int) -> DelaunayPatches:
+                      max_edges: int, avoid: np.ndarray | None = None) -> DelaunayPatches:
     """Join each pair of facing boundary loops (`facing_loop_pairs`) by a strip of faces.
 
     Parameters
@@ -116,9 +118,12 @@ def join_facing_loops(points: np.ndarray, faces: np.ndarray, candidates: np.ndar
         closed by disks with it.
     """
     pairs = facing_loop_pairs(points, faces, max_edges)
+    if avoid is not None:
+        pairs = [(a, b) for a, b in pairs if not (avoid[a].any() or avoid[b].any())]
     if not pairs:
         return DelaunayPatches(np.ones(len(faces), dtype=bool), np.empty((0, 3), np.int64), 0, 0)
-    joined = delaunay_patches(points, faces, candidates, max_edges=max_edges, pairs=pairs)
+    joined = delaunay_patches(points, faces, candidates, max_edges=max_edges, pairs=pairs,
+                              avoid=avoid)
     logger.info("join_facing_loops: %d pairs of facing loops, %d loops closed with their strips",
                 len(pairs), joined.n_loops)
     return joined

@@ -12,7 +12,8 @@ alternatives and on guaranteeing the output rules, in this order:
 1. **Clean input** (native). Degenerate faces (repeated index, or area below 1e-12 of the squared
    longest edge) and exact duplicates (native) are dropped: rules "degenerate", "duplicate".
    With ``openings="keep"`` (or "auto" finding them) so are the candidates spanning a real
-   opening (`opening_faces`: over 8 local spacings long), rule "opening".
+   opening (`opening_faces`: over 8 local spacings long), rule "opening"; the hole patches
+   (steps 8-9) then leave the loops through their vertices open.
 2. **Normal filtering** (native; Amenta, Bern & Kamvysselis 1998). A face is dropped when its
    normal makes more than `max_angle_deg` with the (unoriented) pole vectors at its vertices,
    ``|cos| < cos(max_angle_deg)``. By default (``normal_test="any"``) the face survives when at
@@ -130,7 +131,7 @@ from ._delaunay_patches import delaunay_patches
 from ._facing_loops import join_facing_loops
 from ._handles import remove_small_handles
 from ._nesting import orient_components
-from ._openings import OPENING_AREA_SHARE, area_share, opening_faces
+from ._openings import OPENING_AREA_SHARE, area_share, opening_faces, pieces_clear_of
 from ._strays import merge_stray_pieces
 
 logger = logging.getLogger(__name__)
@@ -198,7 +199,7 @@ class FilterResult:
         `n_faces_filled`.
     openings_kept : bool
         Whether the candidates spanning openings were refused (``openings="keep"``, or "auto"
-        finding them), so that no patch closed a hole either.
+        finding them); no patch then closes a loop through their vertices.
     timings : dict of str to float
         Wall-clock seconds per step.
     """
@@ -280,10 +281,10 @@ def filter_crust(
         Candidates that span an opening (`opening_faces`: over 8 local spacings long, and those
         edge-connected to them over 4) are the Delaunay triangles over a range scan's border, a
         cut-off cap or a rim on the convex hull. "cover" keeps them as candidates; "keep"
-        refuses them (rule "opening"); "auto" refuses them and patches no hole (as
-        ``max_hole_edges=0``) when they hold at least `OPENING_AREA_SHARE` of the candidates'
-        area, and keeps them otherwise (`FilterResult.openings_kept` says which). Default:
-        "cover".
+        refuses them (rule "opening"); "auto" refuses them when they hold at least
+        `OPENING_AREA_SHARE` of the candidates' area, and then patches only the loops through
+        none of their vertices (the sampling gaps, not the openings), and keeps them otherwise
+        (`FilterResult.openings_kept` says which). Default: "cover".
 
     Returns
     -------
@@ -363,16 +364,17 @@ def filter_crust(
                                     normal_test == "all")
     good = ~np.asarray(geometry["flat"], dtype=bool)
     removed["degenerate"] = int(len(tri) - np.count_nonzero(good))
-    openings_kept = False
+    openings_kept, rim = False, None
     if openings != "cover":
         opening = opening_faces(tri, np.asarray(geometry["span"]))
         openings_kept = openings == "keep" or (
             opening.any() and area_share(pts, tri[good], opening[good]) >= OPENING_AREA_SHARE)
         if openings_kept:
             removed["opening"] = int(np.count_nonzero(opening & good))
+            if openings == "auto":  # patch the loops clear of the openings only
+                rim = np.zeros(n, dtype=bool)
+                rim[tri[opening & good].ravel()] = True
             good &= ~opening
-            if openings == "auto":
-                max_hole_edges = 0
     rows, tri = rows[good], tri[good]
     alive = np.asarray(geometry["alive"])[good]
     cost = np.ascontiguousarray(np.asarray(geometry["cost"])[good])
@@ -406,7 +408,8 @@ def filter_crust(
         # 8a. Two loops facing each other across a gap (a concave junction): one strip.
         t0 = time.perf_counter()
         face_cost = cost[kept]
-        strips = join_facing_loops(pts, oriented, tri, max_edges=int(max_delaunay_edges))
+        strips = join_facing_loops(pts, oriented, tri, max_edges=int(max_delaunay_edges),
+                                   avoid=rim)
         if strips.n_loops:  # the strips' faces are checked: the cleanup keeps them first
             face_cost = np.concatenate([face_cost[strips.keep], np.zeros(len(strips.faces))])
             oriented, source, removed["peeled"] = _swap_faces(oriented, source, strips.keep,
@@ -418,6 +421,9 @@ def filter_crust(
         t0 = time.perf_counter()
         patch, _, n_loops_filled = native.fill_holes(pts, oriented, int(max_hole_edges))
         patch = np.asarray(patch)
+        if rim is not None and len(patch):
+            clear, n_touching = pieces_clear_of(patch, rim)
+            patch, n_loops_filled = patch[clear], int(n_loops_filled) - n_touching
         if len(patch):
             both = np.concatenate([oriented, patch])
             worst = float(cost.max()) + 1.0 if len(cost) else 1.0
@@ -434,7 +440,8 @@ def filter_crust(
             n_faces_filled += int((keep2 >= len(face_cost)).sum())
         timings["hole_filling"] = time.perf_counter() - t0
         t0 = time.perf_counter()
-        closing = delaunay_patches(pts, oriented, tri, max_edges=int(max_delaunay_edges))
+        closing = delaunay_patches(pts, oriented, tri, max_edges=int(max_delaunay_edges),
+                                   avoid=rim)
         if closing.n_loops:
             oriented, source, n_peeled = _swap_faces(oriented, source, closing.keep,
                                                      closing.faces)

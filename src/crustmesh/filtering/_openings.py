@@ -25,7 +25,8 @@ OPENING_SPACINGS = 8.0
 #: hemisphere and bun000.ply (0.155).
 OPENING_AREA_SHARE = 0.03
 
-__all__ = ["OPENING_AREA_SHARE", "OPENING_SPACINGS", "area_share", "opening_faces"]
+__all__ = ["OPENING_AREA_SHARE", "OPENING_SPACINGS", "area_share", "opening_faces",
+           "pieces_clear_of"]
 
 
 def opening_faces(faces: np.ndarray, span: np.ndarray,
@@ -60,14 +61,7 @@ def opening_faces(faces: np.ndarray, span: np.ndarray,
     if not marked.any():
         return marked
     near = np.flatnonzero(span > limit / 2)
-    edges = np.sort(faces[near][:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
-    _, edge_id = np.unique(edges, axis=0, return_inverse=True)
-    m, n_edges = len(near), int(edge_id.max()) + 1
-    # Faces and edges as one bipartite graph: a component holding a seed is one opening.
-    graph = coo_matrix((np.ones(3 * m), (np.repeat(np.arange(m), 3), m + edge_id.ravel())),
-                       shape=(m + n_edges, m + n_edges))
-    _, label = connected_components(graph, directed=False)
-    label = label[:m]
+    label = _edge_pieces(faces[near])
     seeded = np.zeros(label.max() + 1, dtype=bool)
     seeded[label[marked[near]]] = True
     marked[near[seeded[label]]] = True
@@ -102,3 +96,45 @@ def area_share(points: np.ndarray, faces: np.ndarray, part: np.ndarray) -> float
                           axis=1)
     total = float(area.sum())
     return float(area[part].sum()) / total if total > 0 else 0.0
+
+
+def pieces_clear_of(faces: np.ndarray, avoid: np.ndarray) -> tuple[np.ndarray, int]:
+    """Mark the faces whose edge-connected piece has no vertex in `avoid`.
+
+    Parameters
+    ----------
+    faces : (P, 3) ndarray of int64
+        Triangles (the hole patches: one edge-connected piece per loop).
+    avoid : (N,) ndarray of bool
+        Vertices no piece may touch (an opening's rim).
+
+    Returns
+    -------
+    keep : (P,) ndarray of bool
+    n_dropped : int
+        Pieces that touch `avoid`.
+
+    Examples
+    --------
+    >>> faces = np.array([[0, 1, 2], [1, 2, 3], [4, 5, 6]])
+    >>> keep, n = pieces_clear_of(faces, np.array([0, 0, 0, 1, 0, 0, 0], dtype=bool))
+    >>> keep.tolist(), n
+    ([False, False, True], 1)
+    """
+    if not len(faces):
+        return np.ones(0, dtype=bool), 0
+    label = _edge_pieces(faces)
+    touching = np.zeros(label.max() + 1, dtype=bool)
+    touching[label[avoid[faces].any(axis=1)]] = True
+    return ~touching[label], int(np.count_nonzero(touching))
+
+
+def _edge_pieces(faces: np.ndarray) -> np.ndarray:
+    """(F,) label of each face's edge-connected piece, F >= 1."""
+    edges = np.sort(faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+    _, edge_id = np.unique(edges, axis=0, return_inverse=True)
+    m, n_edges = len(faces), int(edge_id.max()) + 1
+    # Faces and edges as one bipartite graph: its components are the pieces.
+    graph = coo_matrix((np.ones(3 * m), (np.repeat(np.arange(m), 3), m + edge_id.ravel())),
+                       shape=(m + n_edges, m + n_edges))
+    return connected_components(graph, directed=False)[1][:m]

@@ -93,9 +93,11 @@ def reconstruct(
         empty balls (a cut-off cap, a rim on the convex hull) stay. "keep" (a range scan, a
         scene) adds no patch and refuses the candidates spanning openings: those over 8 local
         sample spacings long, and the ones edge-connected to them over 4. None chooses from
-        the data: "keep" when such candidates hold 3% or more of the candidates' area (an
-        open hemisphere 33%, the range scan bun000.ply 15%, bunny.ply's closed base 0.9%),
-        "fill" otherwise; ``diagnostics.holes`` says which. Loops left open are reported in
+        the data: where such candidates hold 3% or more of the candidates' area (an open
+        hemisphere 33%, the range scan bun000.ply 15%, bunny.ply's closed base 0.9%) they are
+        refused and the loops through their vertices stay open, while the other loops (gaps
+        in the sampling) are patched as with "fill" (``diagnostics.holes`` is then "keep");
+        otherwise "fill". Loops left open are reported in
         ``diagnostics.openings``. The power crust's surface bounds a solid and is always
         closed: "keep" is refused for it. Default: None.
     filter : {"umbrella", "none"} or None
@@ -470,7 +472,7 @@ def finish_surface(
         vertex_data["no_umbrella"] = result.no_umbrella
         if holes is None and result.openings_kept and extra.get("auto_reason"):
             extra["auto_reason"] += (f"; openings kept: {result.removed['opening']} candidate "
-                                     "triangles spanning them refused, no hole patched")
+                                     "triangles spanning them refused, their loops left open")
         filtered = {
             "holes": "keep" if result.openings_kept else "fill",
             "removed": {k: v for k, v in result.removed.items() if v},
