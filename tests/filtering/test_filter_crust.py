@@ -107,9 +107,7 @@ def _real_mesh_case(shared_file, name):
         pytest.param("armadillo.obj", marks=pytest.mark.slow),
         pytest.param(
             "fandisk.off",
-            marks=pytest.mark.xfail(
-                strict=True,
-                raises=AssertionError,
+            marks=pytest.mark.xfail(strict=True, raises=AssertionError,
                 reason="measured: watertight, genus 0, but 1.35% (result to truth) and 0.66% "
                 "(truth to result) of the diagonal from the true surface, against 0.5%: along the "
                 "sharp "
@@ -137,9 +135,7 @@ def test_real_mesh_watertight_and_close(shared_file, name):
         "knot.mat",
         pytest.param(
             "hippo.mat",
-            marks=[pytest.mark.slow, pytest.mark.xfail(
-                strict=True,
-                raises=AssertionError,
+            marks=[pytest.mark.slow, pytest.mark.xfail(strict=True, raises=AssertionError,
                 reason="measured: 6 boundary loops (129, 121, 98, 72, 52, 52 edges), 2 "
                 "components, genus 2: thin parts (ears, legs) are sampled below the crust's "
                 "density needs; neither minimum-area nor Delaunay patches close them",
@@ -175,9 +171,7 @@ def test_block_crease_loop_closed_with_delaunay_faces(shared_file):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    raises=AssertionError,
+@pytest.mark.xfail(strict=True, raises=AssertionError,
     reason="measured: the result is watertight (0 boundary loops): the crust's Delaunay triangles "
     "span the bunny's 5 base holes (80, 42, 40, 39, 22 edges) and their cost does not separate "
     "them from true faces (circumradius/spacing median 2.9 vs 99th percentile 1.6 elsewhere, "

@@ -43,8 +43,7 @@ def test_the_box_mesh_is_a_closed_outward_cube():
     assert _box_distance(np.array([[0.5, 1.0, 1.5]]), (1, 2, 3))[0] == pytest.approx(0.5)
 
 
-_OPEN = pytest.mark.xfail(
-    strict=True, raises=AssertionError,
+_OPEN = pytest.mark.xfail(strict=True, raises=AssertionError,
     reason="measured: an 8-edge loop at an edge of the thin box stays open (and a handle next to "
     "it stays, genus 1): the minimum-area patch is refused and no Delaunay cut passes the check")
 

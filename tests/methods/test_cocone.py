@@ -114,8 +114,7 @@ def test_real_meshes_watertight_and_close(shared_file, native, name, genus):
 
 @pytest.mark.parametrize(("name", "genus"), [
     ("knot.mat", 1),
-    pytest.param("knot.pts", 1, marks=pytest.mark.xfail(
-        strict=True, raises=AssertionError,
+    pytest.param("knot.pts", 1, marks=pytest.mark.xfail(strict=True, raises=AssertionError,
         reason="measured: one 19-edge hole left open on this sparse sample (1,281 points), "
         "genus 0: the cocone's mesh cuts the tube, the minimum-area patch would cross the "
         "mesh, so it is refused, and no Delaunay patch passes its checks; the crust closes it")),
