@@ -54,8 +54,6 @@ def facing_loop_pairs(points: np.ndarray, faces: np.ndarray,
         A manifold mesh on `points`.
     max_edges : int
         Longest loop considered, in edges.
-    avoid : (N,) ndarray of bool, optional
-        When given, the loops through one of these vertices (an opening's rim) are left open.
 
     Returns
     -------
@@ -110,6 +108,8 @@ def join_facing_loops(points: np.ndarray, faces: np.ndarray, candidates: np.ndar
         The candidate triangles the mesh was chosen from (the preferred strip faces).
     max_edges : int
         Longest loop considered, in edges.
+    avoid : (N,) ndarray of bool, optional
+        When given, the loops through one of these vertices (an opening's rim) are left open.
 
     Returns
     -------

@@ -97,9 +97,9 @@ def reconstruct(
         hemisphere 33%, the range scan bun000.ply 15%, bunny.ply's closed base 0.9%) they are
         refused and the loops through their vertices stay open, while the other loops (gaps
         in the sampling) are patched as with "fill" (``diagnostics.holes`` is then "keep");
-        otherwise "fill". Loops left open are reported in
-        ``diagnostics.openings``. The power crust's surface bounds a solid and is always
-        closed: "keep" is refused for it. Default: None.
+        otherwise "fill". Loops left open are reported in ``diagnostics.openings``. The power
+        crust's surface bounds a solid and is always closed: "keep" is refused for it.
+        Default: None.
     filter : {"umbrella", "none"} or None
         For the crust and the cocone: "umbrella" turns the candidate triangles into a
         manifold, oriented surface (`crustmesh.filtering.filter_crust`); None or "none" returns
