@@ -56,8 +56,8 @@ void bind(nb::module_& m) {
         result["flip"] = owned(std::move(out.flip), {out.flip.size()});
         result["votes"] = owned(std::move(out.votes), {out.votes.size()});
         result["has_umbrella"] = owned(std::move(out.has_umbrella), {out.has_umbrella.size()});
-        result["n_filled_faces"] = out.n_filled_faces;
-        result["n_holes_filled"] = out.n_holes_filled;
+        result["n_completed_faces"] = out.n_completed_faces;
+        result["n_completion_groups"] = out.n_completion_groups;
         result["n_boundary_edges"] = out.n_boundary_edges;
         result["timings"] = out.timings;
         return result;
@@ -68,7 +68,7 @@ void bind(nb::module_& m) {
       "Native crust filter after the normal test. Returns a dict: state (F,) int8 codes\n"
       "(0 kept, 1 duplicate, 2 normal, 3 sharp_edge, 4 outer_sheet, 5 umbrella, 6 edge,\n"
       "7 vertex, 8 orientation), flip (F,) uint8, votes (F,) int8, has_umbrella (N,) uint8,\n"
-      "n_filled_faces, n_holes_filled, timings [(step, seconds)].");
+      "n_completed_faces, n_completion_groups, timings [(step, seconds)].");
 
   m.def(
       "face_geometry",

@@ -147,7 +147,7 @@ struct FilterOutput {
   std::vector<std::uint8_t> flip;          // (n_faces) reverse the stored order when 1
   std::vector<std::int8_t> votes;          // (n_faces) umbrellas containing the face
   std::vector<std::uint8_t> has_umbrella;  // (n_vertices)
-  std::size_t n_filled_faces = 0, n_holes_filled = 0, n_boundary_edges = 0;
+  std::size_t n_completed_faces = 0, n_completion_groups = 0, n_boundary_edges = 0;
   std::vector<std::pair<std::string, double>> timings;
 };
 

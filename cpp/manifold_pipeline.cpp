@@ -116,7 +116,7 @@ FilterOutput run_filter(const double* points, std::size_t n_vertices, const Inde
     if (out.votes[x] != out.votes[y]) return out.votes[x] > out.votes[y];
     return cost[x] < cost[y];
   });
-  out.n_filled_faces = greedy_complete(adj, wedges, in_mesh.data(), order, options.max_passes);
+  out.n_completed_faces = greedy_complete(adj, wedges, in_mesh.data(), order, options.max_passes);
   for (std::size_t f = 0; f < n_faces; ++f) {
     if (alive[f] && !in_mesh[f]) out.state[f] = kUmbrella;
   }
@@ -129,7 +129,7 @@ FilterOutput run_filter(const double* points, std::size_t n_vertices, const Inde
     out.n_boundary_edges += count == 1;
   }
   clock.lap("cleanup");
-  // Holes filled: edge-connected groups of kept completion faces.
+  // Completion groups: edge-connected groups of kept completion faces.
   UnionFind groups(n_faces);
   std::vector<std::uint8_t> filled(n_faces, 0);
   for (std::size_t f = 0; f < n_faces; ++f) filled[f] = in_mesh[f] && !agreed[f];
@@ -144,12 +144,12 @@ FilterOutput run_filter(const double* points, std::size_t n_vertices, const Inde
   }
   for (std::size_t f = 0; f < n_faces; ++f) {
     if (filled[f] && groups.find(static_cast<Index>(f)) == static_cast<Index>(f)) {
-      ++out.n_holes_filled;
+      ++out.n_completion_groups;
     }
   }
   std::size_t kept_filled = 0;
   for (std::size_t f = 0; f < n_faces; ++f) kept_filled += filled[f];
-  out.n_filled_faces = kept_filled;
+  out.n_completed_faces = kept_filled;
   return out;
 }
 

@@ -165,10 +165,10 @@ class FilterResult:
         wide, replaced by a Delaunay patch), "stray" (in a small piece next to a bigger sheet),
         "split" (replaced by the faces that insert a left-out sample).
     n_holes_filled : int
-        Edge-connected groups of kept faces added by the completion step (each closes, or helps
-        close, one hole of the agreed umbrellas).
+        Boundary loops patched with faces that are not candidates: facing-loop strips,
+        minimum-area patches and Delaunay patches.
     n_faces_filled : int
-        Kept faces added by the completion step.
+        Faces of those patches that were kept.
     no_umbrella : (N,) ndarray of bool
         Vertices that could not get an umbrella from their surviving candidates (including
         vertices with no candidate at all).
@@ -197,6 +197,11 @@ class FilterResult:
         gap (as at a concave junction) joined by a strip of Delaunay faces, and the loops the
         strip's region reached, closed with it; counted in `n_holes_filled` too, their faces in
         `n_faces_filled`.
+    n_completion_groups : int
+        Edge-connected groups of candidates that the umbrellas did not agree on but the
+        completion step admitted (each closes, or helps close, a gap between umbrellas).
+    n_faces_completed : int
+        Candidates admitted by the completion step and kept.
     openings_kept : bool
         Whether the candidates spanning openings were refused (``openings="keep"``, or "auto"
         finding them); no patch then closes a loop through their vertices.
@@ -218,6 +223,8 @@ class FilterResult:
     n_handles_removed: int = 0
     n_handles_left: int = 0
     n_loops_joined: int = 0
+    n_completion_groups: int = 0
+    n_faces_completed: int = 0
     openings_kept: bool = False
     timings: dict[str, float] = field(default_factory=dict)
 
@@ -225,6 +232,7 @@ class FilterResult:
         removed = ", ".join(f"{k} {v}" for k, v in self.removed.items() if v)
         timings = ", ".join(f"{k} {v:.3f} s" for k, v in self.timings.items())
         return (f"FilterResult(faces={len(self.faces)}, removed: {removed or 'none'}, "
+                f"completed {self.n_completion_groups} ({self.n_faces_completed} faces), "
                 f"holes filled {self.n_holes_filled} ({self.n_faces_filled} faces), "
                 f"no umbrella {int(self.no_umbrella.sum())}, timings: {timings})")
 
@@ -396,8 +404,7 @@ def filter_crust(
     kept = np.flatnonzero(state == 0)
     oriented = _apply_flip(tri[kept], np.asarray(out["flip"])[kept])
     source = rows[kept]
-    n_holes_filled = int(out["n_holes_filled"])
-    n_faces_filled = int(out["n_filled_faces"])
+    n_holes_filled = n_faces_filled = 0
 
     # 8. Small holes left: minimum-area triangulations of their loops, then the cleanup again;
     # 9. the loops still open: Delaunay patches (peeling around them where needed).
@@ -500,6 +507,8 @@ def filter_crust(
         n_handles_removed=n_handles_removed,
         n_handles_left=n_handles_left,
         n_loops_joined=n_loops_joined,
+        n_completion_groups=int(out["n_completion_groups"]),
+        n_faces_completed=int(out["n_completed_faces"]),
         openings_kept=openings_kept,
         timings=timings,
     )
