@@ -11,10 +11,16 @@ from crustmesh import datasets
 from crustmesh._mesh import Mesh
 from crustmesh.methods._closed_fallback import (
     BUBBLE_SIGMAS,
+    SUBSAMPLE_FAR_SHARE,
+    SUBSAMPLE_GENUS_MARGIN,
+    SUBSAMPLE_MIN,
+    SUBSAMPLE_RATIO,
     UNCOVERED_SHARE,
+    bounds_no_solid,
     drop_bubbles,
     far_share,
     judge,
+    subsample,
     uncovered_share,
 )
 from crustmesh.quality import mesh_topology, point_mesh_distance
@@ -145,17 +151,78 @@ def test_the_second_try_computes_the_power_crust_once(shared_file, monkeypatch):
     np.testing.assert_array_equal(auto.vertices, explicit.vertices)
 
 
-def test_a_noisy_open_scan_keeps_its_opening(shared_file):
+def test_a_noisy_open_scan_keeps_its_opening(shared_file, monkeypatch):
     """bun000.ply is one range scan: the power crust would close its rim with sheets far from
-    every sample, so the crust stays, open."""
+    every sample, so the crust stays, open. The power crust of an eighth of the samples shows
+    it already (measured: 37% of its area far from them), and the full one is not built."""
     from crustmesh.io import read_points
+    from crustmesh.methods import _power_crust
 
     points = read_points(shared_file("bun000.ply")).points
     sigma = 0.0025 * float(np.linalg.norm(np.ptp(points, axis=0)))
     points = points + np.random.default_rng(0).normal(scale=sigma, size=points.shape)
+    sizes = []
+    real = _power_crust.compute_power_crust
+    monkeypatch.setattr(_power_crust, "compute_power_crust",
+                        lambda pts, **kwargs: sizes.append(len(pts)) or real(pts, **kwargs))
     d = crustmesh.reconstruct(points).diagnostics
     assert d.method == "crust" and d.n_boundary_edges > 0
     assert "the samples bound no solid): kept the crust" in d.auto_reason, d.auto_reason
+    assert f"the power crust of every {SUBSAMPLE_RATIO}th sample puts" in d.auto_reason
+    assert sizes == [len(points) // SUBSAMPLE_RATIO]
+
+
+def test_a_noisy_terrain_is_not_closed_into_a_slab(monkeypatch):
+    """A height field with noise of 0.1% of the diagonal (0.7 spacings): the power crust of
+    an eighth of the samples is a thin slab with hundreds of tunnels (measured genus 501), so
+    the full one is not built and the crust stays, one open sheet."""
+    from crustmesh.methods import _power_crust
+
+    rng = np.random.default_rng(5)
+    xy = rng.uniform(-1, 1, (50000, 2))
+    points = np.c_[xy, 0.2 * np.sin(3 * xy[:, 0]) * np.cos(2 * xy[:, 1])]
+    sigma = 0.001 * float(np.linalg.norm(np.ptp(points, axis=0)))
+    points += rng.normal(scale=sigma, size=points.shape)
+    sizes = []
+    real = _power_crust.compute_power_crust
+    monkeypatch.setattr(_power_crust, "compute_power_crust",
+                        lambda pts, **kwargs: sizes.append(len(pts)) or real(pts, **kwargs))
+    mesh = crustmesh.reconstruct(points)
+    d = mesh.diagnostics
+    assert d.method == "crust" and sizes == [len(points) // SUBSAMPLE_RATIO], d.auto_reason
+    genus = re.search(r"every 8th sample has genus (\d+) where the crust has 0 with 1 boundary "
+                      r"loop \(a slab of tunnels", d.auto_reason)
+    assert genus and int(genus.group(1)) > SUBSAMPLE_GENUS_MARGIN, d.auto_reason
+    assert d.n_components == 1 and len(d.openings) == 1 and d.genus == 0
+
+
+def test_the_subsample_is_a_seeded_eighth_in_input_order():
+    points = np.random.default_rng(1).normal(size=(SUBSAMPLE_RATIO * SUBSAMPLE_MIN, 3))
+    sub = subsample(points)
+    assert sub.shape == (SUBSAMPLE_MIN, 3)
+    rows = np.flatnonzero((points[:, None] == sub[None]).all(axis=2).any(axis=1))
+    assert len(rows) == SUBSAMPLE_MIN
+    np.testing.assert_array_equal(points[rows], sub)  # in the input's order
+    np.testing.assert_array_equal(subsample(points), sub)
+    assert subsample(points[:-1]) is None
+
+
+def test_bounds_no_solid_reads_the_area_far_from_the_samples():
+    """An octahedron sampled on one face stands in for a power crust capping an opening;
+    sampled on all of them, for one that follows its samples."""
+    mesh = Mesh(_octahedron([0, 0, 0], 1.0), OCTAHEDRON)
+    crust = crustmesh.reconstruct(datasets.sphere(500, rng=0).points, "cocone")
+    crust.diagnostics = crust.diagnostics.replace(n_boundary_edges=12)
+    corners = mesh.vertices[OCTAHEDRON]
+    w = np.random.default_rng(0).dirichlet(np.ones(3), size=400)
+    on_one = w @ corners[0]
+    why = bounds_no_solid(crust, mesh, on_one, sigma=1e-3)
+    assert why.startswith("the denoised crust left 12 boundary edges in one piece; ")
+    share = re.search(r"sample puts (\d+)% of its area over 5 spacings", why)
+    assert share and abs(int(share.group(1)) - 87.5) <= 1 and why.endswith("kept the crust"), why
+    on_all = np.einsum("nk,fkd->fnd", w[:50], corners).reshape(-1, 3)
+    assert bounds_no_solid(crust, mesh, on_all, sigma=1e-3) is None
+    assert 7 / 8 > SUBSAMPLE_FAR_SHARE
 
 
 def test_options_that_ask_for_the_crust_keep_it(shared_file):

@@ -22,7 +22,7 @@ from ..delaunay import delaunay_tetrahedra
 from ..errors import DegenerateInputError, InputError, MemoryLimitError
 from ..poles import POLICIES, compute_poles, flag_bad_poles
 from ._auto import choose
-from ._closed_fallback import is_closed, judge, without_bubbles
+from ._closed_fallback import bounds_no_solid, is_closed, judge, subsample, without_bubbles
 
 if TYPE_CHECKING:
     from ._power_crust import RawPowerCrust
@@ -606,12 +606,15 @@ def _power_crust_second_try(
         return None
     timer = StageTimer()
     with timer.stage("powercrust"):
-        try:
-            raw, noise_level = _raw_power_crust(samples, threshold, policy, merge_tolerance,
-                                                small_pole_ratio)
-        except DegenerateInputError as exc:
-            raw = None
-            replace, why = False, f"no power crust ({exc}): kept the crust"
+        raw, why = None, _subsample_bounds_no_solid(crust, samples, sigma, threshold, policy,
+                                                    merge_tolerance, small_pole_ratio)
+        replace = False
+        if why is None:
+            try:
+                raw, noise_level = _raw_power_crust(samples, threshold, policy, merge_tolerance,
+                                                    small_pole_ratio)
+            except DegenerateInputError as exc:
+                why = f"no power crust ({exc}): kept the crust"
         if raw is not None:
             replace, why = judge(crust, _power_crust_surface(raw, noise_level, cleanup=False,
                                                              log_warnings=False), samples, sigma)
@@ -629,6 +632,22 @@ def _power_crust_second_try(
         auto_reason=reason, noise_level=d.noise_level,
         timings={**d.timings, "powercrust": seconds})  # the crust's stages, then the power crust
     return power
+
+
+def _subsample_bounds_no_solid(crust: Mesh, samples: np.ndarray, sigma: float,
+                               threshold: float, policy: str, merge_tolerance: float | None,
+                               small_pole_ratio: float) -> str | None:
+    """Why the power crust of a `subsample` of `samples` shows they bound no solid, or None."""
+    sub = subsample(samples)
+    if sub is None:
+        return None
+    try:
+        raw, noise_level = _raw_power_crust(sub, threshold, policy, merge_tolerance,
+                                            small_pole_ratio)
+    except DegenerateInputError:
+        return None
+    return bounds_no_solid(crust, _power_crust_surface(raw, noise_level, cleanup=False,
+                                                       log_warnings=False), sub, sigma)
 
 
 def _topology_fields(faces: np.ndarray, n_vertices: int, n_duplicates: int) -> dict:

@@ -28,6 +28,19 @@ crust's area; on the open range scan bun000.ply, clean and with noise of 0.25% a
 0.50. The denoised crust came back closed in one piece, of the true genus, in 2 of those 16
 noisy runs; with this second try, in 8 (spot 4, fandisk 4; fertility and armadillo keep a wrong
 genus or pieces either way).
+
+On many samples the power crust is first built on a random `SUBSAMPLE_RATIO`-th of them
+(`bounds_no_solid`), and the full one is not built where that one already shows the samples
+bound no solid: more than `SUBSAMPLE_FAR_SHARE` of its area far from its samples (caps over
+openings), or `SUBSAMPLE_GENUS_MARGIN` handles more than (d) allows (a thin slab riddled with
+tunnels along a noisy open sheet). Measured (the raw power crust without its bubbles, an
+eighth of the samples against all of them): far share 0.47 against 0.42 on the stereo scene
+table_scene_mug_stereo_textured.pcd (2.2 s against 18.5 s), 0.17-0.47 against 0.33-0.40 on
+bun000.ply with noise of 0.1-0.5% of the diagonal; genus 113-338 against 3-2,675 on a noisy
+hemisphere (30k samples, noise of 0.1-0.5%), 332-501 against 1-3,032 on a terrain (50k, 0.1
+and 0.3%). On every closed input (the shared spot, fertility, fandisk and armadillo and 10k
+samples of five shapes, with noise of 0.25-1%, 46 runs): far share 0.000 where the full
+power crust has at most 0.008, genus within 3 of the full one's.
 """
 
 from __future__ import annotations
@@ -64,6 +77,16 @@ UNCOVERED_SHARE = 1 / 3
 #: sigmas, beside a bigger piece, is a noise bubble (measured: 3-10.5 sigma on armadillo.obj's
 #: vertices with noise of 0.5-1% of the diagonal, beside a main sheet of 57-130 sigma).
 BUBBLE_SIGMAS = 16.0
+#: `bounds_no_solid` reads the power crust of every this-many-th sample, when that leaves at
+#: least `SUBSAMPLE_MIN` of them.
+SUBSAMPLE_RATIO = 8
+SUBSAMPLE_MIN = 4000
+#: The share of the subsample's power crust area far from its samples above which the full
+#: power crust is not tried (5 x `FAR_SHARE`: a margin for the subsample's coarser spacing).
+SUBSAMPLE_FAR_SHARE = 0.05
+#: Handles of the subsample's power crust beyond what (d) allows, above which the full power
+#: crust is not tried.
+SUBSAMPLE_GENUS_MARGIN = 10
 
 
 def is_closed(mesh: Mesh) -> bool:
@@ -173,6 +196,82 @@ def far_share(mesh: Mesh, samples: np.ndarray, spacing: float | None = None) -> 
     return float(area[np.isinf(far)].sum()) / total
 
 
+def _what_the_crust_left(crust: Mesh) -> str:
+    """Return the clause of ``auto_reason`` saying why the power crust is tried."""
+    d = crust.diagnostics
+    if is_closed(crust) and d.genus is not None and d.n_handles_left:
+        handles = "handle" if d.n_handles_left == 1 else "handles"
+        return (f"the denoised crust has genus {d.genus} with {d.n_handles_left} {handles} a "
+                "few spacings wide left in")
+    pieces = "one piece" if d.n_components == 1 else f"{d.n_components} pieces"
+    return f"the denoised crust left {d.n_boundary_edges} boundary edges in {pieces}"
+
+
+def _loops(n: int) -> str:
+    return f"{n} boundary loop" + ("" if n == 1 else "s")
+
+
+def subsample(samples: np.ndarray) -> np.ndarray | None:
+    """Return a random `SUBSAMPLE_RATIO`-th of `samples` (seeded), or None when too few.
+
+    Parameters
+    ----------
+    samples : (N, 3) ndarray of float64
+
+    Returns
+    -------
+    (N // SUBSAMPLE_RATIO, 3) ndarray of float64 or None
+        In the input order; None when that would be under `SUBSAMPLE_MIN` samples.
+    """
+    n = len(samples) // SUBSAMPLE_RATIO
+    if n < SUBSAMPLE_MIN:
+        return None
+    rng = np.random.default_rng(0)
+    return samples[np.sort(rng.choice(len(samples), n, replace=False))]
+
+
+def bounds_no_solid(crust: Mesh, power: Mesh, samples: np.ndarray, sigma: float) -> str | None:
+    """Say why the samples bound no solid, from the power crust of a `subsample` of them.
+
+    Parameters
+    ----------
+    crust : Mesh
+        The denoised samples' crust, with diagnostics, as for `judge`.
+    power : Mesh
+        The raw power crust of `samples`.
+    samples : (M, 3) ndarray of float64
+        The subsample, in the mesh's units.
+    sigma : float
+        The samples' measured noise, in the same units.
+
+    Returns
+    -------
+    str or None
+        One clause for ``diagnostics.auto_reason`` when the power crust (without its noise
+        bubbles) puts more than `SUBSAMPLE_FAR_SHARE` of its area far from every sample, or
+        has `SUBSAMPLE_GENUS_MARGIN` handles more than (d) allows; None otherwise.
+    """
+    closed, _ = drop_bubbles(power, sigma)
+    if not len(closed.faces):
+        return None
+    left = _what_the_crust_left(crust)
+    every = f"the power crust of every {SUBSAMPLE_RATIO}th sample"
+    share = far_share(closed, samples)
+    if share > SUBSAMPLE_FAR_SHARE:
+        return (f"{left}; {every} puts {share:.0%} of its area over {FAR_SPACINGS:g} spacings "
+                "from them (the samples bound no solid): kept the crust")
+    from ..quality import mesh_topology
+
+    d = crust.diagnostics
+    genus = mesh_topology(closed.faces, closed.n_vertices).genus
+    loops = len(d.openings or ())
+    if (genus is not None and d.genus is not None
+            and genus > d.genus + loops // 2 + SUBSAMPLE_GENUS_MARGIN):
+        return (f"{left}; {every} has genus {genus} where the crust has {d.genus} with "
+                f"{_loops(loops)} (a slab of tunnels: the samples bound no solid): kept the crust")
+    return None
+
+
 def judge(crust: Mesh, power: Mesh, samples: np.ndarray, sigma: float) -> tuple[bool, str]:
     """Decide whether `power` should replace the open `crust`, and say why.
 
@@ -196,13 +295,8 @@ def judge(crust: Mesh, power: Mesh, samples: np.ndarray, sigma: float) -> tuple[
         One clause for ``diagnostics.auto_reason``.
     """
     d = crust.diagnostics
-    pieces = "one piece" if d.n_components == 1 else f"{d.n_components} pieces"
-    left = f"the denoised crust left {d.n_boundary_edges} boundary edges in {pieces}"
+    left = _what_the_crust_left(crust)
     spurious = is_closed(crust) and d.genus is not None and bool(d.n_handles_left)
-    if spurious:
-        handles = "handle" if d.n_handles_left == 1 else "handles"
-        left = (f"the denoised crust has genus {d.genus} with {d.n_handles_left} {handles} a "
-                "few spacings wide left in")
     closed, n_bubbles = drop_bubbles(power, sigma)
     if not len(closed.faces):
         return False, f"{left}; the power crust is empty: kept the crust"
@@ -229,8 +323,8 @@ def judge(crust: Mesh, power: Mesh, samples: np.ndarray, sigma: float) -> tuple[
     torn = len(d.openings or ()) // 2
     if d.genus is not None and topology.genus is not None and topology.genus > d.genus + torn:
         return False, (f"{left}; the power crust has genus {topology.genus} where the crust "
-                       f"has {d.genus} with {len(d.openings or ())} boundary loops (tunnels "
-                       "through thin parts): kept the crust")
+                       f"has {d.genus} with {_loops(len(d.openings or ()))} (tunnels through "
+                       "thin parts): kept the crust")
     bubbles = f" ({n_bubbles} noise bubbles dropped)" if n_bubbles else ""
     return True, (f"{left}; the power crust of the samples{bubbles} is closed and follows "
                   "them: the power crust instead")
