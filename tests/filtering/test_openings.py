@@ -7,7 +7,13 @@ import pytest
 from scipy.spatial import cKDTree
 
 import crustmesh
-from crustmesh.filtering._openings import area_share, opening_faces
+from crustmesh.filtering._openings import (
+    OPENING_SPACINGS,
+    area_share,
+    opening_faces,
+    unsampled_loops,
+    wide_loops,
+)
 from crustmesh.quality import mesh_topology
 
 pytestmark = pytest.mark.usefixtures("native")
@@ -52,6 +58,86 @@ def test_area_share_weighs_by_area():
     faces = np.array([[0, 1, 2], [0, 1, 3], [0, 2, 3]])
     assert area_share(points, faces, np.array([True, False, False])) == pytest.approx(2 / 14)
     assert area_share(points, faces[:0], np.zeros(0, dtype=bool)) == 0.0
+
+
+def test_a_loop_is_wide_when_its_area_over_its_length_is_a_wide_disks():
+    def circle(n, radius=1.0):
+        t = np.linspace(0, 2 * np.pi, n, endpoint=False)
+        return radius * np.c_[np.cos(t), np.sin(t), np.zeros(n)]
+
+    # 40 edges of 0.157: a disk of diameter 2 = 12.7 edges; 20 edges of 0.31: 6.4 edges.
+    wide, area = wide_loops(circle(40), [np.arange(40)])
+    assert wide.tolist() == [True] and area[0] == pytest.approx(np.pi, rel=0.01)
+    assert wide_loops(circle(20), [np.arange(20)])[0].tolist() == [False]
+    # The same loop far away and scaled: the same answer, the area in the new units.
+    far = 1e3 * circle(40) + [1e6, -2e6, 5e5]
+    wide, area = wide_loops(far, [np.arange(40)])
+    assert wide.tolist() == [True] and area[0] == pytest.approx(np.pi * 1e6, rel=0.01)
+    # Unit edges around a 20 x 20 square: 4 x area / length = 20 edges, wide; around a
+    # 100 x 3 strip (a tear along a sharp edge) 5.8 edges, though it encloses 300.
+    def rectangle(a, b):
+        corners = [(x, 0) for x in range(a)] + [(a, y) for y in range(b)]
+        corners += [(a - x, b) for x in range(a)] + [(0, b - y) for y in range(b)]
+        return np.c_[np.array(corners, dtype=float), np.zeros(len(corners))]
+
+    square, strip = rectangle(20, 20), rectangle(100, 3)
+    wide, area = wide_loops(square, [np.arange(len(square))])
+    assert wide.tolist() == [True] and area[0] == pytest.approx(400)
+    wide, area = wide_loops(strip, [np.arange(len(strip))])
+    assert wide.tolist() == [False] and area[0] == pytest.approx(300)
+    assert OPENING_SPACINGS == 8.0
+
+
+def _noisy_open_surfaces(seed):
+    """A tube and half a torus, with Gaussian noise of 0.25% of the diagonal (0.6 spacings):
+    samples (N, 3), distance to the rim (N,) and to the surface (N,), sigma."""
+    rng = np.random.default_rng(seed)
+    angle, height = rng.uniform(0, 2 * np.pi, 12000), rng.uniform(-1, 1, 12000)
+    tube = np.c_[np.cos(angle), np.sin(angle), height]
+    u, v = rng.uniform(0, np.pi, 15000), rng.uniform(0, 2 * np.pi, 15000)
+    ring = 1 + 0.35 * np.cos(v)
+    half_torus = np.c_[ring * np.cos(u), ring * np.sin(u), 0.35 * np.sin(v)]
+    return {
+        "tube": (tube, lambda p: 1 - np.abs(p[:, 2]),
+                 lambda p: np.linalg.norm(p[:, :2], axis=1) - 1),
+        "half torus": (half_torus, lambda p: np.abs(p[:, 1]),
+                       lambda p: np.hypot(np.hypot(p[:, 0], p[:, 1]) - 1, p[:, 2]) - 0.35),
+    }
+
+
+def test_unsampled_loops_are_those_no_sample_lies_across():
+    t = np.linspace(0, 2 * np.pi, 60, endpoint=False)
+    rim = np.c_[np.cos(t), np.sin(t), np.zeros(60)]
+    loop = [np.arange(60)]
+    assert unsampled_loops(rim, loop).tolist() == [True]
+    rng = np.random.default_rng(0)
+    disk = np.sqrt(rng.uniform(0, 0.9, 800))[:, None] * rim[rng.integers(0, 60, 800)]
+    assert unsampled_loops(np.vstack([rim, disk]), loop).tolist() == [False]  # a missing face
+    lifted = disk + [0, 0, 0.5]  # the samples half a radius (5 edges) above the disk
+    assert unsampled_loops(np.vstack([rim, lifted]), loop).tolist() == [True]
+
+
+@pytest.mark.parametrize("name", ["tube", "half torus"])
+def test_a_noisy_open_surface_keeps_its_rims_open(name):
+    """Denoised samples leave the crust no candidate across the rims (its poles clear them),
+    but the rims are wide loops: left open by default (measured on the tube, 4 seeds: 78-86
+    boundary edges, every face within 1.7 sigma of the cylinder), capped when asked to fill."""
+    clean, to_rim, off_surface = _noisy_open_surfaces(0)[name]
+    spacing = _spacing(clean)
+    sigma = 0.0025 * float(np.linalg.norm(np.ptp(clean, axis=0)))
+    points = clean + np.random.default_rng(1).normal(scale=sigma, size=clean.shape)
+    mesh = crustmesh.reconstruct(points)
+    d = mesh.diagnostics
+    assert d.method == "crust" and d.holes == "keep", d.auto_reason
+    assert "openings kept: their wide boundary loops left open" in d.auto_reason
+    topology = mesh_topology(mesh.faces, len(mesh.vertices))
+    assert topology.n_boundary_loops == 2 and d.n_components == 1 and topology.is_oriented
+    rim = np.unique(np.concatenate(topology.boundary_loops))
+    assert to_rim(mesh.vertices[rim]).max() < 4 * spacing + 3 * sigma
+    centroids = mesh.vertices[mesh.faces].mean(axis=1)
+    assert np.abs(off_surface(centroids)).max() < 3 * sigma  # no cap, no chord across
+    filled = crustmesh.reconstruct(points, holes="fill").diagnostics
+    assert filled.holes == "fill" and filled.n_boundary_edges < d.n_boundary_edges
 
 
 @pytest.mark.parametrize("name", ["hemisphere", "cut sphere", "tube"])

@@ -131,7 +131,14 @@ from ._delaunay_patches import delaunay_patches
 from ._facing_loops import join_facing_loops
 from ._handles import remove_small_handles
 from ._nesting import orient_components
-from ._openings import OPENING_AREA_SHARE, area_share, opening_faces, pieces_clear_of
+from ._openings import (
+    OPENING_AREA_SHARE,
+    area_share,
+    opening_faces,
+    pieces_clear_of,
+    unsampled_loops,
+    wide_loops,
+)
 from ._strays import merge_stray_pieces
 
 logger = logging.getLogger(__name__)
@@ -204,7 +211,8 @@ class FilterResult:
         Candidates admitted by the completion step and kept.
     openings_kept : bool
         Whether the candidates spanning openings were refused (``openings="keep"``, or "auto"
-        finding them); no patch then closes a loop through their vertices.
+        finding them) or "auto" found wide loops to leave open; no patch then closes a loop
+        through their vertices.
     timings : dict of str to float
         Wall-clock seconds per step.
     """
@@ -292,7 +300,10 @@ def filter_crust(
         refuses them (rule "opening"); "auto" refuses them when they hold at least
         `OPENING_AREA_SHARE` of the candidates' area, and then patches only the loops through
         none of their vertices (the sampling gaps, not the openings), and keeps them otherwise
-        (`FilterResult.openings_kept` says which). Default: "cover".
+        (`FilterResult.openings_kept` says which). "auto" also leaves open the boundary loops
+        that `wide_loops` finds when the area they enclose, with that of the candidates
+        spanning openings, reaches that share (openings no candidate spans, as on denoised
+        samples). Default: "cover".
 
     Returns
     -------
@@ -372,11 +383,11 @@ def filter_crust(
                                     normal_test == "all")
     good = ~np.asarray(geometry["flat"], dtype=bool)
     removed["degenerate"] = int(len(tri) - np.count_nonzero(good))
-    openings_kept, rim = False, None
+    openings_kept, rim, opening_area = False, None, 0.0
     if openings != "cover":
         opening = opening_faces(tri, np.asarray(geometry["span"]))
-        openings_kept = openings == "keep" or (
-            opening.any() and area_share(pts, tri[good], opening[good]) >= OPENING_AREA_SHARE)
+        opening_area = area_share(pts, tri[good], opening[good]) if opening.any() else 0.0
+        openings_kept = openings == "keep" or opening_area >= OPENING_AREA_SHARE
         if openings_kept:
             removed["opening"] = int(np.count_nonzero(opening & good))
             if openings == "auto":  # patch the loops clear of the openings only
@@ -425,6 +436,11 @@ def filter_crust(
             n_holes_filled += strips.n_loops
             n_faces_filled += len(strips.faces)
         timings["facing_loops"] = time.perf_counter() - t0
+        if openings == "auto":  # 8b. wide loops left: openings where the candidates had none
+            t0 = time.perf_counter()
+            rim, openings_kept = _wide_loops_kept(
+                pts, oriented, opening_area, rim, max(int(max_hole_edges), int(max_delaunay_edges)))
+            timings["wide_loops"] = time.perf_counter() - t0
         t0 = time.perf_counter()
         patch, _, n_loops_filled = native.fill_holes(pts, oriented, int(max_hole_edges))
         patch = np.asarray(patch)
@@ -543,3 +559,36 @@ def _apply_flip(faces: np.ndarray, flip: np.ndarray) -> np.ndarray:
     rev = flip.astype(bool)
     out[rev] = out[rev][:, ::-1]
     return out
+
+
+def _wide_loops_kept(points: np.ndarray, faces: np.ndarray, candidate_share: float,
+                     rim: np.ndarray | None, max_edges: int) -> tuple[np.ndarray | None, bool]:
+    """Add the wide, unsampled boundary loops of `faces` to the openings' `rim`, if openings.
+
+    Only loops of at most `max_edges` edges count: no patch closes a longer one. They are
+    openings when the candidates spanning openings (`candidate_share` of the candidates'
+    area) and the area the wide loops enclose (over that of `faces` and theirs) hold at least
+    `OPENING_AREA_SHARE` together. Returns the rim (None when there is no opening) and whether
+    the openings are kept.
+    """
+    from ..quality import mesh_topology
+
+    loops = [np.asarray(loop, dtype=np.int64)
+             for loop in mesh_topology(faces, len(points)).boundary_loops
+             if len(loop) <= max_edges]
+    wide, enclosed = wide_loops(points, loops)
+    if wide.any():
+        wide[wide] = unsampled_loops(points, [loops[i] for i in np.flatnonzero(wide)])
+    if not wide.any():
+        return rim, rim is not None
+    corner = points[faces]
+    surface = 0.5 * float(np.linalg.norm(np.cross(corner[:, 1] - corner[:, 0],
+                                                  corner[:, 2] - corner[:, 0]), axis=1).sum())
+    loop_area = float(enclosed[wide].sum())
+    if candidate_share + loop_area / max(surface + loop_area, 1e-300) < OPENING_AREA_SHARE:
+        return rim, rim is not None
+    if rim is None:
+        rim = np.zeros(len(points), dtype=bool)
+    for i in np.flatnonzero(wide):
+        rim[loops[i]] = True
+    return rim, True

@@ -8,6 +8,13 @@ over the largest spacing of its vertices (a vertex's third shortest candidate ed
 most 4.3 on the built-in shapes and the closed shared models, 9.9 at the real holes in
 bunny.ply's base, and 18-60 over the openings of a hemisphere, a wavy square patch, a sphere
 with a cap cut off, an open tube and bun000.ply.
+
+Where no candidate spans an opening (the crust of denoised samples: its poles leave no hull
+facet standing), the opening is a wide boundary loop instead (`wide_loops`): its enclosed area
+over its length is that of a disk over `OPENING_SPACINGS` of its own edges across, and no
+sample lies across it (`unsampled_loops`: a thin part's missing face, or a tear at a sharp
+edge, has the samples the crust failed to join). The hole patches would cap it with chords:
+a noisy open tube's rims came back closed, one of them by faces across the tube.
 """
 
 from __future__ import annotations
@@ -15,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
+from scipy.spatial import cKDTree
 
 #: A candidate whose longest edge exceeds this many local spacings spans an opening.
 OPENING_SPACINGS = 8.0
@@ -26,7 +34,11 @@ OPENING_SPACINGS = 8.0
 OPENING_AREA_SHARE = 0.03
 
 __all__ = ["OPENING_AREA_SHARE", "OPENING_SPACINGS", "area_share", "opening_faces",
-           "pieces_clear_of"]
+           "pieces_clear_of", "unsampled_loops", "wide_loops"]
+
+#: A probe across a loop is empty when no sample lies within this many of the loop's median
+#: edge lengths.
+EMPTY_EDGES = 2.0
 
 
 def opening_faces(faces: np.ndarray, span: np.ndarray,
@@ -96,6 +108,90 @@ def area_share(points: np.ndarray, faces: np.ndarray, part: np.ndarray) -> float
                           axis=1)
     total = float(area.sum())
     return float(area[part].sum()) / total if total > 0 else 0.0
+
+
+def wide_loops(points: np.ndarray, loops: list[np.ndarray],
+               limit: float = OPENING_SPACINGS) -> tuple[np.ndarray, np.ndarray]:
+    """Mark the boundary loops as wide as an opening, and give the area they enclose.
+
+    Parameters
+    ----------
+    points : (N, 3) ndarray of float64
+        Vertices, any units.
+    loops : list of (L,) ndarray of int64
+        Boundary loops, each as its vertices in order.
+    limit : float
+        A loop is wide when four times its enclosed area over its length (a disk's diameter,
+        twice a strip's width: a tear along a sharp edge is long, not wide) exceeds `limit`
+        of its median edge lengths. Default: `OPENING_SPACINGS`.
+
+    Returns
+    -------
+    wide : (K,) ndarray of bool
+    area : (K,) ndarray of float64
+        The norm of each loop's vector area (half the sum of its edges' cross products): the
+        least area any surface spanning the loop has, in the points' units squared.
+
+    Examples
+    --------
+    >>> t = np.linspace(0, 2 * np.pi, 40, endpoint=False)
+    >>> circle = np.c_[np.cos(t), np.sin(t), np.zeros(40)]
+    >>> wide, area = wide_loops(circle, [np.arange(40), np.arange(3)])
+    >>> wide.tolist(), np.round(area, 2).tolist()
+    ([True, False], [3.13, 0.0])
+    """
+    wide = np.zeros(len(loops), dtype=bool)
+    area = np.zeros(len(loops))
+    for i, loop in enumerate(loops):
+        corner = points[loop] - points[loop].mean(axis=0)
+        after = np.roll(corner, -1, axis=0)
+        area[i] = 0.5 * float(np.linalg.norm(np.cross(corner, after).sum(axis=0)))
+        edges = np.linalg.norm(after - corner, axis=1)
+        wide[i] = 4.0 * area[i] > limit * float(np.median(edges)) * float(edges.sum())
+    return wide, area
+
+
+def unsampled_loops(points: np.ndarray, loops: list[np.ndarray]) -> np.ndarray:
+    """Mark the loops that no sample lies across.
+
+    Probes across a loop: its centroid and the points a quarter of the way from it to each
+    loop vertex. The loop is unsampled when over half of them lie farther than `EMPTY_EDGES`
+    of its median edge lengths from every point.
+
+    Parameters
+    ----------
+    points : (N, 3) ndarray of float64
+        The samples, any units.
+    loops : list of (L,) ndarray of int64
+        Boundary loops, each as its vertices in order.
+
+    Returns
+    -------
+    (K,) ndarray of bool
+
+    Examples
+    --------
+    >>> t = np.linspace(0, 2 * np.pi, 40, endpoint=False)
+    >>> rim = np.c_[np.cos(t), np.sin(t), np.zeros(40)]
+    >>> inside = np.c_[0.5 * rim[:, :2], np.zeros(40)]
+    >>> loops = [np.arange(40)]
+    >>> unsampled_loops(rim, loops).tolist()
+    [True]
+    >>> unsampled_loops(np.vstack([rim, inside]), loops).tolist()
+    [False]
+    """
+    if not loops:
+        return np.zeros(0, dtype=bool)
+    tree = cKDTree(points)
+    empty = np.zeros(len(loops), dtype=bool)
+    for i, loop in enumerate(loops):
+        corner = points[loop]
+        centre = corner.mean(axis=0)
+        edge = float(np.median(np.linalg.norm(np.roll(corner, -1, axis=0) - corner, axis=1)))
+        probes = np.vstack([centre, centre + 0.25 * (corner - centre)])
+        near = tree.query(probes, distance_upper_bound=EMPTY_EDGES * edge)[0]
+        empty[i] = np.count_nonzero(np.isinf(near)) > len(probes) / 2
+    return empty
 
 
 def pieces_clear_of(faces: np.ndarray, avoid: np.ndarray) -> tuple[np.ndarray, int]:

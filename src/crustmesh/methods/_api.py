@@ -352,7 +352,7 @@ def reconstruct(
         extra={"auto_reason": auto_reason, "noise_level": auto_noise},
     )
     if (auto_reason is not None and choice.schedule and denoise is None
-            and mesh.diagnostics.holes != "keep"
+            and holes != "keep"
             and filter_name == "umbrella"
             and (not is_closed(mesh) or mesh.diagnostics.n_handles_left)):
         power = _power_crust_second_try(mesh, original, choice.sigma, threshold,
@@ -471,8 +471,10 @@ def finish_surface(
         faces = result.faces
         vertex_data["no_umbrella"] = result.no_umbrella
         if holes is None and result.openings_kept and extra.get("auto_reason"):
-            extra["auto_reason"] += (f"; openings kept: {result.removed['opening']} candidate "
-                                     "triangles spanning them refused, their loops left open")
+            refused = result.removed["opening"]
+            extra["auto_reason"] += ("; openings kept: " + (
+                f"{refused} candidate triangles spanning them refused, their loops left open"
+                if refused else "their wide boundary loops left open, not patched"))
         filtered = {
             "holes": "keep" if result.openings_kept else "fill",
             "removed": {k: v for k, v in result.removed.items() if v},
