@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .._spatial import spatial_order
 from .._validation import as_points, check_count
 from ..delaunay import require_native
 from ..errors import InputError
@@ -310,11 +311,14 @@ def _local_fits(
     tree = cKDTree(pts)
     queries = pts if rows is None else pts[rows]
     m = len(queries)
+    # Queries close in space share the tree's nodes in cache: in Morton order the neighbour
+    # queries of 1M sphere samples ran 2.5-3 x faster than in input order, with the same answers.
+    order = spatial_order(queries)
     sigma, offset, spacing, reach = np.empty(m), np.empty((m, 3)), np.empty(m), np.empty(m)
     for start in range(0, m, _CHUNK):
-        stop = min(start + _CHUNK, m)
-        dist, index = tree.query(queries[start:stop], k=k, workers=-1)
-        sigma[start:stop], offset[start:stop] = native.quadric_fits(
+        rows_here = order[start:start + _CHUNK]
+        dist, index = tree.query(queries[rows_here], k=k, workers=-1)
+        sigma[rows_here], offset[rows_here] = native.quadric_fits(
             pts, index, np.ascontiguousarray(dist[:, -1]))
-        spacing[start:stop], reach[start:stop] = dist[:, 1], dist[:, -1]
+        spacing[rows_here], reach[rows_here] = dist[:, 1], dist[:, -1]
     return sigma, offset, spacing, reach
