@@ -1,4 +1,5 @@
 import json
+import re
 
 import numpy as np
 import pytest
@@ -86,6 +87,24 @@ def test_an_open_surface_reports_its_kept_opening(tmp_path, capsys):
     assert main(["reconstruct", str(path), "-o", str(tmp_path / "cap.ply"), "--holes",
                  "fill"]) == 0
     assert "openings" not in capsys.readouterr().out  # covered by the cap of hull facets
+
+
+def test_a_noisy_open_surface_reports_its_wide_loops_kept(tmp_path, capsys):
+    """Denoised, the tube's crust has no candidate across its rims; its wide loops stay open,
+    and the summary counts only the patches of its small gaps as repairs."""
+    rng = np.random.default_rng(0)
+    angle, height = rng.uniform(0, 2 * np.pi, 12000), rng.uniform(-1, 1, 12000)
+    points = np.c_[np.cos(angle), np.sin(angle), height]
+    points += rng.normal(scale=0.0025 * float(np.linalg.norm(np.ptp(points, axis=0))),
+                         size=points.shape)
+    path = tmp_path / "tube.xyz"
+    write_points(path, points)
+    assert main(["reconstruct", str(path), "-o", str(tmp_path / "tube.ply")]) == 0
+    summary = capsys.readouterr().out
+    assert "openings   2 (" in summary, summary
+    assert "kept: wide loops with no sample across, not patched" in summary
+    repaired = re.search(r"repaired   (\d+) hole\(s\) filled", summary)
+    assert repaired and int(repaired.group(1)) < 20, summary  # measured 4
 
 
 def test_info(capsys):

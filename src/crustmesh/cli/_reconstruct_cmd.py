@@ -250,7 +250,9 @@ def reconstruct_and_write(points, args, *, source: str, n_dropped: int = 0) -> i
             lines.append(f"openings   {len(d.openings)} ({shown} edges)"
                          + (", kept as asked" if args.holes == "keep" else
                             ", kept: triangles spanning them refused" if d.holes == "keep"
-                            else ""))
+                            and d.removed.get("opening") else
+                            ", kept: wide loops with no sample across, not patched"
+                            if d.holes == "keep" else ""))
         if d.n_holes_filled or d.n_handles_removed:
             lines.append(f"repaired   {d.n_holes_filled or 0} hole(s) filled "
                          f"({d.n_holes_delaunay or 0} with Delaunay faces, "
