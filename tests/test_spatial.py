@@ -21,3 +21,20 @@ def test_order_is_the_stable_order_of_the_morton_keys(copies):
     order = spatial_order(points)
     assert order.dtype == np.int64
     np.testing.assert_array_equal(order, _stable_reference(points))
+
+
+@pytest.mark.parametrize("kwargs", [{}, {"k": 3}, {"distance_upper_bound": 0.05}])
+def test_query_in_order_answers_as_the_tree_does(kwargs):
+    from scipy.spatial import cKDTree
+
+    from crustmesh._spatial import query_in_order
+
+    rng = np.random.default_rng(3)
+    tree = cKDTree(rng.random((3000, 3)))
+    queries = rng.random((1000, 3))
+    distance, index = query_in_order(tree, queries, **kwargs)
+    expected_distance, expected_index = tree.query(queries, **kwargs)
+    np.testing.assert_array_equal(distance, expected_distance)
+    np.testing.assert_array_equal(index, expected_index)
+    assert np.isinf(distance).any() == ("distance_upper_bound" in kwargs)
+    assert query_in_order(tree, queries[:0], **kwargs)[0].shape == expected_distance[:0].shape

@@ -53,6 +53,7 @@ from scipy.spatial import cKDTree
 from .._components import vertex_components
 from .._diagnostics import topology_fields
 from .._mesh import Mesh
+from .._spatial import query_in_order
 from ._power_crust_cleanup import sample_spacing
 
 logger = logging.getLogger("crustmesh")
@@ -164,7 +165,7 @@ def uncovered_share(mesh: Mesh, samples: np.ndarray, sigma: float, spacing: floa
     if not len(mesh.vertices) or not len(samples):
         return 1.0 if len(samples) else 0.0
     reach = UNCOVERED_SIGMAS * sigma + UNCOVERED_SPACINGS * spacing
-    near = cKDTree(mesh.vertices).query(samples, distance_upper_bound=reach)[0]
+    near = query_in_order(cKDTree(mesh.vertices), samples, distance_upper_bound=reach)[0]
     return float(np.count_nonzero(np.isinf(near))) / len(samples)
 
 
@@ -192,7 +193,8 @@ def far_share(mesh: Mesh, samples: np.ndarray, spacing: float | None = None) -> 
     total = float(area.sum())
     if total <= 0:
         return 1.0
-    far = tree.query(corners.mean(axis=1), distance_upper_bound=FAR_SPACINGS * spacing)[0]
+    far = query_in_order(tree, corners.mean(axis=1),
+                         distance_upper_bound=FAR_SPACINGS * spacing)[0]
     return float(area[np.isinf(far)].sum()) / total
 
 

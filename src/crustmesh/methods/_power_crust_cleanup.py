@@ -82,10 +82,9 @@ def sample_spacing(points: np.ndarray) -> float:
     """
     from scipy.spatial import cKDTree
 
-    from .._spatial import spatial_order
+    from .._spatial import query_in_order
 
-    queries = points[spatial_order(points)]  # the same distances, 3-4 x faster queried so
-    distance, _ = cKDTree(queries).query(queries, k=2, workers=-1)
+    distance, _ = query_in_order(cKDTree(points), points, k=2)
     return float(np.median(distance[:, 1]))
 
 
