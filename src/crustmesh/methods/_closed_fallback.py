@@ -38,9 +38,10 @@ eighth of the samples against all of them): far share 0.47 against 0.42 on the s
 table_scene_mug_stereo_textured.pcd (2.2 s against 18.5 s), 0.17-0.47 against 0.33-0.40 on
 bun000.ply with noise of 0.1-0.5% of the diagonal; genus 113-338 against 3-2,675 on a noisy
 hemisphere (30k samples, noise of 0.1-0.5%), 332-501 against 1-3,032 on a terrain (50k, 0.1
-and 0.3%). On every closed input (the shared spot, fertility, fandisk and armadillo and 10k
-samples of five shapes, with noise of 0.25-1%, 46 runs): far share 0.000 where the full
-power crust has at most 0.008, genus within 3 of the full one's.
+and 0.3%). On every closed input (the shared spot, fertility, fandisk and armadillo with
+noise of 0.25-1% and two seeds, 10k samples of five shapes with 0.25-1%, 100k torus samples
+with 0.5%: 40 runs): far share 0.000 (the full power crust: at most 0.008, and 0.055 on the
+100k torus, whose denoised crust is closed anyway), genus within 3 of the full one's.
 """
 
 from __future__ import annotations
