@@ -136,8 +136,7 @@ from ._openings import (
     area_share,
     opening_faces,
     pieces_clear_of,
-    unsampled_loops,
-    wide_loops,
+    wide_loop_rim,
 )
 from ._strays import merge_stray_pieces
 
@@ -438,7 +437,7 @@ def filter_crust(
         timings["facing_loops"] = time.perf_counter() - t0
         if openings == "auto":  # 8b. wide loops left: openings where the candidates had none
             t0 = time.perf_counter()
-            rim, openings_kept = _wide_loops_kept(
+            rim, openings_kept = wide_loop_rim(
                 pts, oriented, opening_area, rim, max(int(max_hole_edges), int(max_delaunay_edges)))
             timings["wide_loops"] = time.perf_counter() - t0
         t0 = time.perf_counter()
@@ -560,35 +559,3 @@ def _apply_flip(faces: np.ndarray, flip: np.ndarray) -> np.ndarray:
     out[rev] = out[rev][:, ::-1]
     return out
 
-
-def _wide_loops_kept(points: np.ndarray, faces: np.ndarray, candidate_share: float,
-                     rim: np.ndarray | None, max_edges: int) -> tuple[np.ndarray | None, bool]:
-    """Add the wide, unsampled boundary loops of `faces` to the openings' `rim`, if openings.
-
-    Only loops of at most `max_edges` edges count: no patch closes a longer one. They are
-    openings when the candidates spanning openings (`candidate_share` of the candidates'
-    area) and the area the wide loops enclose (over that of `faces` and theirs) hold at least
-    `OPENING_AREA_SHARE` together. Returns the rim (None when there is no opening) and whether
-    the openings are kept.
-    """
-    from ..quality import mesh_topology
-
-    loops = [np.asarray(loop, dtype=np.int64)
-             for loop in mesh_topology(faces, len(points)).boundary_loops
-             if len(loop) <= max_edges]
-    wide, enclosed = wide_loops(points, loops)
-    if wide.any():
-        wide[wide] = unsampled_loops(points, [loops[i] for i in np.flatnonzero(wide)])
-    if not wide.any():
-        return rim, rim is not None
-    corner = points[faces]
-    surface = 0.5 * float(np.linalg.norm(np.cross(corner[:, 1] - corner[:, 0],
-                                                  corner[:, 2] - corner[:, 0]), axis=1).sum())
-    loop_area = float(enclosed[wide].sum())
-    if candidate_share + loop_area / max(surface + loop_area, 1e-300) < OPENING_AREA_SHARE:
-        return rim, rim is not None
-    if rim is None:
-        rim = np.zeros(len(points), dtype=bool)
-    for i in np.flatnonzero(wide):
-        rim[loops[i]] = True
-    return rim, True

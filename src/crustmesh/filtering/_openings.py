@@ -34,7 +34,7 @@ OPENING_SPACINGS = 8.0
 OPENING_AREA_SHARE = 0.03
 
 __all__ = ["OPENING_AREA_SHARE", "OPENING_SPACINGS", "area_share", "opening_faces",
-           "pieces_clear_of", "unsampled_loops", "wide_loops"]
+           "pieces_clear_of", "unsampled_loops", "wide_loop_rim", "wide_loops"]
 
 #: A probe across a loop is empty when no sample lies within this many of the loop's median
 #: edge lengths.
@@ -103,9 +103,7 @@ def area_share(points: np.ndarray, faces: np.ndarray, part: np.ndarray) -> float
     >>> area_share(points, np.array([[0, 1, 2], [0, 1, 3]]), np.array([False, True]))
     0.75
     """
-    corner = points[faces]
-    area = np.linalg.norm(np.cross(corner[:, 1] - corner[:, 0], corner[:, 2] - corner[:, 0]),
-                          axis=1)
+    area = _twice_areas(points, faces)
     total = float(area.sum())
     return float(area[part].sum()) / total if total > 0 else 0.0
 
@@ -223,6 +221,61 @@ def pieces_clear_of(faces: np.ndarray, avoid: np.ndarray) -> tuple[np.ndarray, i
     touching = np.zeros(label.max() + 1, dtype=bool)
     touching[label[avoid[faces].any(axis=1)]] = True
     return ~touching[label], int(np.count_nonzero(touching))
+
+
+def wide_loop_rim(points: np.ndarray, faces: np.ndarray, candidate_share: float,
+                  rim: np.ndarray | None, max_edges: int) -> tuple[np.ndarray | None, bool]:
+    """Add the wide, unsampled boundary loops of `faces` to the openings' `rim`, if openings.
+
+    They are openings when the candidates spanning openings and the area the wide loops
+    enclose (over that of `faces` and theirs) hold at least `OPENING_AREA_SHARE` together.
+
+    Parameters
+    ----------
+    points : (N, 3) ndarray of float64
+        The samples, any units.
+    faces : (F, 3) ndarray of int64
+        The filtered mesh before its hole patches.
+    candidate_share : float
+        The share of the candidates' area spanning openings (`area_share`).
+    rim : (N,) ndarray of bool or None
+        The vertices of the openings found so far, or None.
+    max_edges : int
+        Longest loop that counts, in edges: no patch closes a longer one.
+
+    Returns
+    -------
+    rim : (N,) ndarray of bool or None
+        With the wide loops' vertices added when they are openings; None when there is none.
+    kept : bool
+        Whether there are openings to keep.
+    """
+    from ..quality import mesh_topology
+
+    loops = [np.asarray(loop, dtype=np.int64)
+             for loop in mesh_topology(faces, len(points)).boundary_loops
+             if len(loop) <= max_edges]
+    wide, enclosed = wide_loops(points, loops)
+    if wide.any():
+        wide[wide] = unsampled_loops(points, [loops[i] for i in np.flatnonzero(wide)])
+    if not wide.any():
+        return rim, rim is not None
+    surface = 0.5 * float(_twice_areas(points, faces).sum())
+    loop_area = float(enclosed[wide].sum())
+    if candidate_share + loop_area / max(surface + loop_area, 1e-300) < OPENING_AREA_SHARE:
+        return rim, rim is not None
+    if rim is None:
+        rim = np.zeros(len(points), dtype=bool)
+    for i in np.flatnonzero(wide):
+        rim[loops[i]] = True
+    return rim, True
+
+
+def _twice_areas(points: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """(F,) twice each triangle's area."""
+    corner = points[faces]
+    return np.linalg.norm(np.cross(corner[:, 1] - corner[:, 0], corner[:, 2] - corner[:, 0]),
+                          axis=1)
 
 
 def _edge_pieces(faces: np.ndarray) -> np.ndarray:
